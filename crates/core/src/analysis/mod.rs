@@ -1,0 +1,3 @@
+//! Analysis of the dynamics: relative equilibria and their linear stability.
+
+pub mod linear_stability;

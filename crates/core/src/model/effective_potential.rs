@@ -1,0 +1,41 @@
+//! The effective potential `U = V − T0` of the rotating frame, its gradient and Hessian
+//! (PHYSICS §6, §7). Relative equilibria solve `∂U/∂q = 0`.
+
+use super::Model;
+
+impl Model {
+    /// `U(θ1, θ2) = −G1 c1 − G2 c2 − ½ Ω² Izz`, J.
+    pub fn effective_potential(&self, theta1: f64, theta2: f64) -> f64 {
+        self.potential(theta1, theta2) - 0.5 * self.omega2 * self.izz(theta1, theta2)
+    }
+
+    /// `∂U/∂q`, N·m:
+    /// `[G1 s1 − Ω² ((I1 − A1) s1 c1 + B c1 s2),  G2 s2 − Ω² ((I2 − A2) s2 c2 + B s1 c2)]`.
+    pub fn effective_potential_gradient(&self, theta1: f64, theta2: f64) -> [f64; 2] {
+        let (s1, c1) = theta1.sin_cos();
+        let (s2, c2) = theta2.sin_cos();
+        let w2 = self.omega2;
+        [
+            self.g1 * s1 - w2 * ((self.i1 - self.a1) * s1 * c1 + self.b * c1 * s2),
+            self.g2 * s2 - w2 * ((self.i2 - self.a2) * s2 * c2 + self.b * s1 * c2),
+        ]
+    }
+
+    /// `K = ∂²U/∂q²`, N·m/rad, symmetric.
+    pub fn effective_potential_hessian(&self, theta1: f64, theta2: f64) -> [[f64; 2]; 2] {
+        let (s1, c1) = theta1.sin_cos();
+        let (s2, c2) = theta2.sin_cos();
+        let w2 = self.omega2;
+        let k11 = self.g1 * c1 - w2 * ((self.i1 - self.a1) * (c1 * c1 - s1 * s1) - self.b * s1 * s2);
+        let k22 = self.g2 * c2 - w2 * ((self.i2 - self.a2) * (c2 * c2 - s2 * s2) - self.b * s1 * s2);
+        let k12 = -w2 * self.b * c1 * c2;
+        [[k11, k12], [k12, k22]]
+    }
+
+    /// A natural scale of the generalized forces, N·m (used for relative tolerances):
+    /// `G1 + G2 + Ω² (I1 + I2 + |B| + A1 + A2)`, never below the smallest positive number.
+    pub fn torque_scale(&self) -> f64 {
+        (self.g1 + self.g2 + self.omega2 * (self.i1 + self.i2 + self.b.abs() + self.a1 + self.a2))
+            .max(f64::MIN_POSITIVE)
+    }
+}

@@ -1,0 +1,66 @@
+//! Where the pendulum is in the world (PHYSICS §1): the geometry the plots, the animation and the
+//! viewer all draw from.
+//!
+//! Frames: `world` is inertial with z up and the pole on the z axis, the top hinge at the origin.
+//! `pole` turns with the pole by φ = Ω t about z; the swing plane is its y–z plane, so a point at
+//! distance r along a link at angle θ sits at `pole = (0, r sin θ, −r cos θ)` and
+//! `world = Rz(φ) · pole`.
+
+use super::{Model, State};
+
+/// A point in 3-D, m.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Point3 {
+    /// x, m.
+    pub x: f64,
+    /// y, m.
+    pub y: f64,
+    /// z, m (up).
+    pub z: f64,
+}
+
+/// World-frame positions of the pendulum's landmarks at one instant, m.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Positions {
+    /// Pole angle φ = Ω t, rad.
+    pub pole_angle: f64,
+    /// The top hinge (pole–link 1), at the origin.
+    pub hinge1: Point3,
+    /// The middle hinge: tip of link 1.
+    pub hinge2: Point3,
+    /// Tip of link 2.
+    pub tip: Point3,
+    /// Centre of mass of link 1.
+    pub com1: Point3,
+    /// Centre of mass of link 2.
+    pub com2: Point3,
+}
+
+/// `world_from_pole`: the rotation by φ about z applied to a point `(0, y, z)` of the swing plane.
+fn world_from_swing_plane(pole_angle: f64, y: f64, z: f64) -> Point3 {
+    let (s, c) = pole_angle.sin_cos();
+    Point3 { x: -s * y, y: c * y, z }
+}
+
+impl Model {
+    /// Positions at time `t` (φ = Ω t) in state `s`.
+    pub fn positions(&self, t: f64, s: &State) -> Positions {
+        self.positions_at_pole_angle(self.pole_rate() * t, s)
+    }
+
+    /// Positions with the pole turned by `pole_angle` (rad); `0` gives the pole frame.
+    pub fn positions_at_pole_angle(&self, pole_angle: f64, s: &State) -> Positions {
+        let (l1, l2) = (self.params().link1, self.params().link2);
+        let (s1, c1) = s.theta1.sin_cos();
+        let (s2, c2) = s.theta2.sin_cos();
+        let at = |y: f64, z: f64| world_from_swing_plane(pole_angle, y, z);
+        Positions {
+            pole_angle,
+            hinge1: Point3::default(),
+            hinge2: at(l1.l * s1, -l1.l * c1),
+            tip: at(l1.l * s1 + l2.l * s2, -l1.l * c1 - l2.l * c2),
+            com1: at(l1.a * s1, -l1.a * c1),
+            com2: at(l1.l * s1 + l2.a * s2, -l1.l * c1 - l2.a * c2),
+        }
+    }
+}

@@ -1,0 +1,23 @@
+//! The rotating double pendulum: parameters, state, dynamics, energies and kinematics.
+//!
+//! Formulas follow `shared/PHYSICS.md` (the verified formulation); section numbers there are
+//! cited as "PHYSICS §n". SI units and radians throughout.
+
+mod damping;
+mod dynamics;
+mod effective_potential;
+mod energy;
+mod error;
+mod kinematics;
+mod link;
+mod params;
+mod state;
+
+pub use damping::Damping;
+pub use dynamics::{Model, WithWork};
+pub use energy::Energies;
+pub use error::ParamError;
+pub use kinematics::{Point3, Positions};
+pub use link::Link;
+pub use params::ModelParams;
+pub use state::{ExtendedState, State};

@@ -1,0 +1,60 @@
+//! The full parameter set of the pendulum, before validation.
+
+use super::dynamics::Model;
+use super::error::{ParamError, finite};
+use super::{Damping, Link};
+
+/// Standard gravity used by the presets, m/s².
+pub const STANDARD_GRAVITY: f64 = 9.81;
+
+/// Everything that defines the system (PHYSICS §1, §5). Validate it into a [`Model`] to simulate.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ModelParams {
+    /// The link hanging from the pole.
+    pub link1: Link,
+    /// The link hanging from the tip of link 1.
+    pub link2: Link,
+    /// Gravitational acceleration `g`, m/s², along −z (≥ 0).
+    pub g: f64,
+    /// Pole rate Ω, rad/s; positive = counter-clockwise seen from above.
+    pub pole_rate: f64,
+    /// Joint friction.
+    pub damping: Damping,
+}
+
+impl Default for ModelParams {
+    /// The report's model: two identical 1 kg, 1 m uniform rods, g = 9.81 m/s², Ω = 0, no friction.
+    fn default() -> Self {
+        Self {
+            link1: Link::default(),
+            link2: Link::default(),
+            g: STANDARD_GRAVITY,
+            pole_rate: 0.0,
+            damping: Damping::default(),
+        }
+    }
+}
+
+impl ModelParams {
+    /// Checks every field (naming the first one at fault) and precomputes the model constants.
+    pub fn validate(&self) -> Result<Model, ParamError> {
+        self.link1.validate("link1")?;
+        self.link2.validate("link2")?;
+        finite("g", self.g)?;
+        if self.g < 0.0 {
+            return Err(ParamError::new("g", format!("must be ≥ 0 m/s² (got {})", self.g)));
+        }
+        finite("pole_rate", self.pole_rate)?;
+        self.damping.validate()?;
+        let Link { m: m1, a: a1, j: j1, .. } = self.link1;
+        let Link { j: j2, .. } = self.link2;
+        // PHYSICS §4: det M ≥ (m1 a1² + J1)(m2 a2² + J2) + m2 l1² J2, zero only if both vanish.
+        if m1 * a1 * a1 + j1 == 0.0 && j2 == 0.0 {
+            return Err(ParamError::new(
+                "link1.a",
+                "link 1 has no inertia about its hinge (a = 0 and j = 0) and link 2 none about its centre (j = 0): the mass matrix is singular at θ1 = θ2",
+            ));
+        }
+        Ok(Model::from_valid(*self))
+    }
+}

@@ -1,0 +1,76 @@
+//! Step-size control for the embedded pairs, written once.
+//!
+//! With the scaled error norm `err` of a step (≤ 1 means accept), the new step is `h · fac` with
+//!
+//! ```text
+//! fac = clamp(safety · err^(−(α − 0.75 β)) · err_prev^β,  fac_min, fac_max)      (accepted step)
+//! fac = max(fac_min, safety · err^(−α))                                          (rejected step)
+//! ```
+//!
+//! where `α = 1/(q + 1)` for the order `q` of the error estimator and `β` the PI
+//! ("Lund") stabilization of Gustafsson. After a rejection the next step may not grow.
+//! Source: Hairer, Nørsett & Wanner, *Solving ODEs I*, §II.4 (eq. 4.13) and §IV.2; the constants
+//! are those of Hairer's `dopri5.f` and `dop853.f`.
+
+/// Parameters of the step-size controller.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepController {
+    /// `α = 1/(q + 1)`, with `q` the order of the error estimator.
+    pub alpha: f64,
+    /// PI stabilization `β` (0 gives the classical I controller).
+    pub beta: f64,
+    /// Safety factor applied to every proposal.
+    pub safety: f64,
+    /// Smallest step-size ratio allowed.
+    pub fac_min: f64,
+    /// Largest step-size ratio allowed.
+    pub fac_max: f64,
+}
+
+impl StepController {
+    /// `dopri5.f`: α = 1/5, β = 0.04, safety 0.9, ratio in [0.2, 10].
+    pub const DOPRI5: Self = Self { alpha: 0.2, beta: 0.04, safety: 0.9, fac_min: 0.2, fac_max: 10.0 };
+    /// `dop853.f`: α = 1/8, β = 0, safety 0.9, ratio in [0.333, 6].
+    pub const DOP853: Self = Self { alpha: 0.125, beta: 0.0, safety: 0.9, fac_min: 0.333, fac_max: 6.0 };
+
+    /// Step-size ratio after an accepted step with error `err`, the previous accepted step
+    /// having had `err_prev`.
+    pub fn accepted(&self, err: f64, err_prev: f64) -> f64 {
+        let err = err.max(1e-10);
+        let fac = self.safety * err.powf(-(self.alpha - 0.75 * self.beta)) * err_prev.powf(self.beta);
+        fac.clamp(self.fac_min, self.fac_max)
+    }
+
+    /// Step-size ratio after a rejected step with error `err > 1` (always < 1).
+    pub fn rejected(&self, err: f64) -> f64 {
+        (self.safety * err.powf(-self.alpha)).clamp(self.fac_min, self.safety)
+    }
+}
+
+/// Floor of the previous error in the PI term (`facold` of `dopri5.f`).
+pub const ERR_PREV_FLOOR: f64 = 1e-4;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn accepted_ratio_is_bounded_and_monotone() {
+        let c = StepController::DOP853;
+        assert_eq!(c.accepted(0.0, 1.0), c.fac_max);
+        assert_eq!(c.accepted(1e30, 1.0), c.fac_min);
+        assert!(c.accepted(0.1, 1.0) > c.accepted(0.5, 1.0));
+        // err = 1 gives the safety factor.
+        assert!((c.accepted(1.0, 1.0) - c.safety).abs() < 1e-15);
+    }
+
+    #[test]
+    fn rejected_ratio_always_shrinks() {
+        for c in [StepController::DOPRI5, StepController::DOP853] {
+            for err in [1.0 + 1e-12, 2.0, 1e3, 1e300, f64::INFINITY] {
+                let f = c.rejected(err);
+                assert!(f < 1.0 && f >= c.fac_min, "err {err}: {f}");
+            }
+        }
+    }
+}

@@ -1,0 +1,50 @@
+//! Why an integration stopped.
+
+use thiserror::Error;
+
+/// An integration that cannot proceed. Every variant says where (time `t`, s) and why.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum SolveError {
+    /// The step size fell below what floating point can resolve at `t`.
+    #[error("step size underflow at t = {t} s (h = {h:e} s): the problem is too stiff or singular for this tolerance")]
+    StepSizeUnderflow {
+        /// Time reached, s.
+        t: f64,
+        /// Step size that could not be resolved, s.
+        h: f64,
+    },
+    /// The state became NaN or infinite.
+    #[error("the state became non-finite (NaN or infinite) at t = {t} s (h = {h:e} s)")]
+    NonFinite {
+        /// Time reached, s.
+        t: f64,
+        /// Step size of the failed step, s.
+        h: f64,
+    },
+    /// More steps than `max_steps` were needed.
+    #[error("step budget of {max_steps} steps exhausted at t = {t} s; raise the budget or loosen the tolerances")]
+    StepBudgetExhausted {
+        /// Time reached, s.
+        t: f64,
+        /// The budget, accepted plus rejected steps.
+        max_steps: u64,
+    },
+    /// A requested time lies outside what the solver can reach or still interpolate.
+    #[error("time {t} s is outside the reachable interval [{t_min} s, {t_max} s]")]
+    OutOfRange {
+        /// Requested time, s.
+        t: f64,
+        /// Earliest time still available (start of the last step), s.
+        t_min: f64,
+        /// Integration bound, s.
+        t_max: f64,
+    },
+    /// The solver options are unusable.
+    #[error("{field}: {reason}")]
+    InvalidOptions {
+        /// The option at fault.
+        field: &'static str,
+        /// Why.
+        reason: String,
+    },
+}

@@ -1,0 +1,21 @@
+//! Explicit Runge–Kutta integrators for fixed-size systems, with error control and dense output.
+//!
+//! Nothing here knows about pendulums. A method is data (a Butcher tableau in [`tableau`]) run by
+//! one stage loop; the step-size controller is written once ([`controller`]); the solver is a
+//! pull API ([`Solver::step`], [`Solver::advance_to`], [`Solver::interpolate`]) that a batch
+//! run and a GUI drive alike.
+
+pub mod controller;
+pub mod dense;
+mod error;
+mod options;
+mod solver;
+mod stages;
+mod system;
+pub mod tableau;
+
+pub use dense::DenseSegment;
+pub use error::SolveError;
+pub use options::{Method, SolverOptions, SolverStats};
+pub use solver::Solver;
+pub use system::OdeSystem;

@@ -1,0 +1,107 @@
+//! What the user chooses about an integration.
+
+use super::SolveError;
+
+/// The integration method. Choices are data: an enum, not a trait object.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Method {
+    /// Classical fixed-step fourth-order Runge–Kutta with step `dt` (s); cubic Hermite dense output.
+    Rk4 {
+        /// Step size, s.
+        dt: f64,
+    },
+    /// Dormand–Prince 5(4) with error control and fourth-order dense output.
+    Dopri5,
+    /// Hairer's DOP853, 8(5,3), with error control and seventh-order dense output.
+    Dop853,
+}
+
+impl Method {
+    /// The lowercase name used on the command line and in files.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Method::Rk4 { .. } => "rk4",
+            Method::Dopri5 => "dopri5",
+            Method::Dop853 => "dop853",
+        }
+    }
+
+    /// Classical order of the propagating solution.
+    pub fn order(&self) -> u32 {
+        match self {
+            Method::Rk4 { .. } => 4,
+            Method::Dopri5 => 5,
+            Method::Dop853 => 8,
+        }
+    }
+}
+
+/// Options of one integration, with defaults suited to the pendulum (DOP853 at 1e-10).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SolverOptions {
+    /// The method.
+    pub method: Method,
+    /// Relative tolerance of the adaptive methods, in (0, 1).
+    pub rtol: f64,
+    /// Absolute tolerance of the adaptive methods, in (0, 1), in the units of each component.
+    pub atol: f64,
+    /// Largest step allowed, s (infinite by default).
+    pub h_max: f64,
+    /// First step, s; `None` picks one by Hairer's `hinit` heuristic.
+    pub h_init: Option<f64>,
+    /// Most steps (accepted plus rejected) one solver may take before it gives up.
+    pub max_steps: u64,
+}
+
+impl Default for SolverOptions {
+    fn default() -> Self {
+        Self {
+            method: Method::Dop853,
+            rtol: 1e-10,
+            atol: 1e-10,
+            h_max: f64::INFINITY,
+            h_init: None,
+            max_steps: 50_000_000,
+        }
+    }
+}
+
+impl SolverOptions {
+    /// Checks every option, naming the field at fault.
+    pub fn validate(&self) -> Result<(), SolveError> {
+        let bad = |field, reason: &str| Err(SolveError::InvalidOptions { field, reason: reason.to_string() });
+        if let Method::Rk4 { dt } = self.method
+            && !(dt.is_finite() && dt > 0.0)
+        {
+            return bad("dt", &format!("the RK4 step must be a finite number > 0 s (got {dt})"));
+        }
+        for (field, tol) in [("rtol", self.rtol), ("atol", self.atol)] {
+            if !(tol > 0.0 && tol < 1.0) {
+                return bad(field, &format!("a tolerance must lie in (0, 1) (got {tol})"));
+            }
+        }
+        if !(self.h_max > 0.0) {
+            return bad("h_max", &format!("must be > 0 s (got {})", self.h_max));
+        }
+        if let Some(h) = self.h_init
+            && !(h.is_finite() && h > 0.0)
+        {
+            return bad("h_init", &format!("must be a finite number > 0 s (got {h})"));
+        }
+        if self.max_steps == 0 {
+            return bad("max_steps", "must be at least 1");
+        }
+        Ok(())
+    }
+}
+
+/// Work counters of a solver.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct SolverStats {
+    /// Accepted steps.
+    pub steps: u64,
+    /// Rejected steps (always 0 for RK4).
+    pub rejected: u64,
+    /// Evaluations of the right-hand side.
+    pub rhs_evals: u64,
+}

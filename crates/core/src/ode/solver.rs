@@ -1,0 +1,366 @@
+//! The pull-style solver: `step`, `advance_to`, `interpolate`.
+
+use super::controller::{ERR_PREV_FLOOR, StepController};
+use super::dense::DenseSegment;
+use super::stages::{self, Stages};
+use super::tableau;
+use super::{Method, OdeSystem, SolveError, SolverOptions, SolverStats};
+
+/// Scaled error norm of a step: `(h, y0, y1, stages, rtol, atol) → err` (accept when ≤ 1).
+type ErrorNorm<const N: usize> = fn(f64, &[f64; N], &[f64; N], &Stages<N>, f64, f64) -> f64;
+
+/// Integrates `y' = f(t, y)` forward from `t0` to at most `t_bound`, one accepted step at a time.
+///
+/// Steps are never shortened to hit output times: [`Solver::advance_to`] steps past the requested
+/// time and interpolates with the method's dense output. Only the final step is shortened, to end
+/// exactly on `t_bound`.
+///
+/// ```
+/// use rotpend_core::ode::{OdeSystem, Solver, SolverOptions};
+/// struct Decay;
+/// impl OdeSystem<1> for Decay {
+///     fn rhs(&self, _t: f64, y: &[f64; 1]) -> [f64; 1] { [-y[0]] }
+/// }
+/// let mut solver = Solver::new(Decay, 0.0, [1.0], 2.0, SolverOptions::default()).unwrap();
+/// let y = solver.advance_to(1.0).unwrap();
+/// assert!((y[0] - (-1.0f64).exp()).abs() < 1e-9);
+/// ```
+#[derive(Debug, Clone)]
+pub struct Solver<S, const N: usize> {
+    system: S,
+    options: SolverOptions,
+    controller: StepController,
+    t_bound: f64,
+    /// Current time and state, and `f(t, y)`.
+    t: f64,
+    y: [f64; N],
+    f: [f64; N],
+    /// Proposed size of the next step.
+    h_next: f64,
+    /// The last accepted step: its start, start state and size.
+    t_prev: f64,
+    y_prev: [f64; N],
+    h_last: f64,
+    /// Stages of the last accepted step (`k[0]` at its start).
+    k: Stages<N>,
+    dense: Option<DenseSegment<N>>,
+    err_prev: f64,
+    last_rejected: bool,
+    stats: SolverStats,
+}
+
+impl<S: OdeSystem<N>, const N: usize> Solver<S, N> {
+    /// A solver at `(t0, y0)` that will not step past `t_bound` (which may be `f64::INFINITY`).
+    pub fn new(system: S, t0: f64, y0: [f64; N], t_bound: f64, options: SolverOptions) -> Result<Self, SolveError> {
+        options.validate()?;
+        if !t0.is_finite() || y0.iter().any(|v| !v.is_finite()) {
+            return Err(SolveError::NonFinite { t: t0, h: 0.0 });
+        }
+        if t_bound.is_nan() || t_bound < t0 {
+            return Err(SolveError::OutOfRange { t: t_bound, t_min: t0, t_max: f64::INFINITY });
+        }
+        let controller = match options.method {
+            Method::Dopri5 => StepController::DOPRI5,
+            _ => StepController::DOP853,
+        };
+        let f = system.rhs(t0, &y0);
+        let mut solver = Self {
+            system,
+            options,
+            controller,
+            t_bound,
+            t: t0,
+            y: y0,
+            f,
+            h_next: 0.0,
+            t_prev: t0,
+            y_prev: y0,
+            h_last: 0.0,
+            k: [[0.0; N]; 16],
+            dense: None,
+            err_prev: ERR_PREV_FLOOR,
+            last_rejected: false,
+            stats: SolverStats { rhs_evals: 1, ..SolverStats::default() },
+        };
+        solver.h_next = solver.initial_step();
+        if !solver.f.iter().all(|v| v.is_finite()) {
+            return Err(SolveError::NonFinite { t: t0, h: 0.0 });
+        }
+        Ok(solver)
+    }
+
+    /// Current time, s.
+    pub fn t(&self) -> f64 {
+        self.t
+    }
+
+    /// Current state.
+    pub fn y(&self) -> &[f64; N] {
+        &self.y
+    }
+
+    /// The integration bound, s.
+    pub fn t_bound(&self) -> f64 {
+        self.t_bound
+    }
+
+    /// Work done so far.
+    pub fn stats(&self) -> SolverStats {
+        self.stats
+    }
+
+    /// The options this solver runs with.
+    pub fn options(&self) -> &SolverOptions {
+        &self.options
+    }
+
+    /// The system being integrated.
+    pub fn system(&self) -> &S {
+        &self.system
+    }
+
+    /// Changes the system in place (a parameter change mid-run) keeping `(t, y)`; the derivative
+    /// at the current state is recomputed and the dense output of the last step is dropped.
+    pub fn modify_system(&mut self, change: impl FnOnce(&mut S)) {
+        change(&mut self.system);
+        self.restart(self.t, self.y);
+    }
+
+    /// Restarts from a new `(t, y)` (keeping `t_bound` if still ahead, else moving it to `t`).
+    pub fn restart(&mut self, t: f64, y: [f64; N]) {
+        self.t = t;
+        self.y = y;
+        self.t_bound = self.t_bound.max(t);
+        self.f = self.system.rhs(t, &y);
+        self.stats.rhs_evals += 1;
+        self.t_prev = t;
+        self.y_prev = y;
+        self.h_last = 0.0;
+        self.dense = None;
+        self.err_prev = ERR_PREV_FLOOR;
+        self.last_rejected = false;
+        self.h_next = self.initial_step();
+    }
+
+    /// Moves the integration bound (not below the current time).
+    pub fn set_t_bound(&mut self, t_bound: f64) {
+        self.t_bound = t_bound.max(self.t);
+    }
+
+    /// Takes one accepted step, not past `t_bound`.
+    pub fn step(&mut self) -> Result<(), SolveError> {
+        let remaining = self.t_bound - self.t;
+        if remaining <= 0.0 {
+            return Err(SolveError::OutOfRange { t: self.t, t_min: self.t_prev, t_max: self.t_bound });
+        }
+        match self.options.method {
+            Method::Rk4 { dt } => self.step_fixed(dt),
+            Method::Dopri5 => self.step_adaptive(&tableau::DOPRI5, stages::dopri5_error),
+            Method::Dop853 => self.step_adaptive(&tableau::DOP853, stages::dop853_error),
+        }
+    }
+
+    /// Steps until `t` is reached and returns the state there, interpolated from the dense output
+    /// when `t` falls inside a step. `t` must lie between the start of the last step and `t_bound`.
+    pub fn advance_to(&mut self, t: f64) -> Result<[f64; N], SolveError> {
+        if !(t >= self.t_prev && t <= self.t_bound) {
+            return Err(SolveError::OutOfRange { t, t_min: self.t_prev, t_max: self.t_bound });
+        }
+        while self.t < t {
+            self.step()?;
+        }
+        self.interpolate(t)
+    }
+
+    /// The state at `t` inside the last accepted step `[t_prev, t]`.
+    pub fn interpolate(&mut self, t: f64) -> Result<[f64; N], SolveError> {
+        if t == self.t {
+            return Ok(self.y);
+        }
+        if t == self.t_prev {
+            return Ok(self.y_prev);
+        }
+        if !(t > self.t_prev && t < self.t) {
+            return Err(SolveError::OutOfRange { t, t_min: self.t_prev, t_max: self.t });
+        }
+        Ok(self.dense_segment().eval(t))
+    }
+
+    /// The dense output of the last accepted step (computed on first use: DOP853 spends three
+    /// extra evaluations on it).
+    pub fn dense_segment(&mut self) -> &DenseSegment<N> {
+        if self.dense.is_none() {
+            let (t0, h, y0, y1) = (self.t_prev, self.h_last, self.y_prev, self.y);
+            let seg = match self.options.method {
+                Method::Rk4 { .. } => stages::rk4_dense(t0, h, &y0, &y1, &self.k),
+                Method::Dopri5 => stages::dopri5_dense(t0, h, &y0, &y1, &self.k),
+                Method::Dop853 => {
+                    self.stats.rhs_evals += 3;
+                    stages::dop853_dense(&self.system, t0, h, &y0, &y1, &mut self.k)
+                }
+            };
+            self.dense = Some(seg);
+        }
+        match &self.dense {
+            Some(seg) => seg,
+            None => unreachable!("dense output was just computed"),
+        }
+    }
+
+    /// Size of the next step: shortened so that the step ends exactly on `t_bound` when it would
+    /// come within 1 % of it. Returns `(h, ends_on_bound)`.
+    fn clip_to_bound(&self, h: f64) -> (f64, bool) {
+        let h = h.min(self.options.h_max);
+        let remaining = self.t_bound - self.t;
+        if self.t + 1.01 * h >= self.t_bound { (remaining, true) } else { (h, false) }
+    }
+
+    fn check_budget(&self) -> Result<(), SolveError> {
+        if self.stats.steps + self.stats.rejected >= self.options.max_steps {
+            return Err(SolveError::StepBudgetExhausted { t: self.t, max_steps: self.options.max_steps });
+        }
+        Ok(())
+    }
+
+    /// Records an accepted step ending at `(t_new, y_new)` with end slope in `k[last]`.
+    fn accept(&mut self, h: f64, ends_on_bound: bool, y_new: [f64; N], last_stage: usize) {
+        self.t_prev = self.t;
+        self.y_prev = self.y;
+        self.h_last = h;
+        self.t = if ends_on_bound { self.t_bound } else { self.t + h };
+        self.y = y_new;
+        self.f = self.k[last_stage];
+        self.dense = None;
+        self.stats.steps += 1;
+    }
+
+    fn step_fixed(&mut self, dt: f64) -> Result<(), SolveError> {
+        self.check_budget()?;
+        let (h, ends_on_bound) = self.clip_to_bound(dt);
+        let (y_new, _) = self.trial_step(&tableau::RK4, |_, _, _, _, _, _| 0.0, h);
+        if !y_new.iter().chain(&self.k[4]).all(|v| v.is_finite()) {
+            return Err(SolveError::NonFinite { t: self.t, h });
+        }
+        self.accept(h, ends_on_bound, y_new, 4);
+        Ok(())
+    }
+
+    fn step_adaptive<const STAGES: usize>(
+        &mut self,
+        tab: &tableau::ButcherTableau<STAGES>,
+        error_norm: ErrorNorm<N>,
+    ) -> Result<(), SolveError> {
+        let mut h = self.h_next;
+        loop {
+            self.check_budget()?;
+            let (h_try, ends_on_bound) = self.clip_to_bound(h);
+            h = h_try;
+            if 0.1 * h.abs() <= self.t.abs() * f64::EPSILON || h <= f64::MIN_POSITIVE {
+                return Err(SolveError::StepSizeUnderflow { t: self.t, h });
+            }
+            let (y_new, err) = self.trial_step(tab, error_norm, h);
+            let finite = err.is_finite() && y_new.iter().chain(&self.k[STAGES - 1]).all(|v| v.is_finite());
+            if finite && err <= 1.0 {
+                let mut h_new = h * self.controller.accepted(err, self.err_prev);
+                if self.last_rejected {
+                    h_new = h_new.min(h);
+                }
+                self.err_prev = err.max(ERR_PREV_FLOOR);
+                self.last_rejected = false;
+                self.accept(h, ends_on_bound, y_new, STAGES - 1);
+                self.h_next = h_new;
+                return Ok(());
+            }
+            // Rejected: a non-finite trial state shrinks the step hard; if it persists the step
+            // underflows and the error says where.
+            h *= if finite { self.controller.rejected(err) } else { 0.1 };
+            self.last_rejected = true;
+            self.stats.rejected += 1;
+            if !finite && h <= self.t.abs() * f64::EPSILON * 10.0 {
+                return Err(SolveError::NonFinite { t: self.t, h });
+            }
+        }
+    }
+
+    /// Runs the stages of one step of size `h` from the current state; returns the propagated
+    /// solution and its scaled error norm (stages left in `self.k`).
+    fn trial_step<const STAGES: usize>(
+        &mut self,
+        tab: &tableau::ButcherTableau<STAGES>,
+        error_norm: ErrorNorm<N>,
+        h: f64,
+    ) -> ([f64; N], f64) {
+        self.k[0] = self.f;
+        let y_new = stages::run_stages(&self.system, tab, self.t, &self.y, h, &mut self.k);
+        self.stats.rhs_evals += (STAGES - 1) as u64;
+        (y_new, error_norm(h, &self.y, &y_new, &self.k, self.options.rtol, self.options.atol))
+    }
+
+    /// Takes one step of exactly `h` (s) with no error control, whatever the method, and returns
+    /// the method's scaled error estimate (0 for RK4). Meant for convergence studies and for
+    /// callers that choose their own grid; `t + h` must not pass `t_bound`.
+    pub fn step_exact(&mut self, h: f64) -> Result<f64, SolveError> {
+        self.check_budget()?;
+        if !(h > 0.0 && self.t + h <= self.t_bound) {
+            return Err(SolveError::OutOfRange { t: self.t + h, t_min: self.t, t_max: self.t_bound });
+        }
+        let (y_new, err, last) = match self.options.method {
+            Method::Rk4 { .. } => {
+                let (y, _) = self.trial_step(&tableau::RK4, |_, _, _, _, _, _| 0.0, h);
+                (y, 0.0, 4)
+            }
+            Method::Dopri5 => {
+                let (y, e) = self.trial_step(&tableau::DOPRI5, stages::dopri5_error, h);
+                (y, e, 6)
+            }
+            Method::Dop853 => {
+                let (y, e) = self.trial_step(&tableau::DOP853, stages::dop853_error, h);
+                (y, e, 12)
+            }
+        };
+        if !y_new.iter().chain(&self.k[last]).all(|v| v.is_finite()) {
+            return Err(SolveError::NonFinite { t: self.t, h });
+        }
+        let ends_on_bound = self.t + h == self.t_bound;
+        self.accept(h, ends_on_bound, y_new, last);
+        Ok(err)
+    }
+
+    /// The first step: the user's, the fixed RK4 step, or Hairer's `hinit` estimate
+    /// (Hairer, Nørsett & Wanner I, §II.4, "Starting step size").
+    fn initial_step(&mut self) -> f64 {
+        if let Some(h) = self.options.h_init {
+            return h;
+        }
+        let (rtol, atol) = (self.options.rtol, self.options.atol);
+        let order = match self.options.method {
+            Method::Rk4 { dt } => return dt,
+            m => m.order(),
+        };
+        let sk = |y: f64| atol + rtol * y.abs();
+        let norm = |v: &[f64; N], y: &[f64; N]| {
+            (v.iter().zip(y).map(|(a, b)| (a / sk(*b)).powi(2)).sum::<f64>() / N as f64).sqrt()
+        };
+        let d0 = norm(&self.y, &self.y);
+        let d1 = norm(&self.f, &self.y);
+        let h0 = if d0 < 1e-5 || d1 < 1e-5 { 1e-6 } else { 0.01 * d0 / d1 };
+        let h0 = h0.min(self.options.h_max);
+        let mut y1 = self.y;
+        for n in 0..N {
+            y1[n] += h0 * self.f[n];
+        }
+        let f1 = self.system.rhs(self.t + h0, &y1);
+        self.stats.rhs_evals += 1;
+        let mut diff = [0.0; N];
+        for n in 0..N {
+            diff[n] = f1[n] - self.f[n];
+        }
+        let d2 = norm(&diff, &self.y) / h0;
+        let h1 = if d1.max(d2) <= 1e-15 {
+            (h0 * 1e-3).max(1e-6)
+        } else {
+            (0.01 / d1.max(d2)).powf(1.0 / (order as f64 + 1.0))
+        };
+        (100.0 * h0).min(h1).min(self.options.h_max)
+    }
+}

@@ -1,0 +1,17 @@
+//! The interface between a model and the integrators.
+
+/// A first-order system of ordinary differential equations `y' = f(t, y)` of fixed dimension `N`.
+///
+/// Fixed-size arrays keep the integrator hot path free of allocation and let the compiler unroll
+/// the stage loops.
+pub trait OdeSystem<const N: usize> {
+    /// The right-hand side `f(t, y)`.
+    fn rhs(&self, t: f64, y: &[f64; N]) -> [f64; N];
+}
+
+impl<const N: usize, S: OdeSystem<N> + ?Sized> OdeSystem<N> for &S {
+    #[inline]
+    fn rhs(&self, t: f64, y: &[f64; N]) -> [f64; N] {
+        (**self).rhs(t, y)
+    }
+}

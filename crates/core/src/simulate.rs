@@ -1,0 +1,192 @@
+//! One run of the model: integrate, sample on a uniform grid by dense output, and keep the
+//! diagnostics (Jacobi drift, energy balance) that tell whether the run can be trusted.
+
+use thiserror::Error;
+
+use crate::model::{Energies, ExtendedState, Model, State, WithWork};
+use crate::ode::{SolveError, Solver, SolverOptions, SolverStats};
+
+/// Most output rows one run may produce (so a typo in `dt_out` cannot fill a disk).
+pub const MAX_SAMPLES: u64 = 100_000_000;
+
+/// Relative slack with which `t_end` counts as a whole multiple of `dt_out`.
+const GRID_SLACK: f64 = 1e-9;
+
+/// What to integrate and how to sample it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RunSpec {
+    /// End time, s (> 0). The run starts at t = 0.
+    pub t_end: f64,
+    /// Output interval, s (0 < dt_out ≤ t_end): samples at 0, dt_out, 2 dt_out, …, t_end.
+    pub dt_out: f64,
+    /// Integrator and tolerances.
+    pub solver: SolverOptions,
+}
+
+impl Default for RunSpec {
+    /// 20 s sampled every 10 ms with DOP853 at rtol = atol = 1e-10.
+    fn default() -> Self {
+        Self { t_end: 20.0, dt_out: 0.01, solver: SolverOptions::default() }
+    }
+}
+
+impl RunSpec {
+    /// Checks the sampling fields, naming the one at fault.
+    pub fn validate(&self) -> Result<(), SpecError> {
+        let bad = |field, reason: String| Err(SpecError { field, reason });
+        if !(self.t_end.is_finite() && self.t_end > 0.0) {
+            return bad("t_end", format!("must be a finite number > 0 s (got {})", self.t_end));
+        }
+        if !(self.dt_out.is_finite() && self.dt_out > 0.0) {
+            return bad("dt_out", format!("must be a finite number > 0 s (got {})", self.dt_out));
+        }
+        if self.dt_out > self.t_end {
+            return bad("dt_out", format!("must not exceed t_end = {} s (got {})", self.t_end, self.dt_out));
+        }
+        let rows = self.sample_count();
+        if rows > MAX_SAMPLES {
+            return bad("dt_out", format!("would give {rows} samples, more than {MAX_SAMPLES}; use a larger dt_out"));
+        }
+        self.solver.validate().or_else(|e| match e {
+            SolveError::InvalidOptions { field, reason } => bad(field, reason),
+            other => bad("solver", other.to_string()),
+        })
+    }
+
+    /// Number of whole output intervals `K`, so samples are `k dt_out` for `k = 0 … K`, then
+    /// `t_end` itself if it is not on the grid.
+    fn intervals(&self) -> u64 {
+        let n = self.t_end / self.dt_out;
+        if (n - n.round()).abs() <= GRID_SLACK * n.max(1.0) { n.round() as u64 } else { n.floor() as u64 }
+    }
+
+    /// Number of samples the run will produce, the start and the end included.
+    pub fn sample_count(&self) -> u64 {
+        let k = self.intervals();
+        let on_grid = (k as f64 * self.dt_out - self.t_end).abs() <= GRID_SLACK * self.dt_out;
+        k + 1 + u64::from(!on_grid)
+    }
+
+    /// Time of sample `i` (`i < sample_count()`); the last is exactly `t_end`.
+    pub fn sample_time(&self, i: u64) -> f64 {
+        if i + 1 >= self.sample_count() { self.t_end } else { i as f64 * self.dt_out }
+    }
+}
+
+/// A sampling field out of its domain.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[error("{field}: {reason}")]
+pub struct SpecError {
+    /// The field (`t_end`, `dt_out`, `rtol`, …).
+    pub field: &'static str,
+    /// Why.
+    pub reason: String,
+}
+
+/// Everything known at one output time.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sample {
+    /// Time, s.
+    pub t: f64,
+    /// The state.
+    pub state: State,
+    /// `[θ̈1, θ̈2]`, rad/s².
+    pub accelerations: [f64; 2],
+    /// Energies, J.
+    pub energies: Energies,
+    /// Motor torque holding Ω, N·m.
+    pub motor_torque: f64,
+    /// Motor power, W.
+    pub motor_power: f64,
+    /// Motor work since t = 0, J.
+    pub motor_work: f64,
+    /// Dissipated work since t = 0, J.
+    pub dissipated_work: f64,
+}
+
+impl Sample {
+    fn at(model: &Model, t: f64, x: &ExtendedState) -> Self {
+        let s = &x.state;
+        Self {
+            t,
+            state: *s,
+            accelerations: model.accelerations(s),
+            energies: model.energies(s),
+            motor_torque: model.motor_torque(s),
+            motor_power: model.motor_power(s),
+            motor_work: x.motor_work,
+            dissipated_work: x.dissipated_work,
+        }
+    }
+}
+
+/// The diagnostics of a finished run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RunReport {
+    /// Integrator work.
+    pub stats: SolverStats,
+    /// Samples produced.
+    pub samples: u64,
+    /// The first sample.
+    pub initial: Sample,
+    /// The last sample (at `t_end`).
+    pub last: Sample,
+    /// `max |h(t) − h(0)|` over the samples, J.
+    pub max_jacobi_drift: f64,
+    /// Largest increase of `h` between consecutive samples, J (≤ round-off when friction acts).
+    pub max_jacobi_increase: f64,
+    /// Energy-balance residual `max |E(t) − E(0) − W_motor(t) + W_diss(t)|`, J.
+    pub energy_balance_residual: f64,
+}
+
+/// Why a run stopped.
+#[derive(Debug, Error)]
+pub enum RunError<E> {
+    /// The sampling or solver options are invalid.
+    #[error(transparent)]
+    Spec(#[from] SpecError),
+    /// The integrator could not proceed.
+    #[error(transparent)]
+    Solve(#[from] SolveError),
+    /// The sample consumer failed (an I/O error, say).
+    #[error("{0}")]
+    Sink(E),
+}
+
+/// Runs `model` from `start` at t = 0 to `spec.t_end`, handing every sample to `on_sample` as it
+/// is produced (so memory does not grow with the run's length).
+pub fn simulate<E>(
+    model: &Model,
+    start: State,
+    spec: &RunSpec,
+    mut on_sample: impl FnMut(&Sample) -> Result<(), E>,
+) -> Result<RunReport, RunError<E>> {
+    spec.validate()?;
+    let y0 = ExtendedState { state: start, motor_work: 0.0, dissipated_work: 0.0 };
+    let mut solver = Solver::new(WithWork(*model), 0.0, y0.to_array(), spec.t_end, spec.solver)?;
+    let initial = Sample::at(model, 0.0, &y0);
+    let (mut drift, mut increase, mut residual) = (0.0f64, 0.0f64, 0.0f64);
+    let mut previous = initial;
+    let count = spec.sample_count();
+    for i in 0..count {
+        let t = spec.sample_time(i);
+        let sample =
+            if i == 0 { initial } else { Sample::at(model, t, &ExtendedState::from_array(&solver.advance_to(t)?)) };
+        let e = &sample.energies;
+        drift = drift.max((e.jacobi - initial.energies.jacobi).abs());
+        increase = increase.max(e.jacobi - previous.energies.jacobi);
+        residual =
+            residual.max((e.energy - initial.energies.energy - sample.motor_work + sample.dissipated_work).abs());
+        on_sample(&sample).map_err(RunError::Sink)?;
+        previous = sample;
+    }
+    Ok(RunReport {
+        stats: solver.stats(),
+        samples: count,
+        initial,
+        last: previous,
+        max_jacobi_drift: drift,
+        max_jacobi_increase: increase,
+        energy_balance_residual: residual,
+    })
+}
