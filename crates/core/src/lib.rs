@@ -17,6 +17,8 @@
 //! assert!((jacobi[4] - jacobi[0]).abs() < 1e-8);
 //! ```
 
+#![warn(missing_docs)]
+
 pub mod analysis;
 pub mod model;
 pub mod ode;

@@ -1,0 +1,171 @@
+//! `rotpend run`: simulate and write the outputs.
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use anyhow::{Context, Result, anyhow, bail};
+use indicatif::{ProgressBar, ProgressStyle};
+use rotpend_core::analysis::linear_stability::equilibrium_start;
+use rotpend_core::simulate::{RunError, simulate};
+
+use crate::cli::RunArgs;
+use crate::output::plots::{self, PlotData};
+use crate::output::staging::StagedDir;
+use crate::output::summary::Summary;
+use crate::output::trajectory::TrajectoryWriter;
+use crate::scenario::{self, PRESETS, Preset, Scenario, Source};
+
+/// What one finished run reports.
+#[derive(Debug)]
+pub struct RunOutcome {
+    pub dir: PathBuf,
+    pub summary: Summary,
+}
+
+/// The overrides given by flags: `--set` pairs first, then the dedicated flags.
+fn overrides(args: &RunArgs) -> Result<Vec<(String, String)>> {
+    let mut out = Vec::new();
+    for pair in &args.set {
+        let (k, v) = pair
+            .split_once('=')
+            .ok_or_else(|| anyhow!("--set {pair}: expected KEY=VALUE, e.g. --set model.pole_rate=2*pi"))?;
+        out.push((k.trim().to_string(), v.trim().to_string()));
+    }
+    let flags = [
+        ("simulate.t_end", &args.t_end),
+        ("simulate.dt_out", &args.dt_out),
+        ("simulate.rtol", &args.rtol),
+        ("simulate.atol", &args.atol),
+        ("simulate.dt", &args.dt),
+    ];
+    for (key, value) in flags {
+        if let Some(v) = value {
+            out.push((key.to_string(), v.clone()));
+        }
+    }
+    if let Some(i) = args.integrator {
+        out.push(("simulate.integrator".into(), format!("\"{}\"", i.name())));
+    }
+    Ok(out)
+}
+
+pub fn run(args: &RunArgs) -> Result<()> {
+    let overrides = overrides(args)?;
+    if args.all {
+        return run_all(args, &overrides);
+    }
+    let source = match (&args.file, args.preset) {
+        (Some(path), None) => Source::File(path),
+        (None, Some(n)) => Source::Preset(Preset::get(n).map_err(|e| anyhow!(e))?),
+        _ => bail!("run: give a scenario FILE, --preset N or --all (see `rotpend run --help`)"),
+    };
+    let scenario = scenario::load(&source, &overrides)?;
+    let dir = args.out.clone().unwrap_or_else(|| Path::new("out").join(&scenario.name));
+    let outcome = run_one(&scenario, &dir, args.quiet)?;
+    if !args.quiet {
+        println!("{}", one_line(&scenario, &outcome));
+    }
+    Ok(())
+}
+
+fn run_all(args: &RunArgs, overrides: &[(String, String)]) -> Result<()> {
+    let root = args.out.clone().unwrap_or_else(|| PathBuf::from("out"));
+    // Resolve every scenario first, so a bad override fails before anything is written.
+    let scenarios =
+        PRESETS.iter().map(|p| scenario::load(&Source::Preset(p), overrides)).collect::<Result<Vec<_>>>()?;
+    let bar = if args.quiet { ProgressBar::hidden() } else { ProgressBar::new(scenarios.len() as u64) };
+    bar.set_style(
+        ProgressStyle::with_template("{bar:30} {pos}/{len} {msg} [{elapsed}]")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    let mut lines = Vec::new();
+    for s in &scenarios {
+        bar.set_message(s.name.clone());
+        let outcome = run_one(s, &root.join(&s.name), args.quiet)?;
+        lines.push(one_line(s, &outcome));
+        bar.inc(1);
+    }
+    bar.finish_and_clear();
+    if !args.quiet {
+        for l in lines {
+            println!("{l}");
+        }
+    }
+    Ok(())
+}
+
+fn one_line(s: &Scenario, o: &RunOutcome) -> String {
+    let st = &o.summary.statistics;
+    format!(
+        "{:<10} Ω = {:<7.4} rad/s  {} samples  {} steps ({} rejected)  max|Δh| = {:.1e} J  energy balance {:.1e} J  → {}",
+        s.name,
+        s.params.pole_rate,
+        st.samples,
+        st.steps,
+        st.rejected_steps,
+        o.summary.max_jacobi_drift,
+        o.summary.energy_balance_residual,
+        o.dir.display()
+    )
+}
+
+/// Runs one scenario into `dir` (staged, then moved into place).
+pub fn run_one(scenario: &Scenario, dir: &Path, quiet: bool) -> Result<RunOutcome> {
+    let started = Instant::now();
+    let model = scenario.params.validate().map_err(|e| anyhow!("{}: model.{e}", scenario.name))?;
+    let staged = StagedDir::create(dir)?;
+    let equilibrium = equilibrium_start(&model, &scenario.initial);
+    if let Some(eq) = &equilibrium
+        && let Some(tau) = eq.e_folding_time()
+        && !quiet
+    {
+        eprintln!(
+            "note: {} starts at rest on an unstable equilibrium (θ1 = {:.6}, θ2 = {:.6} rad); when and which way it leaves is set by round-off. Fastest e-folding time {tau:.4} s.",
+            scenario.name, scenario.initial.theta1, scenario.initial.theta2
+        );
+    }
+    let mut writer = TrajectoryWriter::create(&staged.file("trajectory.csv"))?;
+    let count = scenario.spec.sample_count();
+    let mut plot = PlotData::new(count);
+    let mut index = 0u64;
+    let report = simulate(&model, scenario.initial, &scenario.spec, |s| {
+        index += 1;
+        plot.push(s, index == count);
+        writer.write(s)
+    })
+    .map_err(|e| match e {
+        RunError::Sink(io) => anyhow!("{}: cannot write trajectory.csv: {io}", dir.display()),
+        other => anyhow!("{}: integration failed: {other}", scenario.name),
+    })?;
+    writer.finish()?;
+    std::fs::write(staged.file("scenario.toml"), scenario.to_toml()?).context("cannot write scenario.toml")?;
+    let title = title(scenario);
+    plots::states(&staged.file(""), &format!("{title} — states"), &plot)?;
+    plots::energy(&staged.file(""), &format!("{title} — energy"), &plot)?;
+    let summary = Summary::new(scenario, &report, equilibrium.as_ref(), started.elapsed().as_secs_f64());
+    let json = serde_json::to_string_pretty(&summary).context("cannot encode summary.json")?;
+    std::fs::write(staged.file("summary.json"), json + "\n").context("cannot write summary.json")?;
+    let dir = staged.commit()?;
+    Ok(RunOutcome { dir, summary })
+}
+
+/// "report-03: Ω = 3.1416 rad/s, start (1.0472, 1.5708) rad, c1 = 0, c2 = 0".
+fn title(s: &Scenario) -> String {
+    let d = s.params.damping.matrix();
+    let damping = if d.iter().flatten().all(|v| *v == 0.0) {
+        "no friction".to_string()
+    } else {
+        format!(
+            "{} damping D = [[{}, {}], [{}, {}]] N·m·s/rad",
+            s.params.damping.kind(),
+            d[0][0],
+            d[0][1],
+            d[1][0],
+            d[1][1]
+        )
+    };
+    format!(
+        "{}: Ω = {:.4} rad/s, θ(0) = ({:.4}, {:.4}) rad, {damping}",
+        s.name, s.params.pole_rate, s.initial.theta1, s.initial.theta2
+    )
+}

@@ -1,0 +1,18 @@
+//! The `rotpend` application: scenario files, the command line, CSV/JSON output and plots, on
+//! top of the physics in [`rotpend_core`]. The binary in `main.rs` only maps [`run`]'s result
+//! to an exit code.
+
+pub mod cli;
+pub mod commands;
+pub mod output;
+pub mod scenario;
+
+use anyhow::Result;
+
+/// Runs the parsed command line.
+pub fn run(cli: cli::Cli) -> Result<()> {
+    match &cli.command {
+        cli::Command::Run(args) => commands::run::run(args),
+        cli::Command::Presets(args) => commands::presets::presets(args),
+    }
+}

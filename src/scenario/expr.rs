@@ -1,0 +1,241 @@
+//! Numbers written as short expressions: `"pi/3"`, `"-pi/2"`, `"2*pi"`, `"60 deg"`, `"30 rpm"`.
+//!
+//! Evaluated in double-double arithmetic (about 32 significant digits) and rounded once at the
+//! end, so `"pi/3"` is the correctly rounded π/3 (equal to `std::f64::consts::FRAC_PI_3`), not
+//! `PI / 3.0` with its second rounding.
+//!
+//! Grammar: `expr = term (("+" | "-") term)*`, `term = unary (("*" | "/") unary)*`,
+//! `unary = ("-" | "+") unary | primary`, `primary = number ["pi"] | "pi" | "tau" | "(" expr ")"`,
+//! and an optional unit at the very end: `deg` (× π/180), `rad` (× 1), `rpm` (× 2π/60).
+
+/// π as an unevaluated sum hi + lo (hi = f64 π, lo = the rounding error).
+const PI_DD: Dd = Dd { hi: std::f64::consts::PI, lo: 1.2246467991473532e-16 };
+
+/// A double-double number `hi + lo` with `|lo| ≤ ulp(hi)/2`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Dd {
+    hi: f64,
+    lo: f64,
+}
+
+impl Dd {
+    fn from(x: f64) -> Self {
+        Self { hi: x, lo: 0.0 }
+    }
+    /// Knuth's error-free sum.
+    fn two_sum(a: f64, b: f64) -> Self {
+        let s = a + b;
+        let bb = s - a;
+        Self { hi: s, lo: (a - (s - bb)) + (b - bb) }
+    }
+    fn quick(hi: f64, lo: f64) -> Self {
+        let s = hi + lo;
+        Self { hi: s, lo: lo - (s - hi) }
+    }
+    fn add(self, o: Self) -> Self {
+        let s = Self::two_sum(self.hi, o.hi);
+        Self::quick(s.hi, s.lo + self.lo + o.lo)
+    }
+    fn neg(self) -> Self {
+        Self { hi: -self.hi, lo: -self.lo }
+    }
+    fn mul(self, o: Self) -> Self {
+        let p = self.hi * o.hi;
+        let err = self.hi.mul_add(o.hi, -p);
+        Self::quick(p, err + self.hi * o.lo + self.lo * o.hi)
+    }
+    fn div(self, o: Self) -> Self {
+        let q1 = self.hi / o.hi;
+        let r = self.add(o.mul(Self::from(q1)).neg());
+        let q2 = r.hi / o.hi;
+        let r = r.add(o.mul(Self::from(q2)).neg());
+        let q3 = r.hi / o.hi;
+        Self::quick(q1, q2).add(Self::from(q3))
+    }
+    fn value(self) -> f64 {
+        self.hi + self.lo
+    }
+}
+
+/// Evaluates an expression; the error says what was expected where.
+pub fn evaluate(text: &str) -> Result<f64, String> {
+    let mut p = Parser { chars: text.chars().collect(), pos: 0 };
+    let value = p.expr()?;
+    p.skip_space();
+    let value = match p.word().as_deref() {
+        None => value,
+        Some("deg") | Some("°") => value.mul(PI_DD).div(Dd::from(180.0)),
+        Some("rad") => value,
+        Some("rpm") => value.mul(PI_DD).div(Dd::from(30.0)),
+        Some(other) => return Err(format!("unknown unit `{other}` in \"{text}\" (use deg, rad or rpm)")),
+    };
+    p.skip_space();
+    if p.pos < p.chars.len() {
+        return Err(format!("unexpected `{}` in \"{text}\"", p.chars[p.pos..].iter().collect::<String>()));
+    }
+    let v = value.value();
+    if v.is_finite() { Ok(v) } else { Err(format!("\"{text}\" is not a finite number")) }
+}
+
+struct Parser {
+    chars: Vec<char>,
+    pos: usize,
+}
+
+impl Parser {
+    fn peek(&self) -> Option<char> {
+        self.chars.get(self.pos).copied()
+    }
+    fn skip_space(&mut self) {
+        while self.peek().is_some_and(char::is_whitespace) {
+            self.pos += 1;
+        }
+    }
+    fn eat(&mut self, c: char) -> bool {
+        self.skip_space();
+        if self.peek() == Some(c) {
+            self.pos += 1;
+            true
+        } else {
+            false
+        }
+    }
+    /// A run of letters (or a degree sign), if one starts here.
+    fn word(&mut self) -> Option<String> {
+        self.skip_space();
+        let start = self.pos;
+        while self.peek().is_some_and(|c| c.is_alphabetic() || c == '°') {
+            self.pos += 1;
+        }
+        (self.pos > start).then(|| self.chars[start..self.pos].iter().collect::<String>().to_lowercase())
+    }
+    fn expr(&mut self) -> Result<Dd, String> {
+        let mut v = self.term()?;
+        loop {
+            if self.eat('+') {
+                v = v.add(self.term()?);
+            } else if self.eat('-') {
+                v = v.add(self.term()?.neg());
+            } else {
+                return Ok(v);
+            }
+        }
+    }
+    fn term(&mut self) -> Result<Dd, String> {
+        let mut v = self.unary()?;
+        loop {
+            if self.eat('*') {
+                v = v.mul(self.unary()?);
+            } else if self.eat('/') {
+                let d = self.unary()?;
+                if d.hi == 0.0 {
+                    return Err("division by zero".into());
+                }
+                v = v.div(d);
+            } else {
+                return Ok(v);
+            }
+        }
+    }
+    fn unary(&mut self) -> Result<Dd, String> {
+        if self.eat('-') {
+            return Ok(self.unary()?.neg());
+        }
+        if self.eat('+') {
+            return self.unary();
+        }
+        self.primary()
+    }
+    fn primary(&mut self) -> Result<Dd, String> {
+        if self.eat('(') {
+            let v = self.expr()?;
+            if !self.eat(')') {
+                return Err("missing `)`".into());
+            }
+            return Ok(v);
+        }
+        self.skip_space();
+        let start = self.pos;
+        while self.peek().is_some_and(|c| c.is_ascii_digit() || c == '.' || c == '_') {
+            self.pos += 1;
+        }
+        // An exponent: 1e-3, 2.5E+4.
+        if self.pos > start && matches!(self.peek(), Some('e' | 'E')) {
+            let save = self.pos;
+            self.pos += 1;
+            if matches!(self.peek(), Some('+' | '-')) {
+                self.pos += 1;
+            }
+            let digits = self.pos;
+            while self.peek().is_some_and(|c| c.is_ascii_digit()) {
+                self.pos += 1;
+            }
+            if self.pos == digits {
+                self.pos = save;
+            }
+        }
+        let number = if self.pos > start {
+            let s: String = self.chars[start..self.pos].iter().filter(|&&c| c != '_').collect();
+            Some(Dd::from(s.parse::<f64>().map_err(|_| format!("`{s}` is not a number"))?))
+        } else {
+            None
+        };
+        let save = self.pos;
+        let constant = match self.word().as_deref() {
+            Some("pi") | Some("π") => Some(PI_DD),
+            Some("tau") => Some(PI_DD.mul(Dd::from(2.0))),
+            _ => {
+                self.pos = save;
+                None
+            }
+        };
+        match (number, constant) {
+            (Some(n), Some(c)) => Ok(n.mul(c)),
+            (Some(n), None) => Ok(n),
+            (None, Some(c)) => Ok(c),
+            (None, None) => Err("expected a number, `pi` or `(`".into()),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::evaluate;
+    use std::f64::consts::{FRAC_PI_2, FRAC_PI_3, FRAC_PI_4, FRAC_PI_6, PI, TAU};
+
+    #[test]
+    fn fractions_of_pi_are_correctly_rounded() {
+        assert_eq!(evaluate("pi/3"), Ok(FRAC_PI_3));
+        assert_eq!(evaluate("pi/2"), Ok(FRAC_PI_2));
+        assert_eq!(evaluate("pi / 4"), Ok(FRAC_PI_4));
+        assert_eq!(evaluate("pi/6"), Ok(FRAC_PI_6));
+        assert_eq!(evaluate("-pi/2"), Ok(-FRAC_PI_2));
+        assert_eq!(evaluate("2*pi"), Ok(TAU));
+        assert_eq!(evaluate("2pi"), Ok(TAU));
+        assert_eq!(evaluate("pi"), Ok(PI));
+        assert_eq!(evaluate("60 deg"), Ok(FRAC_PI_3));
+        assert_eq!(evaluate("90deg"), Ok(FRAC_PI_2));
+        // π/3 computed naively differs from the correctly rounded value in the last bit.
+        assert_ne!(PI / 3.0, FRAC_PI_3, "this case shows why double-double is needed");
+    }
+
+    #[test]
+    fn plain_numbers_and_arithmetic() {
+        assert_eq!(evaluate("1.5"), Ok(1.5));
+        assert_eq!(evaluate("1e-3"), Ok(1e-3));
+        assert_eq!(evaluate("(1 + 2) * 3"), Ok(9.0));
+        assert_eq!(evaluate("60 rpm"), Ok(TAU));
+        assert_eq!(evaluate("-(1)"), Ok(-1.0));
+    }
+
+    #[test]
+    fn bad_expressions_say_why() {
+        assert!(evaluate("").is_err());
+        assert!(evaluate("pi/").is_err());
+        assert!(evaluate("1/0").unwrap_err().contains("division by zero"));
+        assert!(evaluate("3 furlongs").unwrap_err().contains("unknown unit"));
+        assert!(evaluate("(1").unwrap_err().contains(")"));
+        assert!(evaluate("nan").is_err());
+        assert!(evaluate("1e400").is_err());
+    }
+}

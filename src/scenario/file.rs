@@ -1,0 +1,151 @@
+//! The scenario file as written on disk (TOML). Every field is optional; defaults are filled in
+//! when the file is resolved into a [`super::Scenario`].
+
+use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+use super::expr;
+
+/// A number that may be written as a number or as a short expression (`"pi/3"`, `"60 deg"`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Num(pub f64);
+
+impl Serialize for Num {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_f64(self.0)
+    }
+}
+
+impl<'de> Deserialize<'de> for Num {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct Visitor;
+        impl serde::de::Visitor<'_> for Visitor {
+            type Value = Num;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a number or an expression such as \"pi/3\" or \"60 deg\"")
+            }
+            fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<Num, E> {
+                Ok(Num(v))
+            }
+            fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<Num, E> {
+                Ok(Num(v as f64))
+            }
+            fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<Num, E> {
+                Ok(Num(v as f64))
+            }
+            fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<Num, E> {
+                expr::evaluate(v).map(Num).map_err(|why| E::custom(format!("cannot evaluate \"{v}\": {why}")))
+            }
+        }
+        d.deserialize_any(Visitor)
+    }
+}
+
+/// The whole file.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ScenarioFile {
+    /// Name of the run; also the default output folder `out/<name>`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub name: Option<String>,
+    #[serde(default)]
+    pub model: ModelSection,
+    #[serde(default)]
+    pub initial: InitialSection,
+    #[serde(default)]
+    pub simulate: SimulateSection,
+}
+
+/// `[model]`.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ModelSection {
+    /// m/s².
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub g: Option<Num>,
+    /// Ω, rad/s.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub pole_rate: Option<Num>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub link1: Option<LinkSection>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub link2: Option<LinkSection>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub damping: Option<DampingSection>,
+}
+
+/// `[model.link1]`, `[model.link2]`.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LinkSection {
+    /// kg.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub m: Option<Num>,
+    /// m.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub l: Option<Num>,
+    /// m (default l/2).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub a: Option<Num>,
+    /// kg·m² (default m l²/12).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub j: Option<Num>,
+    /// kg·m² (default 0).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub axial: Option<Num>,
+}
+
+/// `[model.damping]`.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DampingSection {
+    /// `absolute` (default), `joint` or `matrix`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub kind: Option<String>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub c1: Option<Num>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub c2: Option<Num>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub c12: Option<Num>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub matrix: Option<[[Num; 2]; 2]>,
+}
+
+/// `[initial]`.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct InitialSection {
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub theta1: Option<Num>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub theta2: Option<Num>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub theta1_dot: Option<Num>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub theta2_dot: Option<Num>,
+}
+
+/// `[simulate]`.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SimulateSection {
+    /// s.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub t_end: Option<Num>,
+    /// s.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub dt_out: Option<Num>,
+    /// `rk4`, `dopri5` or `dop853`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub integrator: Option<String>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rtol: Option<Num>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub atol: Option<Num>,
+    /// RK4 step, s.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub dt: Option<Num>,
+    /// Step budget (accepted plus rejected).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub max_steps: Option<u64>,
+}
