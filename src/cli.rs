@@ -25,7 +25,7 @@ pub enum Command {
 
 #[derive(Debug, Args)]
 pub struct RunArgs {
-    /// Scenario file (TOML); see the README for its keys. Output goes to out/<name> by default.
+    /// Scenario file (TOML); see the README for its keys. Output goes to out/NAME by default.
     #[arg(value_name = "FILE", conflicts_with_all = ["preset", "all"])]
     pub file: Option<PathBuf>,
 
@@ -37,7 +37,7 @@ pub struct RunArgs {
     #[arg(long)]
     pub all: bool,
 
-    /// Output folder [default: out/<name> for one run, out for --all].
+    /// Output folder [default: out/NAME for one run, out for --all].
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
 

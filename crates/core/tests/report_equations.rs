@@ -44,8 +44,8 @@ fn report_equations_are_the_model_with_doubled_rod_inertia() {
     for _ in 0..200 {
         let (m, l) = (rng.uniform(0.3, 3.0), rng.uniform(0.3, 2.0));
         let (g, omega) = (rng.uniform(0.0, 20.0), rng.uniform(-7.0, 7.0));
-        let damping =
-            Damping::Absolute { c1: rng.uniform(0.0, 3.0), c2: rng.uniform(0.0, 3.0), c12: rng.uniform(-1.0, 1.0) };
+        let (c1, c2) = (rng.uniform(0.0, 3.0), rng.uniform(0.0, 3.0));
+        let damping = Damping::Absolute { c1, c2, c12: rng.uniform(-1.0, 1.0) * 2.0 * (c1 * c2).sqrt() };
         let report_link = Link { j: m * l * l / 6.0, ..Link::uniform_rod(m, l) };
         let params = ModelParams { link1: report_link, link2: report_link, g, pole_rate: omega, damping };
         let report_model = params.validate().unwrap();
