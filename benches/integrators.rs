@@ -155,3 +155,23 @@ fn ensemble_64_starts_2s() -> f64 {
         })
         .sum()
 }
+
+/// Both angles' sine and cosine with the standard library (glibc `sincos`).
+#[divan::bench]
+fn sin_cos_std(bencher: Bencher) {
+    let y = start();
+    bencher.bench_local(|| {
+        let y = black_box(&y);
+        (y[0].sin_cos(), y[1].sin_cos())
+    });
+}
+
+/// Both angles' sine and cosine with rotpend's inlined kernel.
+#[divan::bench]
+fn sin_cos_inline(bencher: Bencher) {
+    let y = start();
+    bencher.bench_local(|| {
+        let y = black_box(&y);
+        rotpend_core::trig::sin_cos2(y[0], y[1])
+    });
+}

@@ -23,3 +23,4 @@ pub mod analysis;
 pub mod model;
 pub mod ode;
 pub mod simulate;
+pub mod trig;

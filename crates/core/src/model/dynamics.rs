@@ -2,6 +2,24 @@
 
 use super::{ExtendedState, ModelParams, State};
 use crate::ode::OdeSystem;
+use crate::trig::sin_cos2;
+
+/// Sines and cosines of both angles, computed once per evaluation.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Trig {
+    pub s1: f64,
+    pub c1: f64,
+    pub s2: f64,
+    pub c2: f64,
+}
+
+impl Trig {
+    #[inline(always)]
+    pub(crate) fn of(theta1: f64, theta2: f64) -> Self {
+        let ((s1, c1), (s2, c2)) = sin_cos2(theta1, theta2);
+        Self { s1, c1, s2, c2 }
+    }
+}
 
 /// A validated parameter set with its constants precomputed (PHYSICS §2). Build one with
 /// [`ModelParams::validate`]; it is then guaranteed to have a positive definite mass matrix.
@@ -88,9 +106,13 @@ impl Model {
     /// solved by Cramer's rule (det M > 0 for every valid model).
     #[inline(always)]
     pub fn accelerations(&self, s: &State) -> [f64; 2] {
+        self.accelerations_with(&Trig::of(s.theta1, s.theta2), s)
+    }
+
+    #[inline(always)]
+    pub(crate) fn accelerations_with(&self, trig: &Trig, s: &State) -> [f64; 2] {
         let Self { i1, i2, b, g1, g2, a1, a2, omega2, .. } = *self;
-        let (s1, c1) = s.theta1.sin_cos();
-        let (s2, c2) = s.theta2.sin_cos();
+        let Trig { s1, c1, s2, c2 } = *trig;
         let cos_d = c1 * c2 + s1 * s2;
         let sin_d = s1 * c2 - c1 * s2;
         let [q1, q2] = self.friction_forces(s.theta1_dot, s.theta2_dot);
@@ -104,8 +126,12 @@ impl Model {
     /// `dIzz/dt = 2 [(I1 − A1) s1 c1 θ̇1 + B (c1 s2 θ̇1 + s1 c2 θ̇2) + (I2 − A2) s2 c2 θ̇2]`, kg·m²/s.
     #[inline(always)]
     pub(crate) fn izz_rate(&self, s: &State) -> f64 {
-        let (s1, c1) = s.theta1.sin_cos();
-        let (s2, c2) = s.theta2.sin_cos();
+        self.izz_rate_with(&Trig::of(s.theta1, s.theta2), s)
+    }
+
+    #[inline(always)]
+    pub(crate) fn izz_rate_with(&self, trig: &Trig, s: &State) -> f64 {
+        let Trig { s1, c1, s2, c2 } = *trig;
         2.0 * ((self.i1 - self.a1) * s1 * c1 * s.theta1_dot
             + self.b * (c1 * s2 * s.theta1_dot + s1 * c2 * s.theta2_dot)
             + (self.i2 - self.a2) * s2 * c2 * s.theta2_dot)
@@ -148,7 +174,9 @@ impl OdeSystem<6> for WithWork {
     fn rhs(&self, _t: f64, y: &[f64; 6]) -> [f64; 6] {
         let x = ExtendedState::from_array(y);
         let s = &x.state;
-        let [a1, a2] = self.0.accelerations(s);
-        [s.theta1_dot, s.theta2_dot, a1, a2, self.0.motor_power(s), self.0.dissipated_power(s)]
+        let trig = Trig::of(s.theta1, s.theta2);
+        let [a1, a2] = self.0.accelerations_with(&trig, s);
+        let motor_power = self.0.omega2 * self.0.izz_rate_with(&trig, s);
+        [s.theta1_dot, s.theta2_dot, a1, a2, motor_power, self.0.dissipated_power(s)]
     }
 }

@@ -2,6 +2,7 @@
 //! (PHYSICS §6, §7). Relative equilibria solve `∂U/∂q = 0`.
 
 use super::Model;
+use super::dynamics::Trig;
 
 impl Model {
     /// `U(θ1, θ2) = −G1 c1 − G2 c2 − ½ Ω² Izz`, J.
@@ -12,8 +13,7 @@ impl Model {
     /// `∂U/∂q`, N·m:
     /// `[G1 s1 − Ω² ((I1 − A1) s1 c1 + B c1 s2),  G2 s2 − Ω² ((I2 − A2) s2 c2 + B s1 c2)]`.
     pub fn effective_potential_gradient(&self, theta1: f64, theta2: f64) -> [f64; 2] {
-        let (s1, c1) = theta1.sin_cos();
-        let (s2, c2) = theta2.sin_cos();
+        let Trig { s1, c1, s2, c2 } = Trig::of(theta1, theta2);
         let w2 = self.omega2;
         [
             self.g1 * s1 - w2 * ((self.i1 - self.a1) * s1 * c1 + self.b * c1 * s2),
@@ -23,8 +23,7 @@ impl Model {
 
     /// `K = ∂²U/∂q²`, N·m/rad, symmetric.
     pub fn effective_potential_hessian(&self, theta1: f64, theta2: f64) -> [[f64; 2]; 2] {
-        let (s1, c1) = theta1.sin_cos();
-        let (s2, c2) = theta2.sin_cos();
+        let Trig { s1, c1, s2, c2 } = Trig::of(theta1, theta2);
         let w2 = self.omega2;
         let k11 = self.g1 * c1 - w2 * ((self.i1 - self.a1) * (c1 * c1 - s1 * s1) - self.b * s1 * s2);
         let k22 = self.g2 * c2 - w2 * ((self.i2 - self.a2) * (c2 * c2 - s2 * s2) - self.b * s1 * s2);

@@ -1,5 +1,6 @@
 //! Energies in the inertial and the rotating frame (PHYSICS §3, §6).
 
+use super::dynamics::Trig;
 use super::{Model, State};
 
 /// The energies of one state, J.
@@ -23,8 +24,7 @@ impl Model {
     /// The links' moment of inertia about the pole axis,
     /// `Izz = I1 s1² + 2 B s1 s2 + I2 s2² + A1 c1² + A2 c2²`, kg·m².
     pub fn izz(&self, theta1: f64, theta2: f64) -> f64 {
-        let (s1, c1) = theta1.sin_cos();
-        let (s2, c2) = theta2.sin_cos();
+        let Trig { s1, c1, s2, c2 } = Trig::of(theta1, theta2);
         self.i1 * s1 * s1 + 2.0 * self.b * s1 * s2 + self.i2 * s2 * s2 + self.a1 * c1 * c1 + self.a2 * c2 * c2
     }
 

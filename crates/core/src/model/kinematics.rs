@@ -6,6 +6,7 @@
 //! distance r along a link at angle θ sits at `pole = (0, r sin θ, −r cos θ)` and
 //! `world = Rz(φ) · pole`.
 
+use super::dynamics::Trig;
 use super::{Model, State};
 
 /// A point in 3-D, m.
@@ -51,8 +52,7 @@ impl Model {
     /// Positions with the pole turned by `pole_angle` (rad); `0` gives the pole frame.
     pub fn positions_at_pole_angle(&self, pole_angle: f64, s: &State) -> Positions {
         let (l1, l2) = (self.params().link1, self.params().link2);
-        let (s1, c1) = s.theta1.sin_cos();
-        let (s2, c2) = s.theta2.sin_cos();
+        let Trig { s1, c1, s2, c2 } = Trig::of(s.theta1, s.theta2);
         let at = |y: f64, z: f64| world_from_swing_plane(pole_angle, y, z);
         Positions {
             pole_angle,

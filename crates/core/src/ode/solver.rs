@@ -155,8 +155,9 @@ impl<S: OdeSystem<N>, const N: usize> Solver<S, N> {
         }
         match self.options.method {
             Method::Rk4 { dt } => self.step_fixed(dt),
-            Method::Dopri5 => self.step_adaptive(&tableau::DOPRI5, stages::dopri5_error),
-            Method::Dop853 => self.step_adaptive(&tableau::DOP853, stages::dop853_error),
+            // DOPRI5's error estimate uses its closing stage; DOP853's does not.
+            Method::Dopri5 => self.step_adaptive(&tableau::DOPRI5, stages::dopri5_error, true),
+            Method::Dop853 => self.step_adaptive(&tableau::DOP853, stages::dop853_error, false),
         }
     }
 
@@ -237,7 +238,7 @@ impl<S: OdeSystem<N>, const N: usize> Solver<S, N> {
     fn step_fixed(&mut self, dt: f64) -> Result<(), SolveError> {
         self.check_budget()?;
         let (h, ends_on_bound) = self.clip_to_bound(dt);
-        let (y_new, _) = self.trial_step(&tableau::RK4, |_, _, _, _, _, _| 0.0, h);
+        let (y_new, _) = self.trial_step(&tableau::RK4, |_, _, _, _, _, _| 0.0, h, true);
         if !y_new.iter().chain(&self.k[4]).all(|v| v.is_finite()) {
             return Err(SolveError::NonFinite { t: self.t, h });
         }
@@ -249,6 +250,7 @@ impl<S: OdeSystem<N>, const N: usize> Solver<S, N> {
         &mut self,
         tab: &tableau::ButcherTableau<STAGES>,
         error_norm: ErrorNorm<N>,
+        closing_in_error: bool,
     ) -> Result<(), SolveError> {
         let mut h = self.h_next;
         loop {
@@ -258,9 +260,17 @@ impl<S: OdeSystem<N>, const N: usize> Solver<S, N> {
             if 0.1 * h.abs() <= self.t.abs() * f64::EPSILON || h <= f64::MIN_POSITIVE {
                 return Err(SolveError::StepSizeUnderflow { t: self.t, h });
             }
-            let (y_new, err) = self.trial_step(tab, error_norm, h);
-            let finite = err.is_finite() && y_new.iter().chain(&self.k[STAGES - 1]).all(|v| v.is_finite());
+            let (y_new, err) = self.trial_step(tab, error_norm, h, closing_in_error);
+            let closing_finite = !closing_in_error || self.k[STAGES - 1].iter().all(|v| v.is_finite());
+            let finite = err.is_finite() && closing_finite && y_new.iter().all(|v| v.is_finite());
             if finite && err <= 1.0 {
+                if !closing_in_error {
+                    self.k[STAGES - 1] = self.system.rhs(self.t + h, &y_new);
+                    self.stats.rhs_evals += 1;
+                    if !self.k[STAGES - 1].iter().all(|v| v.is_finite()) {
+                        return Err(SolveError::NonFinite { t: self.t + h, h });
+                    }
+                }
                 let mut h_new = h * self.controller.accepted(err, self.err_prev);
                 if self.last_rejected {
                     h_new = h_new.min(h);
@@ -283,16 +293,18 @@ impl<S: OdeSystem<N>, const N: usize> Solver<S, N> {
     }
 
     /// Runs the stages of one step of size `h` from the current state; returns the propagated
-    /// solution and its scaled error norm (stages left in `self.k`).
+    /// solution and its scaled error norm (stages left in `self.k`; the closing stage only if
+    /// `closing`).
     fn trial_step<const STAGES: usize>(
         &mut self,
         tab: &tableau::ButcherTableau<STAGES>,
         error_norm: ErrorNorm<N>,
         h: f64,
+        closing: bool,
     ) -> ([f64; N], f64) {
         self.k[0] = self.f;
-        let y_new = stages::run_stages(&self.system, tab, self.t, &self.y, h, &mut self.k);
-        self.stats.rhs_evals += (STAGES - 1) as u64;
+        let y_new = stages::run_stages(&self.system, tab, self.t, &self.y, h, &mut self.k, closing);
+        self.stats.rhs_evals += (STAGES - 2 + usize::from(closing)) as u64;
         (y_new, error_norm(h, &self.y, &y_new, &self.k, self.options.rtol, self.options.atol))
     }
 
@@ -306,15 +318,15 @@ impl<S: OdeSystem<N>, const N: usize> Solver<S, N> {
         }
         let (y_new, err, last) = match self.options.method {
             Method::Rk4 { .. } => {
-                let (y, _) = self.trial_step(&tableau::RK4, |_, _, _, _, _, _| 0.0, h);
+                let (y, _) = self.trial_step(&tableau::RK4, |_, _, _, _, _, _| 0.0, h, true);
                 (y, 0.0, 4)
             }
             Method::Dopri5 => {
-                let (y, e) = self.trial_step(&tableau::DOPRI5, stages::dopri5_error, h);
+                let (y, e) = self.trial_step(&tableau::DOPRI5, stages::dopri5_error, h, true);
                 (y, e, 6)
             }
             Method::Dop853 => {
-                let (y, e) = self.trial_step(&tableau::DOP853, stages::dop853_error, h);
+                let (y, e) = self.trial_step(&tableau::DOP853, stages::dop853_error, h, true);
                 (y, e, 12)
             }
         };

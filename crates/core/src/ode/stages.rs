@@ -7,9 +7,11 @@ use super::tableau::{self, ButcherTableau};
 /// Stage storage: DOP853 with its dense-output stages needs 16.
 pub(crate) type Stages<const N: usize> = [[f64; N]; 16];
 
-/// Evaluates stages `1 … S−1` of `tab` for a step of size `h` from `(t, y)`, with `k[0] = f(t, y)`
-/// given. Returns the propagated solution `y + h Σ b_j k_j` (the input of the last stage, so
-/// `k[S−1] = f(t + h, y_new)` on return).
+/// Evaluates stages `1 … S−2` of `tab` for a step of size `h` from `(t, y)`, with `k[0] = f(t, y)`
+/// given, and returns the propagated solution `y + h Σ b_j k_j`. The closing stage
+/// `k[S−1] = f(t + h, y_new)` is evaluated here only if `closing` is set; a method whose error
+/// estimate does not use it (DOP853) evaluates it once the step is accepted, so a rejected step
+/// costs one evaluation less.
 #[inline(always)]
 pub(crate) fn run_stages<Sys: OdeSystem<N>, const N: usize, const S: usize>(
     sys: &Sys,
@@ -18,13 +20,17 @@ pub(crate) fn run_stages<Sys: OdeSystem<N>, const N: usize, const S: usize>(
     y: &[f64; N],
     h: f64,
     k: &mut Stages<N>,
+    closing: bool,
 ) -> [f64; N] {
-    let mut y_stage = *y;
-    for i in 1..S {
-        y_stage = combine(y, h, &tab.a[i], k);
+    for i in 1..S - 1 {
+        let y_stage = combine(y, h, &tab.a[i], k);
         k[i] = sys.rhs(t + tab.c[i] * h, &y_stage);
     }
-    y_stage
+    let y_new = combine(y, h, &tab.a[S - 1], k);
+    if closing {
+        k[S - 1] = sys.rhs(t + h, &y_new);
+    }
+    y_new
 }
 
 /// `y + h Σ_j w_j k_j` over the first `W` stages, skipping zero weights.
