@@ -7,12 +7,13 @@
 //! (Sun Microsystems' fdlibm, as in FreeBSD's msun and musl). Arguments beyond that range, and
 //! non-finite ones, go to the standard library. Accuracy: within 1 ulp of the true value, checked
 //! against `f64::sin_cos` in the tests.
+#![allow(clippy::excessive_precision)]
 
 /// Largest |x| handled inline (2²⁰·π/2); beyond, `f64::sin_cos`.
 const INLINE_LIMIT: f64 = 1.647e6;
 
 const ROUNDER: f64 = 6755399441055744.0;
-const INV_PIO2: f64 = 6.36619772367581382433e-01;
+const INV_PIO2: f64 = std::f64::consts::FRAC_2_PI;
 /// π/2 split into two 33-bit parts and the tail (fdlibm `__rem_pio2`).
 const PIO2_1: f64 = 1.57079632673412561417e+00;
 const PIO2_2: f64 = 6.07710050630396597660e-11;
