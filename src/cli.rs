@@ -18,9 +18,23 @@ pub struct Cli {
 #[derive(Debug, Subcommand)]
 pub enum Command {
     /// Simulate a scenario file, a preset, or all ten presets.
-    Run(RunArgs),
+    Run(Box<RunArgs>),
     /// List the report's ten scenarios, or print one as an editable scenario file.
     Presets(PresetsArgs),
+    /// Gather run folders into one HTML page (index.html): an overview, the report's claims
+    /// checked against the runs, and a section per run.
+    Report(ReportArgs),
+}
+
+#[derive(Debug, Args)]
+pub struct ReportArgs {
+    /// Run folders written by `rotpend run` (each holds a summary.json).
+    #[arg(value_name = "RUN_DIR", required = true)]
+    pub runs: Vec<PathBuf>,
+
+    /// Folder to write index.html into.
+    #[arg(long, value_name = "DIR", default_value = ".")]
+    pub out: PathBuf,
 }
 
 #[derive(Debug, Args)]
@@ -70,9 +84,118 @@ pub struct RunArgs {
     #[arg(long = "set", value_name = "KEY=VALUE", allow_hyphen_values = true)]
     pub set: Vec<String>,
 
+    #[command(flatten)]
+    pub video: VideoArgs,
+
     /// Print nothing but errors.
     #[arg(long, short)]
     pub quiet: bool,
+}
+
+/// How the 3-D animation of each run is made.
+#[derive(Debug, Args)]
+pub struct VideoArgs {
+    /// Animation files to write beside the plots: animation.gif, animation.mp4 (needs ffmpeg),
+    /// both, or none.
+    #[arg(long, value_enum, default_value = "gif")]
+    pub video: VideoArg,
+
+    /// Camera frame: `world` (fixed camera, the pole turns) or `pole` (the camera turns with the
+    /// pole, so the swing plane faces the viewer).
+    #[arg(long, value_enum, default_value = "world")]
+    pub view: ViewArg,
+
+    /// Camera azimuth and elevation in degrees, e.g. --camera 35,16 [default: 35,16 for the
+    /// world view, 0,10 for the pole view].
+    #[arg(long, value_name = "AZ,EL", value_parser = parse_camera, allow_hyphen_values = true)]
+    pub camera: Option<(f64, f64)>,
+
+    /// Frame size in pixels.
+    #[arg(long, value_name = "WxH", value_parser = parse_size, default_value = "640x640")]
+    pub size: (u32, u32),
+
+    /// Frames per second of playback.
+    #[arg(long, value_parser = parse_fps, default_value = "30")]
+    pub fps: f64,
+
+    /// Playback speed: simulated seconds per second of video (1 = real time).
+    #[arg(long, value_parser = parse_positive, default_value = "1")]
+    pub speed: f64,
+
+    /// Length of the tip's fading trail, in simulated seconds (0 for none).
+    #[arg(long, value_name = "SECONDS", value_parser = parse_non_negative, default_value = "2")]
+    pub trail: f64,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum VideoArg {
+    /// animation.gif
+    Gif,
+    /// animation.mp4 (through ffmpeg)
+    Mp4,
+    /// Both files.
+    Both,
+    /// No animation.
+    None,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ViewArg {
+    /// Fixed camera; the pole turns.
+    World,
+    /// The camera turns with the pole.
+    Pole,
+}
+
+fn parse_size(s: &str) -> Result<(u32, u32), String> {
+    let (w, h) =
+        s.split_once(['x', 'X']).ok_or_else(|| format!("expected WIDTHxHEIGHT such as 640x640 (got \"{s}\")"))?;
+    let parse = |v: &str| v.trim().parse::<u32>().map_err(|_| format!("\"{v}\" is not a whole number of pixels"));
+    let (w, h) = (parse(w)?, parse(h)?);
+    if !(16..=4096).contains(&w) || !(16..=4096).contains(&h) {
+        return Err(format!("width and height must be between 16 and 4096 pixels (got {w}x{h})"));
+    }
+    Ok((w, h))
+}
+
+fn parse_camera(s: &str) -> Result<(f64, f64), String> {
+    let (a, e) = s
+        .split_once(',')
+        .ok_or_else(|| format!("expected AZIMUTH,ELEVATION in degrees such as 35,16 (got \"{s}\")"))?;
+    let parse = |v: &str| {
+        v.trim()
+            .parse::<f64>()
+            .ok()
+            .filter(|x| x.is_finite())
+            .ok_or_else(|| format!("\"{v}\" is not a number of degrees"))
+    };
+    let (a, e) = (parse(a)?, parse(e)?);
+    if !(-89.0..=89.0).contains(&e) {
+        return Err(format!("elevation must lie in [-89, 89] degrees (got {e})"));
+    }
+    Ok((a, e))
+}
+
+fn parse_positive(s: &str) -> Result<f64, String> {
+    match s.trim().parse::<f64>() {
+        Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
+        _ => Err(format!("must be a finite number > 0 (got \"{s}\")")),
+    }
+}
+
+fn parse_non_negative(s: &str) -> Result<f64, String> {
+    match s.trim().parse::<f64>() {
+        Ok(v) if v.is_finite() && v >= 0.0 => Ok(v),
+        _ => Err(format!("must be a finite number ≥ 0 (got \"{s}\")")),
+    }
+}
+
+fn parse_fps(s: &str) -> Result<f64, String> {
+    let v = parse_positive(s)?;
+    if v > 100.0 {
+        return Err(format!("at most 100 frames per second (GIF delays are whole centiseconds; got {v})"));
+    }
+    Ok(v)
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]

@@ -5,6 +5,8 @@
 pub mod cli;
 pub mod commands;
 pub mod output;
+pub mod render;
+pub mod report;
 pub mod scenario;
 
 use anyhow::Result;
@@ -14,5 +16,6 @@ pub fn run(cli: cli::Cli) -> Result<()> {
     match &cli.command {
         cli::Command::Run(args) => commands::run::run(args),
         cli::Command::Presets(args) => commands::presets::presets(args),
+        cli::Command::Report(args) => commands::report::report(args),
     }
 }

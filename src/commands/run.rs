@@ -8,11 +8,14 @@ use indicatif::{ProgressBar, ProgressStyle};
 use rotpend_core::analysis::linear_stability::equilibrium_start;
 use rotpend_core::simulate::{RunError, simulate};
 
-use crate::cli::RunArgs;
+use crate::cli::{RunArgs, VideoArg, VideoArgs, ViewArg};
 use crate::output::plots::{self, PlotData};
 use crate::output::staging::StagedDir;
 use crate::output::summary::Summary;
 use crate::output::trajectory::TrajectoryWriter;
+use crate::render::scene::ViewFrame;
+use crate::render::video::{self, VideoFormat, VideoOptions};
+use crate::report::{RunRecord, write_page};
 use crate::scenario::{self, PRESETS, Preset, Scenario, Source};
 
 /// What one finished run reports.
@@ -49,10 +52,47 @@ fn overrides(args: &RunArgs) -> Result<Vec<(String, String)>> {
     Ok(out)
 }
 
+/// The animation options from the flags.
+pub fn video_options(v: &VideoArgs) -> VideoOptions {
+    VideoOptions {
+        format: match v.video {
+            VideoArg::Gif => VideoFormat::Gif,
+            VideoArg::Mp4 => VideoFormat::Mp4,
+            VideoArg::Both => VideoFormat::Both,
+            VideoArg::None => VideoFormat::None,
+        },
+        view: match v.view {
+            ViewArg::World => ViewFrame::World,
+            ViewArg::Pole => ViewFrame::Pole,
+        },
+        camera_deg: v.camera,
+        width: v.size.0,
+        height: v.size.1,
+        fps: v.fps,
+        speed: v.speed,
+        trail_secs: v.trail,
+    }
+}
+
+fn frames_of(s: &Scenario, video: &VideoOptions) -> u64 {
+    if video.format == VideoFormat::None { 0 } else { video.frame_count(s.spec.t_end) }
+}
+
+fn progress_bar(len: u64, quiet: bool) -> ProgressBar {
+    let bar = if quiet || len == 0 { ProgressBar::hidden() } else { ProgressBar::new(len) };
+    bar.set_style(
+        ProgressStyle::with_template("{bar:30} {pos}/{len} frames  {msg}  [{elapsed} < {eta}]")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    bar
+}
+
 pub fn run(args: &RunArgs) -> Result<()> {
     let overrides = overrides(args)?;
+    let video = video_options(&args.video);
+    video.validate()?;
     if args.all {
-        return run_all(args, &overrides);
+        return run_all(args, &overrides, &video);
     }
     let source = match (&args.file, args.preset) {
         (Some(path), None) => Source::File(path),
@@ -61,35 +101,37 @@ pub fn run(args: &RunArgs) -> Result<()> {
     };
     let scenario = scenario::load(&source, &overrides)?;
     let dir = args.out.clone().unwrap_or_else(|| Path::new("out").join(&scenario.name));
-    let outcome = run_one(&scenario, &dir, args.quiet)?;
+    let bar = progress_bar(frames_of(&scenario, &video), args.quiet);
+    let outcome = run_one(&scenario, &dir, args.quiet, &video, &bar)?;
+    bar.finish_and_clear();
     if !args.quiet {
         println!("{}", one_line(&scenario, &outcome));
     }
     Ok(())
 }
 
-fn run_all(args: &RunArgs, overrides: &[(String, String)]) -> Result<()> {
+fn run_all(args: &RunArgs, overrides: &[(String, String)], video: &VideoOptions) -> Result<()> {
     let root = args.out.clone().unwrap_or_else(|| PathBuf::from("out"));
     // Resolve every scenario first, so a bad override fails before anything is written.
     let scenarios =
         PRESETS.iter().map(|p| scenario::load(&Source::Preset(p), overrides)).collect::<Result<Vec<_>>>()?;
-    let bar = if args.quiet { ProgressBar::hidden() } else { ProgressBar::new(scenarios.len() as u64) };
-    bar.set_style(
-        ProgressStyle::with_template("{bar:30} {pos}/{len} {msg} [{elapsed}]")
-            .unwrap_or_else(|_| ProgressStyle::default_bar()),
-    );
+    let bar = progress_bar(scenarios.iter().map(|s| frames_of(s, video)).sum(), args.quiet);
     let mut lines = Vec::new();
+    let mut dirs = Vec::new();
     for s in &scenarios {
         bar.set_message(s.name.clone());
-        let outcome = run_one(s, &root.join(&s.name), args.quiet)?;
+        let outcome = run_one(s, &root.join(&s.name), args.quiet, video, &bar)?;
         lines.push(one_line(s, &outcome));
-        bar.inc(1);
+        dirs.push(outcome.dir);
     }
     bar.finish_and_clear();
+    let records = dirs.iter().map(|d| RunRecord::load(d)).collect::<Result<Vec<_>>>()?;
+    let page = write_page(&records, &root)?;
     if !args.quiet {
         for l in lines {
             println!("{l}");
         }
+        println!("report page → {}", page.display());
     }
     Ok(())
 }
@@ -110,7 +152,13 @@ fn one_line(s: &Scenario, o: &RunOutcome) -> String {
 }
 
 /// Runs one scenario into `dir` (staged, then moved into place).
-pub fn run_one(scenario: &Scenario, dir: &Path, quiet: bool) -> Result<RunOutcome> {
+pub fn run_one(
+    scenario: &Scenario,
+    dir: &Path,
+    quiet: bool,
+    video: &VideoOptions,
+    progress: &ProgressBar,
+) -> Result<RunOutcome> {
     let started = Instant::now();
     let model = scenario.params.validate().map_err(|e| anyhow!("{}: model.{e}", scenario.name))?;
     let staged = StagedDir::create(dir)?;
@@ -119,10 +167,10 @@ pub fn run_one(scenario: &Scenario, dir: &Path, quiet: bool) -> Result<RunOutcom
         && let Some(tau) = eq.e_folding_time()
         && !quiet
     {
-        eprintln!(
+        progress.suspend(|| eprintln!(
             "note: {} starts at rest on an unstable equilibrium (θ1 = {:.6}, θ2 = {:.6} rad); when and which way it leaves is set by round-off. Fastest e-folding time {tau:.4} s.",
             scenario.name, scenario.initial.theta1, scenario.initial.theta2
-        );
+        ));
     }
     let mut writer = TrajectoryWriter::create(&staged.file("trajectory.csv"))?;
     let count = scenario.spec.sample_count();
@@ -142,7 +190,13 @@ pub fn run_one(scenario: &Scenario, dir: &Path, quiet: bool) -> Result<RunOutcom
     let title = title(scenario);
     plots::states(&staged.file(""), &format!("{title} — states"), &plot)?;
     plots::energy(&staged.file(""), &format!("{title} — energy"), &plot)?;
-    let summary = Summary::new(scenario, &report, equilibrium.as_ref(), started.elapsed().as_secs_f64());
+    let animation = if video.format == VideoFormat::None {
+        None
+    } else {
+        Some(video::render(&model, scenario, &staged.file(""), video, progress)?)
+    };
+    let summary =
+        Summary::new(&model, scenario, &report, equilibrium.as_ref(), animation, started.elapsed().as_secs_f64());
     let json = serde_json::to_string_pretty(&summary).context("cannot encode summary.json")?;
     std::fs::write(staged.file("summary.json"), json + "\n").context("cannot write summary.json")?;
     let dir = staged.commit()?;

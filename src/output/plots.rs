@@ -11,7 +11,7 @@ use plotters::style::FontStyle;
 use rotpend_core::simulate::Sample;
 
 /// DejaVu Sans (see `assets/fonts/DejaVu-LICENSE.txt`).
-const FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
+pub const FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
 const FONT_FAMILY: &str = "sans-serif";
 /// Most points kept per series: plots of long runs are decimated, the CSV never is.
 pub const MAX_PLOT_POINTS: u64 = 6000;

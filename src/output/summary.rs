@@ -1,16 +1,18 @@
 //! `summary.json`: the resolved scenario, the integrator, the statistics and the diagnostics.
 
+use rotpend_core::analysis::equilibria::{nearest, settled_on};
 use rotpend_core::analysis::linear_stability::EquilibriumStart;
-use rotpend_core::model::{Energies, State};
+use rotpend_core::model::{Energies, Model, State};
 use rotpend_core::ode::Method;
 use rotpend_core::simulate::{RunReport, Sample};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
+use crate::render::video::AnimationInfo;
 use crate::scenario::Scenario;
 use crate::scenario::file::ScenarioFile;
 
 /// The whole summary.
-#[derive(Debug, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Summary {
     pub program: Program,
     pub scenario: ScenarioFile,
@@ -22,27 +24,36 @@ pub struct Summary {
     pub max_jacobi_drift: f64,
     /// max |E(t) − E(0) − W_motor(t) + W_diss(t)|, J.
     pub energy_balance_residual: f64,
+    /// [min, max] of E over the run, J.
+    pub energy_range: [f64; 2],
+    /// [min, max] of h over the run, J.
+    pub jacobi_range: [f64; 2],
+    /// The relative equilibrium the run has come to rest on at t_end, if any.
+    pub final_equilibrium: Option<FinalEquilibrium>,
     /// Present when the run starts at rest on a relative equilibrium.
     pub equilibrium_start: Option<EquilibriumSummary>,
+    /// The animation written, if any.
+    #[serde(default)]
+    pub animation: Option<AnimationInfo>,
     pub wall_time_secs: f64,
 }
 
-#[derive(Debug, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Program {
-    pub name: &'static str,
-    pub version: &'static str,
+    pub name: String,
+    pub version: String,
 }
 
-#[derive(Debug, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Integrator {
-    pub method: &'static str,
+    pub method: String,
     pub rtol: Option<f64>,
     pub atol: Option<f64>,
     /// RK4 step, s.
     pub dt: Option<f64>,
 }
 
-#[derive(Debug, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Statistics {
     pub steps: u64,
     pub rejected_steps: u64,
@@ -50,7 +61,7 @@ pub struct Statistics {
     pub samples: u64,
 }
 
-#[derive(Debug, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct SampleSummary {
     /// s.
     pub t: f64,
@@ -86,7 +97,32 @@ impl From<&Sample> for SampleSummary {
     }
 }
 
-#[derive(Debug, Serialize)]
+/// Largest distance (rad) and rate (rad/s) at which a run still counts as settling onto an
+/// equilibrium rather than moving freely.
+pub const SETTLING_DISTANCE: f64 = 0.05;
+pub const SETTLING_RATE: f64 = 0.05;
+
+/// The equilibrium a run ends on or near.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct FinalEquilibrium {
+    /// `true`: at rest on it (rates < 1e-4 rad/s, within 1e-4 rad); `false`: still settling
+    /// onto it (within 0.05 rad and 0.05 rad/s).
+    pub at_rest: bool,
+    /// Distance of the final angles from it, rad.
+    pub distance: f64,
+    /// Largest final rate, rad/s.
+    pub max_rate: f64,
+    /// θ₁*, rad, in (−π, π].
+    pub theta1: f64,
+    /// θ₂*, rad, in (−π, π].
+    pub theta2: f64,
+    /// `stable`, `saddle`, `maximum` or `degenerate`.
+    pub kind: String,
+    /// Whole turns between the final angles and (θ₁*, θ₂*).
+    pub turns: [i64; 2],
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct EquilibriumSummary {
     pub unstable: bool,
     /// Fastest growth rate, 1/s.
@@ -116,11 +152,27 @@ impl EquilibriumSummary {
     }
 }
 
+fn final_equilibrium(model: &Model, s: &State) -> Option<FinalEquilibrium> {
+    let max_rate = s.theta1_dot.abs().max(s.theta2_dot.abs());
+    let (eq, turns, distance) = nearest(model, s)?;
+    (distance <= SETTLING_DISTANCE && max_rate <= SETTLING_RATE).then(|| FinalEquilibrium {
+        at_rest: settled_on(model, s).is_some(),
+        distance,
+        max_rate,
+        theta1: eq.theta1,
+        theta2: eq.theta2,
+        kind: eq.kind.name().into(),
+        turns,
+    })
+}
+
 impl Summary {
     pub fn new(
+        model: &Model,
         scenario: &Scenario,
         report: &RunReport,
         equilibrium: Option<&EquilibriumStart>,
+        animation: Option<AnimationInfo>,
         wall_time_secs: f64,
     ) -> Self {
         let solver = &scenario.spec.solver;
@@ -129,9 +181,9 @@ impl Summary {
             _ => (Some(solver.rtol), Some(solver.atol), None),
         };
         Self {
-            program: Program { name: env!("CARGO_PKG_NAME"), version: env!("CARGO_PKG_VERSION") },
+            program: Program { name: env!("CARGO_PKG_NAME").into(), version: env!("CARGO_PKG_VERSION").into() },
             scenario: scenario.to_file(),
-            integrator: Integrator { method: solver.method.name(), rtol, atol, dt },
+            integrator: Integrator { method: solver.method.name().into(), rtol, atol, dt },
             statistics: Statistics {
                 steps: report.stats.steps,
                 rejected_steps: report.stats.rejected,
@@ -142,7 +194,11 @@ impl Summary {
             r#final: (&report.last).into(),
             max_jacobi_drift: report.max_jacobi_drift,
             energy_balance_residual: report.energy_balance_residual,
+            energy_range: report.energy_range,
+            jacobi_range: report.jacobi_range,
+            final_equilibrium: final_equilibrium(model, &report.last.state),
             equilibrium_start: equilibrium.map(EquilibriumSummary::new),
+            animation,
             wall_time_secs,
         }
     }

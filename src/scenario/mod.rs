@@ -158,7 +158,8 @@ fn resolve_damping(section: Option<DampingSection>) -> Result<Damping> {
     Ok(damping)
 }
 
-fn resolve(file: ScenarioFile, default_name: &str) -> Result<Scenario> {
+/// Resolves a parsed file (defaults filled in, everything validated).
+pub fn resolve(file: ScenarioFile, default_name: &str) -> Result<Scenario> {
     let name = file.name.unwrap_or_else(|| default_name.to_string());
     if name.is_empty() || name == "." || name == ".." || name.contains(['/', '\\']) {
         bail!("name: must be a plain file name without path separators (got \"{name}\")");

@@ -137,6 +137,10 @@ pub struct RunReport {
     pub max_jacobi_increase: f64,
     /// Energy-balance residual `max |E(t) − E(0) − W_motor(t) + W_diss(t)|`, J.
     pub energy_balance_residual: f64,
+    /// Smallest and largest mechanical energy E over the samples, J.
+    pub energy_range: [f64; 2],
+    /// Smallest and largest Jacobi integral h over the samples, J.
+    pub jacobi_range: [f64; 2],
 }
 
 /// Why a run stopped.
@@ -166,6 +170,8 @@ pub fn simulate<E>(
     let mut solver = Solver::new(WithWork(*model), 0.0, y0.to_array(), spec.t_end, spec.solver)?;
     let initial = Sample::at(model, 0.0, &y0);
     let (mut drift, mut increase, mut residual) = (0.0f64, 0.0f64, 0.0f64);
+    let mut energy_range = [f64::INFINITY, f64::NEG_INFINITY];
+    let mut jacobi_range = [f64::INFINITY, f64::NEG_INFINITY];
     let mut previous = initial;
     let count = spec.sample_count();
     for i in 0..count {
@@ -177,6 +183,8 @@ pub fn simulate<E>(
         increase = increase.max(e.jacobi - previous.energies.jacobi);
         residual =
             residual.max((e.energy - initial.energies.energy - sample.motor_work + sample.dissipated_work).abs());
+        energy_range = [energy_range[0].min(e.energy), energy_range[1].max(e.energy)];
+        jacobi_range = [jacobi_range[0].min(e.jacobi), jacobi_range[1].max(e.jacobi)];
         on_sample(&sample).map_err(RunError::Sink)?;
         previous = sample;
     }
@@ -188,5 +196,7 @@ pub fn simulate<E>(
         max_jacobi_drift: drift,
         max_jacobi_increase: increase,
         energy_balance_residual: residual,
+        energy_range,
+        jacobi_range,
     })
 }

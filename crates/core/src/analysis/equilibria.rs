@@ -1,0 +1,164 @@
+//! Relative equilibria: where `∂U/∂q = 0`, and what kind they are (PHYSICS §7).
+
+use std::f64::consts::{PI, TAU};
+
+use crate::model::{Model, State};
+
+/// Relative tolerance (to [`Model::torque_scale`]) on `|∂U/∂q|` at a converged equilibrium.
+pub const GRADIENT_TOLERANCE: f64 = 1e-12;
+/// Relative tolerance on the Hessian's eigenvalues below which an equilibrium is degenerate.
+pub const DEGENERACY_TOLERANCE: f64 = 1e-9;
+
+/// The kind of a relative equilibrium, from the eigenvalues of `K = Hess U`. Without damping
+/// there is no gyroscopic term, so an equilibrium is stable exactly when `K` is positive definite.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum EquilibriumKind {
+    /// A minimum of U: stable.
+    Stable,
+    /// One direction up, one down: unstable.
+    Saddle,
+    /// A maximum of U: unstable.
+    Maximum,
+    /// An eigenvalue of K is (numerically) zero: a bifurcation point.
+    Degenerate,
+}
+
+impl EquilibriumKind {
+    /// Lowercase name (`stable`, `saddle`, `maximum`, `degenerate`).
+    pub fn name(self) -> &'static str {
+        match self {
+            EquilibriumKind::Stable => "stable",
+            EquilibriumKind::Saddle => "saddle",
+            EquilibriumKind::Maximum => "maximum",
+            EquilibriumKind::Degenerate => "degenerate",
+        }
+    }
+}
+
+/// A relative equilibrium.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Equilibrium {
+    /// θ₁*, rad, in (−π, π].
+    pub theta1: f64,
+    /// θ₂*, rad, in (−π, π].
+    pub theta2: f64,
+    /// Its kind.
+    pub kind: EquilibriumKind,
+    /// U at the equilibrium, J.
+    pub effective_potential: f64,
+}
+
+/// `x` wrapped into (−π, π].
+pub fn wrap_angle(x: f64) -> f64 {
+    let y = x - TAU * ((x + PI) / TAU).floor();
+    if y <= -PI { y + TAU } else { y }
+}
+
+/// Eigenvalues of a symmetric 2×2 matrix, ascending.
+pub fn symmetric_eigenvalues(k: [[f64; 2]; 2]) -> [f64; 2] {
+    let mean = 0.5 * (k[0][0] + k[1][1]);
+    let radius = (0.25 * (k[0][0] - k[1][1]).powi(2) + k[0][1] * k[0][1]).sqrt();
+    [mean - radius, mean + radius]
+}
+
+/// The kind of the equilibrium at `(theta1, theta2)`.
+pub fn classify(model: &Model, theta1: f64, theta2: f64) -> EquilibriumKind {
+    let [lo, hi] = symmetric_eigenvalues(model.effective_potential_hessian(theta1, theta2));
+    let tol = DEGENERACY_TOLERANCE * model.torque_scale();
+    if lo.abs() <= tol || hi.abs() <= tol {
+        EquilibriumKind::Degenerate
+    } else if lo > 0.0 {
+        EquilibriumKind::Stable
+    } else if hi < 0.0 {
+        EquilibriumKind::Maximum
+    } else {
+        EquilibriumKind::Saddle
+    }
+}
+
+/// Newton's method on `∂U/∂q = 0` from `(theta1, theta2)`; the equilibrium it converges to, with
+/// angles wrapped into (−π, π], or `None` if it does not converge within 60 iterations.
+pub fn refine(model: &Model, theta1: f64, theta2: f64) -> Option<Equilibrium> {
+    let (mut x1, mut x2) = (theta1, theta2);
+    let tol = GRADIENT_TOLERANCE * model.torque_scale();
+    for _ in 0..60 {
+        let [g1, g2] = model.effective_potential_gradient(x1, x2);
+        if g1.abs().max(g2.abs()) <= tol {
+            let (t1, t2) = (wrap_angle(x1), wrap_angle(x2));
+            return Some(Equilibrium {
+                theta1: t1,
+                theta2: t2,
+                kind: classify(model, t1, t2),
+                effective_potential: model.effective_potential(t1, t2),
+            });
+        }
+        let [[a, b], [_, d]] = model.effective_potential_hessian(x1, x2);
+        let det = a * d - b * b;
+        if det.abs() < f64::MIN_POSITIVE || !det.is_finite() {
+            return None;
+        }
+        let (dx1, dx2) = ((d * g1 - b * g2) / det, (a * g2 - b * g1) / det);
+        // Damp long steps: stay in the basin we started in.
+        let len = dx1.abs().max(dx2.abs());
+        let f = if len > 0.5 { 0.5 / len } else { 1.0 };
+        x1 -= f * dx1;
+        x2 -= f * dx2;
+    }
+    None
+}
+
+/// Largest rate, rad/s, of a state that has come to rest.
+pub const AT_REST_RATE: f64 = 1e-4;
+/// Largest distance, rad, of a state at rest from the equilibrium it sits on.
+pub const AT_REST_DISTANCE: f64 = 1e-4;
+
+/// The relative equilibrium Newton's method reaches from a state's angles, the whole turns
+/// `(n1, n2)` between the state's angles and it, and the distance (rad, largest of the two
+/// wrapped differences).
+pub fn nearest(model: &Model, s: &State) -> Option<(Equilibrium, [i64; 2], f64)> {
+    let eq = refine(model, s.theta1, s.theta2)?;
+    let d1 = wrap_angle(s.theta1 - eq.theta1);
+    let d2 = wrap_angle(s.theta2 - eq.theta2);
+    let turns = |x: f64, e: f64| ((x - e) / TAU).round() as i64;
+    Some((eq, [turns(s.theta1, eq.theta1), turns(s.theta2, eq.theta2)], d1.abs().max(d2.abs())))
+}
+
+/// The equilibrium a state has settled on: at rest (rates below [`AT_REST_RATE`]) and within
+/// [`AT_REST_DISTANCE`] of a relative equilibrium; with the whole turns as in [`nearest`].
+pub fn settled_on(model: &Model, s: &State) -> Option<(Equilibrium, [i64; 2])> {
+    if s.theta1_dot.abs().max(s.theta2_dot.abs()) > AT_REST_RATE {
+        return None;
+    }
+    let (eq, turns, distance) = nearest(model, s)?;
+    (distance <= AT_REST_DISTANCE).then_some((eq, turns))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::ModelParams;
+
+    fn model(pole_rate: f64) -> Model {
+        ModelParams { pole_rate, ..ModelParams::default() }.validate().unwrap_or_else(|e| panic!("{e}"))
+    }
+
+    #[test]
+    fn wrapping() {
+        assert_eq!(wrap_angle(PI), PI);
+        assert_eq!(wrap_angle(-PI), PI);
+        assert!((wrap_angle(3.0 * PI + 0.1) - (-PI + 0.1)).abs() < 1e-12);
+        assert!((wrap_angle(-0.3) + 0.3).abs() < 1e-15);
+    }
+
+    #[test]
+    fn the_tilted_pair_at_pi() {
+        // PHYSICS §7: ±(0.6861586314, 0.8516059023) at Ω = π, stable; (0, 0) a saddle there.
+        let m = model(PI);
+        let eq = refine(&m, 0.7, 0.8).unwrap_or_else(|| panic!("converges"));
+        assert!((eq.theta1 - 0.6861586314).abs() < 1e-9 && (eq.theta2 - 0.8516059023).abs() < 1e-9);
+        assert_eq!(eq.kind, EquilibriumKind::Stable);
+        assert_eq!(classify(&m, 0.0, 0.0), EquilibriumKind::Saddle);
+        assert_eq!(classify(&m, PI, PI), EquilibriumKind::Maximum);
+        assert_eq!(classify(&model(0.0), 0.0, 0.0), EquilibriumKind::Stable);
+    }
+}

@@ -1,0 +1,70 @@
+//! A fixed 256-colour palette for a whole animation, learned once from a few sample frames
+//! (NeuQuant), and a 5-6-5-bit lookup table that maps every pixel to it in one load.
+
+use tiny_skia::Pixmap;
+
+/// Palette index reserved for pixels that did not change since the previous frame.
+pub const TRANSPARENT: u8 = 255;
+
+/// Size of the lookup table: 5 bits red, 6 green, 5 blue.
+const LUT_SIZE: usize = 1 << 16;
+
+/// Maps RGB pixels to palette indices.
+pub struct Quantizer {
+    palette: Vec<u8>,
+    lut: Vec<u8>,
+}
+
+#[inline(always)]
+fn key(r: u8, g: u8, b: u8) -> usize {
+    ((r as usize >> 3) << 11) | ((g as usize >> 2) << 5) | (b as usize >> 3)
+}
+
+impl Quantizer {
+    /// Learns a palette from sample frames.
+    pub fn from_samples(samples: &[Pixmap]) -> Self {
+        let mut pixels = Vec::new();
+        for s in samples {
+            // Every third pixel is plenty for NeuQuant and keeps this quick.
+            for px in s.data().chunks_exact(4).step_by(3) {
+                pixels.extend_from_slice(&[px[0], px[1], px[2], 255]);
+            }
+        }
+        // 255 colours: index 255 is kept for "unchanged" (transparent) pixels.
+        let quant = color_quant::NeuQuant::new(10, 255, &pixels);
+        let mut palette = quant.color_map_rgb();
+        palette.resize(3 * 256, 0);
+        let colors: Vec<[i32; 3]> = palette[..3 * TRANSPARENT as usize]
+            .chunks_exact(3)
+            .map(|c| [c[0] as i32, c[1] as i32, c[2] as i32])
+            .collect();
+        let mut lut = vec![0u8; LUT_SIZE];
+        for (k, slot) in lut.iter_mut().enumerate() {
+            // Centre of the table cell.
+            let r = (((k >> 11) & 31) << 3 | 4) as i32;
+            let g = (((k >> 5) & 63) << 2 | 2) as i32;
+            let b = ((k & 31) << 3 | 4) as i32;
+            let mut best = (i32::MAX, 0usize);
+            for (i, c) in colors.iter().enumerate() {
+                // Weighted to the eye's sensitivity.
+                let d = 3 * (c[0] - r).pow(2) + 4 * (c[1] - g).pow(2) + 2 * (c[2] - b).pow(2);
+                if d < best.0 {
+                    best = (d, i);
+                }
+            }
+            *slot = best.1 as u8;
+        }
+        Self { palette, lut }
+    }
+
+    /// The palette, `[r, g, b]` × 256.
+    pub fn palette(&self) -> &[u8] {
+        &self.palette
+    }
+
+    /// Palette indices of every pixel of an opaque pixmap.
+    pub fn indices(&self, pixmap: &Pixmap, out: &mut Vec<u8>) {
+        out.clear();
+        out.extend(pixmap.data().chunks_exact(4).map(|p| self.lut[key(p[0], p[1], p[2])]));
+    }
+}

@@ -1,0 +1,376 @@
+//! Animations: frames at exact frame times from the integrator's dense output, rendered with
+//! the scene renderer and written as GIF (fixed palette) and/or MP4 (through `ffmpeg`).
+
+use std::borrow::Cow;
+use std::fs::File;
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Stdio};
+
+use anyhow::{Context, Result, anyhow, bail};
+use indicatif::ProgressBar;
+use rotpend_core::model::{Model, Point3, State};
+use rotpend_core::ode::Solver;
+use serde::{Deserialize, Serialize};
+
+use super::palette::{Quantizer, TRANSPARENT};
+use super::scene::{Overlay, SceneRenderer, ViewFrame, ViewSpec};
+use crate::scenario::Scenario;
+
+/// Which files an animation is written to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum VideoFormat {
+    /// `animation.gif`.
+    Gif,
+    /// `animation.mp4`, through ffmpeg.
+    Mp4,
+    /// Both.
+    Both,
+    /// No animation.
+    None,
+}
+
+impl VideoFormat {
+    fn gif(self) -> bool {
+        matches!(self, VideoFormat::Gif | VideoFormat::Both)
+    }
+    fn mp4(self) -> bool {
+        matches!(self, VideoFormat::Mp4 | VideoFormat::Both)
+    }
+}
+
+/// Longest trail sample spacing, s of simulated time (the trail is sampled finer than frames).
+const TRAIL_SPACING: f64 = 0.01;
+
+/// How to make the animation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct VideoOptions {
+    /// Files to write.
+    pub format: VideoFormat,
+    /// Camera frame.
+    pub view: ViewFrame,
+    /// Camera azimuth and elevation, degrees; `None` picks the view's default.
+    pub camera_deg: Option<(f64, f64)>,
+    /// Frame size, px.
+    pub width: u32,
+    /// Frame size, px.
+    pub height: u32,
+    /// Frames per second of playback.
+    pub fps: f64,
+    /// Simulated seconds per second of playback.
+    pub speed: f64,
+    /// Length of the tip's trail, simulated seconds.
+    pub trail_secs: f64,
+}
+
+impl Default for VideoOptions {
+    fn default() -> Self {
+        Self {
+            format: VideoFormat::Gif,
+            view: ViewFrame::World,
+            camera_deg: None,
+            width: 640,
+            height: 640,
+            fps: 30.0,
+            speed: 1.0,
+            trail_secs: 2.0,
+        }
+    }
+}
+
+impl VideoOptions {
+    /// Camera azimuth and elevation, rad.
+    pub fn camera(&self) -> (f64, f64) {
+        let (az, el) = self.camera_deg.unwrap_or(match self.view {
+            ViewFrame::World => (35.0, 16.0),
+            ViewFrame::Pole => (0.0, 10.0),
+        });
+        (az.to_radians(), el.to_radians())
+    }
+
+    /// Checks what cannot be checked by the flag parsers alone (run before any output exists).
+    pub fn validate(&self) -> Result<()> {
+        if self.format.mp4() {
+            if self.width % 2 == 1 || self.height % 2 == 1 {
+                bail!("--size: MP4 (yuv420p) needs an even width and height (got {}x{})", self.width, self.height);
+            }
+            ffmpeg_available()?;
+        }
+        Ok(())
+    }
+
+    /// Number of frames for a run of `t_end` s: one every `speed / fps` simulated seconds,
+    /// from t = 0 to the last frame time not after `t_end`.
+    pub fn frame_count(&self, t_end: f64) -> u64 {
+        (t_end * self.fps / self.speed + 1e-9).floor() as u64 + 1
+    }
+
+    /// Playback delay of frame `k` in centiseconds, spread so that the first `k + 1` frames
+    /// last `round(100 (k + 1) / fps)` cs in all (GIF delays are whole centiseconds).
+    pub fn gif_delay(&self, k: u64) -> u16 {
+        let end = |i: u64| (100.0 * i as f64 / self.fps).round() as i64;
+        (end(k + 1) - end(k)).clamp(1, u16::MAX as i64) as u16
+    }
+}
+
+/// Fails with an installation hint when `ffmpeg` cannot be started.
+pub fn ffmpeg_available() -> Result<()> {
+    match Command::new("ffmpeg").arg("-version").stdout(Stdio::null()).stderr(Stdio::null()).status() {
+        Ok(s) if s.success() => Ok(()),
+        _ => bail!(
+            "--video mp4: the ffmpeg program is not on PATH; install it (Debian/Ubuntu: apt-get install ffmpeg; macOS: brew install ffmpeg) or use --video gif"
+        ),
+    }
+}
+
+/// What was written, for the summary.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct AnimationInfo {
+    pub files: Vec<String>,
+    pub frames: u64,
+    pub fps: f64,
+    pub speed: f64,
+    pub view: String,
+    pub width: u32,
+    pub height: u32,
+}
+
+/// The states an animation needs: every trail sample, with frames every `substeps` samples.
+struct Samples {
+    times: Vec<f64>,
+    states: Vec<State>,
+    substeps: usize,
+}
+
+fn sample(model: &Model, scenario: &Scenario, opts: &VideoOptions) -> Result<Samples> {
+    let frames = opts.frame_count(scenario.spec.t_end);
+    let dt_frame = opts.speed / opts.fps;
+    let substeps = (dt_frame / TRAIL_SPACING).ceil().max(1.0) as usize;
+    let dt = dt_frame / substeps as f64;
+    let count = (frames as usize - 1) * substeps + 1;
+    let mut solver = Solver::new(*model, 0.0, scenario.initial.to_array(), scenario.spec.t_end, scenario.spec.solver)?;
+    let mut times = Vec::with_capacity(count);
+    let mut states = Vec::with_capacity(count);
+    for j in 0..count {
+        // Frame k sits exactly at k · speed / fps.
+        let t = if j % substeps == 0 { (j / substeps) as f64 * dt_frame } else { j as f64 * dt };
+        let t = t.min(scenario.spec.t_end);
+        states.push(State::from_array(&solver.advance_to(t)?));
+        times.push(t);
+    }
+    Ok(Samples { times, states, substeps })
+}
+
+/// Renders the animation of `scenario` into `dir` (a staging folder).
+pub fn render(
+    model: &Model,
+    scenario: &Scenario,
+    dir: &Path,
+    opts: &VideoOptions,
+    progress: &ProgressBar,
+) -> Result<AnimationInfo> {
+    let samples = sample(model, scenario, opts).with_context(|| format!("{}: animation", scenario.name))?;
+    let (azimuth, elevation) = opts.camera();
+    let view = ViewSpec { frame: opts.view, azimuth, elevation, width: opts.width, height: opts.height };
+    let mut scene = SceneRenderer::new(*model, view, &scenario.name);
+    let tips: Vec<Point3> =
+        samples.times.iter().zip(&samples.states).map(|(t, s)| scene.view_positions(*t, s).tip).collect();
+    let frames = opts.frame_count(scenario.spec.t_end);
+    let trail_samples = (opts.trail_secs / (opts.speed / opts.fps / samples.substeps as f64)).round() as usize;
+    let draw = |scene: &mut SceneRenderer, pixmap: &mut tiny_skia::Pixmap, k: u64| {
+        let j = k as usize * samples.substeps;
+        let s = &samples.states[j];
+        let overlay = Overlay { t: samples.times[j], jacobi: model.energies(s).jacobi };
+        scene.render(pixmap, s, overlay, &tips[j.saturating_sub(trail_samples)..=j]);
+    };
+
+    let mut files = Vec::new();
+    let mut gif = None;
+    let mut quantizer = None;
+    if opts.format.gif() {
+        // One palette for the whole animation, from frames spread over it.
+        let picks: Vec<u64> = (0..6).map(|i| i * (frames - 1) / 5).collect();
+        let sample_frames: Vec<_> = picks
+            .iter()
+            .map(|&k| {
+                let mut p = scene.new_pixmap();
+                draw(&mut scene, &mut p, k);
+                p
+            })
+            .collect();
+        let q = Quantizer::from_samples(&sample_frames);
+        gif = Some(GifOut::create(&dir.join("animation.gif"), opts, q.palette())?);
+        quantizer = Some(q);
+        files.push("animation.gif".to_string());
+    }
+    let mut mp4 = if opts.format.mp4() {
+        files.push("animation.mp4".to_string());
+        Some(Mp4Out::spawn(&dir.join("animation.mp4"), opts)?)
+    } else {
+        None
+    };
+
+    let mut pixmap = scene.new_pixmap();
+    let mut indices = Vec::new();
+    for k in 0..frames {
+        draw(&mut scene, &mut pixmap, k);
+        if let (Some(g), Some(q)) = (gif.as_mut(), quantizer.as_ref()) {
+            q.indices(&pixmap, &mut indices);
+            g.write(&indices, opts.gif_delay(k))?;
+        }
+        if let Some(m) = mp4.as_mut() {
+            m.write(pixmap.data())?;
+        }
+        progress.inc(1);
+    }
+    if let Some(g) = gif {
+        g.finish()?;
+    }
+    if let Some(m) = mp4 {
+        m.finish()?;
+    }
+    let view = match opts.view {
+        ViewFrame::World => "world",
+        ViewFrame::Pole => "pole",
+    };
+    Ok(AnimationInfo {
+        files,
+        frames,
+        fps: opts.fps,
+        speed: opts.speed,
+        view: view.into(),
+        width: opts.width,
+        height: opts.height,
+    })
+}
+
+/// Writes frames as the rectangle that changed since the previous frame, unchanged pixels inside
+/// it transparent: the usual GIF optimization, which cuts size and encoding time several-fold.
+struct GifOut {
+    path: PathBuf,
+    encoder: gif::Encoder<BufWriter<File>>,
+    width: u16,
+    height: u16,
+    previous: Vec<u8>,
+    patch: Vec<u8>,
+}
+
+impl GifOut {
+    fn create(path: &Path, opts: &VideoOptions, palette: &[u8]) -> Result<Self> {
+        let file = File::create(path).with_context(|| format!("{}: cannot create", path.display()))?;
+        let (width, height) = (opts.width as u16, opts.height as u16);
+        let mut encoder = gif::Encoder::new(BufWriter::with_capacity(1 << 20, file), width, height, palette)
+            .map_err(|e| anyhow!("{}: {e}", path.display()))?;
+        encoder.set_repeat(gif::Repeat::Infinite).map_err(|e| anyhow!("{}: {e}", path.display()))?;
+        Ok(Self { path: path.to_path_buf(), encoder, width, height, previous: Vec::new(), patch: Vec::new() })
+    }
+
+    fn write(&mut self, indices: &[u8], delay: u16) -> Result<()> {
+        let (w, h) = (self.width as usize, self.height as usize);
+        let frame = if self.previous.len() != indices.len() {
+            gif::Frame {
+                width: self.width,
+                height: self.height,
+                buffer: Cow::Borrowed(indices),
+                delay,
+                ..gif::Frame::default()
+            }
+        } else {
+            // Bounding box of the change.
+            let (mut x0, mut y0, mut x1, mut y1) = (w, h, 0, 0);
+            for y in 0..h {
+                let (row, prev) = (&indices[y * w..(y + 1) * w], &self.previous[y * w..(y + 1) * w]);
+                if let Some(first) = row.iter().zip(prev).position(|(a, b)| a != b) {
+                    let last = w - 1 - row.iter().rev().zip(prev.iter().rev()).position(|(a, b)| a != b).unwrap_or(0);
+                    (x0, x1, y0, y1) = (x0.min(first), x1.max(last), y0.min(y), y);
+                }
+            }
+            if x0 > x1 {
+                (x0, x1, y0, y1) = (0, 0, 0, 0);
+            }
+            self.patch.clear();
+            for y in y0..=y1 {
+                for x in x0..=x1 {
+                    let (a, b) = (indices[y * w + x], self.previous[y * w + x]);
+                    self.patch.push(if a == b { TRANSPARENT } else { a });
+                }
+            }
+            gif::Frame {
+                left: x0 as u16,
+                top: y0 as u16,
+                width: (x1 - x0 + 1) as u16,
+                height: (y1 - y0 + 1) as u16,
+                buffer: Cow::Borrowed(&self.patch),
+                transparent: Some(TRANSPARENT),
+                dispose: gif::DisposalMethod::Keep,
+                delay,
+                ..gif::Frame::default()
+            }
+        };
+        self.encoder.write_frame(&frame).map_err(|e| anyhow!("{}: cannot write: {e}", self.path.display()))?;
+        self.previous.clear();
+        self.previous.extend_from_slice(indices);
+        Ok(())
+    }
+
+    fn finish(self) -> Result<()> {
+        let path = self.path.clone();
+        let mut writer = self.encoder.into_inner().map_err(|e| anyhow!("{}: cannot write: {e}", path.display()))?;
+        writer.flush().with_context(|| format!("{}: cannot write", path.display()))
+    }
+}
+
+struct Mp4Out {
+    path: PathBuf,
+    child: Child,
+}
+
+impl Mp4Out {
+    fn spawn(path: &Path, opts: &VideoOptions) -> Result<Self> {
+        let child = Command::new("ffmpeg")
+            .args(["-loglevel", "error", "-y", "-f", "rawvideo", "-pix_fmt", "rgba", "-s"])
+            .arg(format!("{}x{}", opts.width, opts.height))
+            .arg("-r")
+            .arg(format!("{}", opts.fps))
+            .args([
+                "-i",
+                "-",
+                "-c:v",
+                "libx264",
+                "-preset",
+                "veryfast",
+                "-crf",
+                "20",
+                "-pix_fmt",
+                "yuv420p",
+                "-movflags",
+                "+faststart",
+            ])
+            .arg(path)
+            .stdin(Stdio::piped())
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .spawn()
+            .context("--video mp4: cannot start ffmpeg")?;
+        Ok(Self { path: path.to_path_buf(), child })
+    }
+
+    fn write(&mut self, rgba: &[u8]) -> Result<()> {
+        match self.child.stdin.as_mut() {
+            Some(stdin) => {
+                stdin.write_all(rgba).with_context(|| format!("{}: ffmpeg stopped reading frames", self.path.display()))
+            }
+            None => bail!("{}: ffmpeg has no input", self.path.display()),
+        }
+    }
+
+    fn finish(mut self) -> Result<()> {
+        drop(self.child.stdin.take());
+        let out = self.child.wait_with_output().context("ffmpeg did not finish")?;
+        if !out.status.success() {
+            let msg = String::from_utf8_lossy(&out.stderr).trim().replace('\n', " ");
+            bail!("{}: ffmpeg failed: {msg}", self.path.display());
+        }
+        Ok(())
+    }
+}
