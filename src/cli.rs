@@ -115,15 +115,15 @@ pub struct VideoArgs {
     pub size: (u32, u32),
 
     /// Frames per second of playback.
-    #[arg(long, value_parser = parse_fps, default_value = "30")]
+    #[arg(long, value_parser = parse_fps, default_value = "30", allow_hyphen_values = true)]
     pub fps: f64,
 
     /// Playback speed: simulated seconds per second of video (1 = real time).
-    #[arg(long, value_parser = parse_positive, default_value = "1")]
+    #[arg(long, value_parser = parse_positive, default_value = "1", allow_hyphen_values = true)]
     pub speed: f64,
 
     /// Length of the tip's fading trail, in simulated seconds (0 for none).
-    #[arg(long, value_name = "SECONDS", value_parser = parse_non_negative, default_value = "2")]
+    #[arg(long, value_name = "SECONDS", value_parser = parse_non_negative, default_value = "2", allow_hyphen_values = true)]
     pub trail: f64,
 }
 

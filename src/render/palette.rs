@@ -21,9 +21,15 @@ fn key(r: u8, g: u8, b: u8) -> usize {
 }
 
 impl Quantizer {
-    /// Learns a palette from sample frames.
-    pub fn from_samples(samples: &[Pixmap]) -> Self {
+    /// Learns a palette from sample frames, plus `key_colors` (small but important objects,
+    /// each given weight as if it covered a few thousand pixels).
+    pub fn from_samples(samples: &[Pixmap], key_colors: &[[u8; 3]]) -> Self {
         let mut pixels = Vec::new();
+        for c in key_colors {
+            for _ in 0..3000 {
+                pixels.extend_from_slice(&[c[0], c[1], c[2], 255]);
+            }
+        }
         for s in samples {
             // Every third pixel is plenty for NeuQuant and keeps this quick.
             for px in s.data().chunks_exact(4).step_by(3) {

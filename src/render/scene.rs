@@ -42,7 +42,7 @@ const ROD2: [u8; 3] = [222, 120, 30];
 const BOB: [u8; 3] = [196, 36, 36];
 const JOINT: [u8; 3] = [70, 70, 78];
 const POLE: [u8; 3] = [150, 152, 162];
-const MARKER: [u8; 3] = [240, 186, 30];
+const MARKER: [u8; 3] = [142, 68, 173];
 const FLOOR: [u8; 3] = [226, 222, 212];
 const GRID: [u8; 3] = [186, 181, 170];
 const SKY_TOP: [u8; 3] = [196, 210, 228];
@@ -60,6 +60,18 @@ fn shade(c: [u8; 3], f: f32) -> [u8; 3] {
         (if f >= 1.0 { v + (255.0 - v) * (f - 1.0) } else { v * f }).clamp(0.0, 255.0) as u8
     };
     [m(c[0]), m(c[1]), m(c[2])]
+}
+
+/// Colours of the small objects, with their shading, for the animation's palette.
+pub fn key_colors() -> Vec<[u8; 3]> {
+    let mut out = Vec::new();
+    for c in [ROD1, ROD2, BOB, JOINT, MARKER, POLE] {
+        for f in [0.45, 0.8, 1.0, 1.35, 1.6] {
+            out.push(shade(c, f));
+        }
+    }
+    out.push(INK);
+    out
 }
 
 /// Sizes of the scene, m, scaled to the pendulum's reach `L = l1 + l2`.
@@ -442,4 +454,69 @@ fn fill(pixmap: &mut Pixmap, path: Option<tiny_skia::Path>, shader: Option<Shade
         None => paint.set_color(rgb(fallback, 1.0)),
     }
     pixmap.fill_path(&path, &paint, FillRule::Winding, Transform::identity(), None);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rotpend_core::model::ModelParams;
+
+    fn model(pole_rate: f64) -> Model {
+        ModelParams { pole_rate, ..ModelParams::default() }.validate().unwrap()
+    }
+
+    fn spec(frame: ViewFrame, elevation_deg: f64) -> ViewSpec {
+        ViewSpec { frame, azimuth: 0.6, elevation: elevation_deg.to_radians(), width: 320, height: 320 }
+    }
+
+    fn pixel(p: &Pixmap, x: f64, y: f64) -> [u8; 3] {
+        let i = 4 * (y.round() as usize * p.width() as usize + x.round() as usize);
+        let d = p.data();
+        [d[i], d[i + 1], d[i + 2]]
+    }
+
+    #[test]
+    fn the_tip_is_drawn_where_the_kinematics_puts_it() {
+        let m = model(std::f64::consts::PI);
+        let s = State { theta1: 0.9, theta2: -0.4, theta1_dot: 0.0, theta2_dot: 0.0 };
+        let t = 0.37;
+        let mut scene = SceneRenderer::new(m, spec(ViewFrame::World, 15.0), "test");
+        let mut p = scene.new_pixmap();
+        scene.render(&mut p, &s, Overlay { t, jacobi: 0.0 }, &[]);
+        // The tip from the core's kinematics, projected by the renderer's camera.
+        let tip = scene.camera().project(m.positions(t, &s).tip);
+        let [r, g, b] = pixel(&p, tip.x, tip.y);
+        assert!(r > 120 && g < 90 && b < 90, "tip pixel is the bob's red: {:?}", [r, g, b]);
+        // Another state moves the bob away from that pixel.
+        let other = State { theta1: -0.9, ..s };
+        scene.render(&mut p, &other, Overlay { t, jacobi: 0.0 }, &[]);
+        let [r2, g2, b2] = pixel(&p, tip.x, tip.y);
+        assert!(!(r2 > 120 && g2 < 90 && b2 < 90), "the bob has moved: {:?}", [r2, g2, b2]);
+    }
+
+    #[test]
+    fn pole_view_keeps_the_swing_plane_facing_the_camera() {
+        let m = model(2.0);
+        let s = State { theta1: 1.1, theta2: -0.7, theta1_dot: 0.0, theta2_dot: 0.0 };
+        // The pole view's default azimuth 0 puts the camera on the pole's x axis, the swing
+        // plane's normal; at elevation 0 the plane is exactly perpendicular to the view axis.
+        let pole = SceneRenderer::new(m, ViewSpec { azimuth: 0.0, ..spec(ViewFrame::Pole, 0.0) }, "test");
+        let world = SceneRenderer::new(m, spec(ViewFrame::World, 0.0), "test");
+        let mut world_depths_differ = false;
+        for k in 0..20 {
+            let t = 0.173 * k as f64;
+            // Pole view: every point of the swing plane at the same depth (plane ⟂ view axis),
+            // and the picture of a state does not change with time.
+            let x = pole.view_positions(t, &s);
+            let d = [x.hinge1, x.hinge2, x.tip].map(|p| pole.camera().project(p));
+            assert!((d[0].depth - d[1].depth).abs() < 1e-9 && (d[0].depth - d[2].depth).abs() < 1e-9);
+            let x0 = pole.view_positions(0.0, &s);
+            let d0 = pole.camera().project(x0.tip);
+            assert!((d0.x - d[2].x).abs() < 1e-9 && (d0.y - d[2].y).abs() < 1e-9);
+            let w = world.view_positions(t, &s);
+            let dw = [w.hinge1, w.tip].map(|p| world.camera().project(p));
+            world_depths_differ |= (dw[0].depth - dw[1].depth).abs() > 0.1;
+        }
+        assert!(world_depths_differ, "in the world view the plane turns");
+    }
 }

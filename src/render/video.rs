@@ -198,7 +198,7 @@ pub fn render(
                 p
             })
             .collect();
-        let q = Quantizer::from_samples(&sample_frames);
+        let q = Quantizer::from_samples(&sample_frames, &super::scene::key_colors());
         gif = Some(GifOut::create(&dir.join("animation.gif"), opts, q.palette())?);
         quantizer = Some(q);
         files.push("animation.gif".to_string());
