@@ -84,7 +84,18 @@ pub fn refine(model: &Model, theta1: f64, theta2: f64) -> Option<Equilibrium> {
     for _ in 0..60 {
         let [g1, g2] = model.effective_potential_gradient(x1, x2);
         if g1.abs().max(g2.abs()) <= tol {
-            let (t1, t2) = (wrap_angle(x1), wrap_angle(x2));
+            let snap = |x: f64| {
+                // Land exactly on 0 and π when Newton ends within round-off of them.
+                let w = wrap_angle(x);
+                if w.abs() < 1e-13 {
+                    0.0
+                } else if (w.abs() - PI).abs() < 1e-13 {
+                    PI
+                } else {
+                    w
+                }
+            };
+            let (t1, t2) = (snap(x1), snap(x2));
             return Some(Equilibrium {
                 theta1: t1,
                 theta2: t2,
@@ -105,6 +116,48 @@ pub fn refine(model: &Model, theta1: f64, theta2: f64) -> Option<Equilibrium> {
         x2 -= f * dx2;
     }
     None
+}
+
+/// Seeds per angle of the grid from which [`find_all`] starts Newton's method.
+pub const SEED_GRID: usize = 24;
+/// Two equilibria closer than this (rad, on the torus) are the same.
+pub const SAME_EQUILIBRIUM: f64 = 1e-7;
+
+/// Distance of two points on the torus, rad (largest of the wrapped differences).
+pub fn torus_distance(a: (f64, f64), b: (f64, f64)) -> f64 {
+    wrap_angle(a.0 - b.0).abs().max(wrap_angle(a.1 - b.1).abs())
+}
+
+/// Every relative equilibrium on the torus, found without a starting guess: the four states
+/// (mπ, nπ), which are equilibria at every spin, and Newton's method from a
+/// [`SEED_GRID`]² grid of starts, duplicates merged. Sorted by (θ₁, θ₂).
+pub fn find_all(model: &Model) -> Vec<Equilibrium> {
+    let mut found: Vec<Equilibrium> = Vec::new();
+    let mut add = |eq: Equilibrium| {
+        if !found.iter().any(|f| torus_distance((f.theta1, f.theta2), (eq.theta1, eq.theta2)) < SAME_EQUILIBRIUM) {
+            found.push(eq);
+        }
+    };
+    for (a, b) in [(0.0, 0.0), (0.0, PI), (PI, 0.0), (PI, PI)] {
+        add(Equilibrium {
+            theta1: a,
+            theta2: b,
+            kind: classify(model, a, b),
+            effective_potential: model.effective_potential(a, b),
+        });
+    }
+    for i in 0..SEED_GRID {
+        for j in 0..SEED_GRID {
+            // Cell centres, so no seed sits on a symmetry line.
+            let t1 = -PI + TAU * (i as f64 + 0.5) / SEED_GRID as f64;
+            let t2 = -PI + TAU * (j as f64 + 0.5) / SEED_GRID as f64;
+            if let Some(eq) = refine(model, t1, t2) {
+                add(eq);
+            }
+        }
+    }
+    found.sort_by(|a, b| a.theta1.total_cmp(&b.theta1).then(a.theta2.total_cmp(&b.theta2)));
+    found
 }
 
 /// Largest rate, rad/s, of a state that has come to rest.
@@ -140,6 +193,34 @@ mod tests {
 
     fn model(pole_rate: f64) -> Model {
         ModelParams { pole_rate, ..ModelParams::default() }.validate().unwrap_or_else(|e| panic!("{e}"))
+    }
+
+    #[test]
+    fn equilibria_of_the_report_model() {
+        // Ω = 0 and π: PHYSICS §7.
+        let at0 = find_all(&model(0.0));
+        assert_eq!(at0.len(), 4);
+        assert_eq!(at0.iter().filter(|e| e.kind == EquilibriumKind::Stable).count(), 1);
+        let at_pi = find_all(&model(PI));
+        assert_eq!(at_pi.len(), 6, "{at_pi:?}");
+        let stable: Vec<_> = at_pi.iter().filter(|e| e.kind == EquilibriumKind::Stable).collect();
+        assert_eq!(stable.len(), 2);
+        for e in stable {
+            assert!((e.theta1.abs() - 0.6861586314).abs() < 1e-9 && (e.theta2.abs() - 0.8516059023).abs() < 1e-9);
+        }
+        // Hessian kinds agree with the linearization's eigenvalues.
+        for e in at_pi {
+            let ev =
+                crate::analysis::linear_stability::Linearization::at(&model(PI), e.theta1, e.theta2).eigenvalues(false);
+            let growing = ev.iter().filter(|l| l.re > 1e-6).count();
+            let expected = match e.kind {
+                EquilibriumKind::Stable => 0,
+                EquilibriumKind::Saddle => 1,
+                EquilibriumKind::Maximum => 2,
+                EquilibriumKind::Degenerate => continue,
+            };
+            assert_eq!(growing, expected, "{e:?}: {ev:?}");
+        }
     }
 
     #[test]

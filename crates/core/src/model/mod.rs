@@ -8,6 +8,7 @@ mod dynamics;
 mod effective_potential;
 mod energy;
 mod error;
+mod jacobian;
 mod kinematics;
 mod link;
 mod params;

@@ -8,6 +8,7 @@
 pub mod controller;
 pub mod dense;
 mod error;
+pub mod events;
 mod options;
 mod solver;
 mod stages;

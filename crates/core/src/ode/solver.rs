@@ -142,6 +142,23 @@ impl<S: OdeSystem<N>, const N: usize> Solver<S, N> {
         self.h_next = self.initial_step();
     }
 
+    /// Replaces the state at the current time (a renormalized tangent space, say), keeping the
+    /// step size: the derivative is recomputed and the last step's dense output dropped.
+    pub fn replace_state(&mut self, y: [f64; N]) {
+        self.y = y;
+        self.y_prev = y;
+        self.t_prev = self.t;
+        self.h_last = 0.0;
+        self.f = self.system.rhs(self.t, &y);
+        self.stats.rhs_evals += 1;
+        self.dense = None;
+    }
+
+    /// Time of the start of the last accepted step, s.
+    pub fn t_prev(&self) -> f64 {
+        self.t_prev
+    }
+
     /// Moves the integration bound (not below the current time).
     pub fn set_t_bound(&mut self, t_bound: f64) {
         self.t_bound = t_bound.max(self.t);
