@@ -24,6 +24,162 @@ pub enum Command {
     /// Gather run folders into one HTML page (index.html): an overview, the report's claims
     /// checked against the runs, and a section per run.
     Report(ReportArgs),
+    /// Every relative equilibrium of the scenario's model, with its kind and eigenvalues.
+    Equilibria(EquilibriaArgs),
+    /// Equilibrium branches as Ω varies, with the critical spins where stability changes.
+    Bifurcation(BifurcationArgs),
+    /// Poincaré section: crossings of θ = c, for several starts of the scenario's Jacobi integral.
+    Poincare(PoincareArgs),
+    /// The full Lyapunov spectrum from the variational equations.
+    Lyapunov(LyapunovArgs),
+    /// A grid of runs over one or two scenario keys, in parallel, with a heat map.
+    Sweep(SweepArgs),
+    /// Join the shard folders of a sweep run with --shard into one sweep.
+    Merge(MergeArgs),
+}
+
+/// Which scenario an analysis command studies.
+#[derive(Debug, Args)]
+pub struct ScenarioArgs {
+    /// Scenario file (TOML).
+    #[arg(value_name = "FILE", conflicts_with = "preset")]
+    pub file: Option<PathBuf>,
+
+    /// One of the report's scenarios, 1 to 10.
+    #[arg(long, value_name = "N")]
+    pub preset: Option<u8>,
+
+    /// Override any scenario key by its dotted path (repeatable), e.g. --set model.pole_rate=2*pi.
+    #[arg(long = "set", value_name = "KEY=VALUE", allow_hyphen_values = true)]
+    pub set: Vec<String>,
+
+    /// Print machine-readable JSON on stdout instead of a table.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Where an analysis command writes its files.
+#[derive(Debug, Args)]
+pub struct OutArgs {
+    /// Output folder [default: out/NAME-COMMAND].
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+
+    /// Print nothing but errors (and --json output).
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
+#[derive(Debug, Args)]
+pub struct EquilibriaArgs {
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
+}
+
+#[derive(Debug, Args)]
+pub struct BifurcationArgs {
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
+    #[command(flatten)]
+    pub out: OutArgs,
+
+    /// Range of the pole rate Ω, rad/s, as FROM:TO (expressions allowed, e.g. 0:4*pi).
+    #[arg(long, value_name = "FROM:TO", allow_hyphen_values = true)]
+    pub pole_rate: String,
+
+    /// Continuation steps over the range.
+    #[arg(long, default_value = "400")]
+    pub steps: usize,
+}
+
+#[derive(Debug, Args)]
+pub struct PoincareArgs {
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
+    #[command(flatten)]
+    pub out: OutArgs,
+
+    /// The section, theta1=VALUE or theta2=VALUE (rad; expressions allowed), crossed with the
+    /// angle increasing.
+    #[arg(long, default_value = "theta1=0")]
+    pub section: String,
+
+    /// Number of starts, all with the Jacobi integral of the scenario's start.
+    #[arg(long, default_value = "12")]
+    pub starts: usize,
+
+    /// Integration time per start, s.
+    #[arg(long, value_name = "SECONDS", default_value = "500", allow_hyphen_values = true)]
+    pub t_end: String,
+}
+
+#[derive(Debug, Args)]
+pub struct LyapunovArgs {
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
+    #[command(flatten)]
+    pub out: OutArgs,
+
+    /// Integration time, s.
+    #[arg(long, value_name = "SECONDS", default_value = "1000", allow_hyphen_values = true)]
+    pub t_end: String,
+
+    /// Time between re-orthonormalizations of the tangent vectors, s.
+    #[arg(long, value_name = "SECONDS", default_value = "0.5", allow_hyphen_values = true)]
+    pub every: String,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum MetricArg {
+    /// Which equilibrium the run ends on (basins of attraction; mirror images and 2π windings
+    /// told apart), or "moving".
+    FinalState,
+    /// First time a link passes over the top, s (empty if never).
+    FlipTime,
+    /// Largest Lyapunov exponent over the run, 1/s.
+    Lyapunov,
+    /// max |h − h(0)| over the run's steps, J.
+    JacobiDrift,
+}
+
+#[derive(Debug, Args)]
+pub struct SweepArgs {
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
+    #[command(flatten)]
+    pub out: OutArgs,
+
+    /// A grid axis KEY=FROM:TO:N over a scenario key (N points, ends included), e.g.
+    /// --grid initial.theta1=-pi:pi:256. Give one or two.
+    #[arg(long, value_name = "KEY=FROM:TO:N", required = true, allow_hyphen_values = true)]
+    pub grid: Vec<String>,
+
+    /// What to record for each run.
+    #[arg(long, value_enum)]
+    pub metric: MetricArg,
+
+    /// Length of each run, s [default: the scenario's simulate.t_end].
+    #[arg(long, value_name = "SECONDS", allow_hyphen_values = true)]
+    pub t_end: Option<String>,
+
+    /// Worker threads [default: all cores]. Results do not depend on it.
+    #[arg(long)]
+    pub threads: Option<usize>,
+
+    /// Run only part K of N (1-based, interleaved points), for array jobs; join with `rotpend merge`.
+    #[arg(long, value_name = "K/N")]
+    pub shard: Option<String>,
+}
+
+#[derive(Debug, Args)]
+pub struct MergeArgs {
+    /// Shard folders written by `rotpend sweep --shard K/N`.
+    #[arg(value_name = "SHARD_DIR", required = true)]
+    pub shards: Vec<PathBuf>,
+
+    /// Output folder for the joined sweep.
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
 }
 
 #[derive(Debug, Args)]

@@ -17,5 +17,11 @@ pub fn run(cli: cli::Cli) -> Result<()> {
         cli::Command::Run(args) => commands::run::run(args),
         cli::Command::Presets(args) => commands::presets::presets(args),
         cli::Command::Report(args) => commands::report::report(args),
+        cli::Command::Equilibria(args) => commands::equilibria::equilibria(args),
+        cli::Command::Bifurcation(args) => commands::bifurcation::bifurcation(args),
+        cli::Command::Poincare(args) => commands::poincare::poincare(args),
+        cli::Command::Lyapunov(args) => commands::lyapunov::lyapunov(args),
+        cli::Command::Sweep(args) => commands::sweep::sweep(args),
+        cli::Command::Merge(args) => commands::sweep::merge(args),
     }
 }

@@ -1,5 +1,11 @@
 //! One module per subcommand.
 
+pub mod bifurcation;
+pub mod common;
+pub mod equilibria;
+pub mod lyapunov;
+pub mod poincare;
 pub mod presets;
 pub mod report;
 pub mod run;
+pub mod sweep;

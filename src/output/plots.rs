@@ -12,7 +12,7 @@ use rotpend_core::simulate::Sample;
 
 /// DejaVu Sans (see `assets/fonts/DejaVu-LICENSE.txt`).
 pub const FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
-const FONT_FAMILY: &str = "sans-serif";
+pub(crate) const FONT_FAMILY: &str = "sans-serif";
 /// Most points kept per series: plots of long runs are decimated, the CSV never is.
 pub const MAX_PLOT_POINTS: u64 = 6000;
 /// Picture size, px.
@@ -20,7 +20,7 @@ const SIZE: (u32, u32) = (1200, 900);
 
 static REGISTER: Once = Once::new();
 
-fn register_font() {
+pub(crate) fn register_font() {
     REGISTER.call_once(|| {
         // The bundled font is valid; if registration failed, text would be missing, not wrong.
         let _ = plotters::style::register_font(FONT_FAMILY, FontStyle::Normal, FONT);
@@ -51,19 +51,64 @@ impl PlotData {
     }
 }
 
-/// One curve.
-struct Series {
-    label: &'static str,
-    color: RGBColor,
-    dashed: bool,
-    points: Vec<(f64, f64)>,
+/// How a series is drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Style {
+    /// A solid line.
+    Line,
+    /// A dashed line.
+    Dashed,
+    /// Dots.
+    Points,
 }
 
-/// One panel: curves sharing a y axis.
-struct Panel {
-    y_label: &'static str,
-    series: Vec<Series>,
+/// One curve or point cloud.
+#[derive(Debug, Clone)]
+pub struct Series {
+    /// Legend text (empty: not in the legend).
+    pub label: String,
+    /// Colour.
+    pub color: RGBColor,
+    /// How it is drawn.
+    pub style: Style,
+    /// The data.
+    pub points: Vec<(f64, f64)>,
 }
+
+/// One panel: curves sharing axes.
+#[derive(Debug, Clone)]
+pub struct Panel {
+    /// x axis title.
+    pub x_label: String,
+    /// y axis title.
+    pub y_label: String,
+    /// The curves.
+    pub series: Vec<Series>,
+    /// Points to mark with a ring (critical points, say).
+    pub markers: Vec<(f64, f64)>,
+    /// Show the legend.
+    pub legend: bool,
+}
+
+impl Panel {
+    fn time(y_label: &str, series: Vec<Series>) -> Self {
+        Self { x_label: "time t (s)".into(), y_label: y_label.into(), series, markers: Vec::new(), legend: true }
+    }
+}
+
+/// A qualitative colour cycle (matplotlib's "tab10").
+pub const CYCLE: [RGBColor; 10] = [
+    RGBColor(31, 119, 180),
+    RGBColor(255, 127, 14),
+    RGBColor(44, 160, 44),
+    RGBColor(214, 39, 40),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
+    RGBColor(127, 127, 127),
+    RGBColor(188, 189, 34),
+    RGBColor(23, 190, 207),
+];
 
 const BLUE: RGBColor = RGBColor(31, 119, 180);
 const ORANGE: RGBColor = RGBColor(255, 127, 14);
@@ -72,27 +117,28 @@ const RED: RGBColor = RGBColor(214, 39, 40);
 const PURPLE: RGBColor = RGBColor(148, 103, 189);
 const BROWN: RGBColor = RGBColor(140, 86, 75);
 
-fn series(data: &PlotData, label: &'static str, color: RGBColor, dashed: bool, f: impl Fn(&Sample) -> f64) -> Series {
-    Series { label, color, dashed, points: data.samples.iter().map(|s| (s.t, f(s))).collect() }
+fn series(data: &PlotData, label: &str, color: RGBColor, dashed: bool, f: impl Fn(&Sample) -> f64) -> Series {
+    let style = if dashed { Style::Dashed } else { Style::Line };
+    Series { label: label.into(), color, style, points: data.samples.iter().map(|s| (s.t, f(s))).collect() }
 }
 
 /// Writes `states.png` and `states.svg`.
 pub fn states(dir: &Path, title: &str, data: &PlotData) -> Result<()> {
     let panels = [
-        Panel {
-            y_label: "angle (rad)",
-            series: vec![
+        Panel::time(
+            "angle (rad)",
+            vec![
                 series(data, "θ₁", BLUE, false, |s| s.state.theta1),
                 series(data, "θ₂", ORANGE, false, |s| s.state.theta2),
             ],
-        },
-        Panel {
-            y_label: "angular rate (rad/s)",
-            series: vec![
+        ),
+        Panel::time(
+            "angular rate (rad/s)",
+            vec![
                 series(data, "dθ₁/dt", BLUE, false, |s| s.state.theta1_dot),
                 series(data, "dθ₂/dt", ORANGE, false, |s| s.state.theta2_dot),
             ],
-        },
+        ),
     ];
     draw_both(dir, "states", title, &panels)
 }
@@ -100,28 +146,29 @@ pub fn states(dir: &Path, title: &str, data: &PlotData) -> Result<()> {
 /// Writes `energy.png` and `energy.svg`.
 pub fn energy(dir: &Path, title: &str, data: &PlotData) -> Result<()> {
     let panels = [
-        Panel {
-            y_label: "energy (J)",
-            series: vec![
+        Panel::time(
+            "energy (J)",
+            vec![
                 series(data, "T  kinetic", BLUE, false, |s| s.energies.kinetic),
                 series(data, "V  potential", ORANGE, false, |s| s.energies.potential),
                 series(data, "E = T + V", GREEN, false, |s| s.energies.energy),
                 series(data, "h  Jacobi integral", RED, false, |s| s.energies.jacobi),
             ],
-        },
-        Panel {
-            y_label: "work since t = 0 (J)",
-            series: vec![
+        ),
+        Panel::time(
+            "work since t = 0 (J)",
+            vec![
                 series(data, "W_motor", PURPLE, false, |s| s.motor_work),
                 series(data, "W_diss", BROWN, false, |s| s.dissipated_work),
                 series(data, "E − E(0)", GREEN, true, |s| s.energies.energy - data.samples[0].energies.energy),
             ],
-        },
+        ),
     ];
     draw_both(dir, "energy", title, &panels)
 }
 
-fn draw_both(dir: &Path, stem: &str, title: &str, panels: &[Panel]) -> Result<()> {
+/// Writes `stem.png` and `stem.svg` in `dir`: the panels stacked under one title.
+pub fn draw_both(dir: &Path, stem: &str, title: &str, panels: &[Panel]) -> Result<()> {
     register_font();
     let png = dir.join(format!("{stem}.png"));
     {
@@ -138,12 +185,15 @@ fn draw_both(dir: &Path, stem: &str, title: &str, panels: &[Panel]) -> Result<()
     Ok(())
 }
 
-/// y range of a panel with a 5 % margin (and a minimum height, so a flat line shows as flat).
-fn y_range(panel: &Panel) -> (f64, f64) {
+/// Range of one coordinate of a panel's data with a 5 % margin (and a minimum width, so a flat
+/// line shows as flat).
+fn range(panel: &Panel, pick: impl Fn(&(f64, f64)) -> f64) -> (f64, f64) {
     let (lo, hi) = panel
         .series
         .iter()
-        .flat_map(|s| s.points.iter().map(|p| p.1))
+        .flat_map(|s| s.points.iter())
+        .chain(&panel.markers)
+        .map(&pick)
         .filter(|v| v.is_finite())
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
     if !lo.is_finite() {
@@ -160,41 +210,56 @@ fn draw<DB: DrawingBackend>(
 ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
     root.fill(&WHITE)?;
     let root = root.titled(title, (FONT_FAMILY, 24))?;
-    let t_end = panels[0].series[0].points.last().map_or(1.0, |p| p.0).max(1e-9);
     for (area, panel) in root.split_evenly((panels.len(), 1)).iter().zip(panels) {
-        let (y0, y1) = y_range(panel);
+        let (y0, y1) = range(panel, |p| p.1);
+        let (x0, x1) = if panel.x_label.starts_with("time") {
+            (0.0, panel.series.iter().filter_map(|s| s.points.last()).map(|p| p.0).fold(1e-9, f64::max))
+        } else {
+            range(panel, |p| p.0)
+        };
         let mut chart = ChartBuilder::on(area)
             .margin(12)
             .x_label_area_size(45)
             .y_label_area_size(80)
-            .build_cartesian_2d(0.0..t_end, y0..y1)?;
+            .build_cartesian_2d(x0..x1, y0..y1)?;
         chart
             .configure_mesh()
-            .x_desc("time t (s)")
-            .y_desc(panel.y_label)
+            .x_desc(panel.x_label.as_str())
+            .y_desc(panel.y_label.as_str())
             .label_style((FONT_FAMILY, 16))
             .axis_desc_style((FONT_FAMILY, 18))
             .light_line_style(RGBColor(235, 235, 235))
             .draw()?;
         for s in &panel.series {
             let style = ShapeStyle::from(&s.color).stroke_width(2);
-            let anno = if s.dashed {
-                chart.draw_series(DashedLineSeries::new(s.points.iter().copied(), 8, 6, style))?
-            } else {
-                chart.draw_series(LineSeries::new(s.points.iter().copied(), style))?
+            let anno = match s.style {
+                Style::Dashed => chart.draw_series(DashedLineSeries::new(s.points.iter().copied(), 8, 6, style))?,
+                Style::Line => chart.draw_series(LineSeries::new(s.points.iter().copied(), style))?,
+                Style::Points => {
+                    let fill = ShapeStyle::from(&s.color).filled();
+                    chart.draw_series(s.points.iter().map(|&p| Circle::new(p, 2, fill)))?
+                }
             };
-            let c = s.color;
-            anno.label(s.label).legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 24, y)], ShapeStyle::from(&c).stroke_width(3))
-            });
+            if !s.label.is_empty() {
+                let c = s.color;
+                anno.label(s.label.as_str()).legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 24, y)], ShapeStyle::from(&c).stroke_width(3))
+                });
+            }
         }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .background_style(WHITE.mix(0.85))
-            .border_style(RGBColor(180, 180, 180))
-            .label_font((FONT_FAMILY, 16))
-            .draw()?;
+        if !panel.markers.is_empty() {
+            let ring = ShapeStyle::from(&BLACK).stroke_width(2);
+            chart.draw_series(panel.markers.iter().map(|&p| Circle::new(p, 7, ring)))?;
+        }
+        if panel.legend && panel.series.iter().any(|s| !s.label.is_empty()) {
+            chart
+                .configure_series_labels()
+                .position(SeriesLabelPosition::UpperRight)
+                .background_style(WHITE.mix(0.85))
+                .border_style(RGBColor(180, 180, 180))
+                .label_font((FONT_FAMILY, 16))
+                .draw()?;
+        }
     }
     Ok(())
 }

@@ -1,0 +1,57 @@
+//! What the analysis commands share: the scenario they study, `--set`, output folders, numbers.
+
+use std::path::PathBuf;
+
+use anyhow::{Result, anyhow, bail};
+
+use crate::cli::{OutArgs, ScenarioArgs};
+use crate::scenario::{self, Preset, Scenario, Source};
+
+/// `KEY=VALUE` pairs of `--set`.
+pub fn parse_set(set: &[String]) -> Result<Vec<(String, String)>> {
+    set.iter()
+        .map(|pair| {
+            let (k, v) = pair
+                .split_once('=')
+                .ok_or_else(|| anyhow!("--set {pair}: expected KEY=VALUE, e.g. --set model.pole_rate=2*pi"))?;
+            Ok((k.trim().to_string(), v.trim().to_string()))
+        })
+        .collect()
+}
+
+/// The scenario of an analysis command (a file or a preset, with `--set` applied).
+pub fn load(args: &ScenarioArgs, extra: &[(String, String)]) -> Result<Scenario> {
+    let mut overrides = parse_set(&args.set)?;
+    overrides.extend_from_slice(extra);
+    let source = match (&args.file, args.preset) {
+        (Some(path), None) => Source::File(path),
+        (None, Some(n)) => Source::Preset(Preset::get(n).map_err(|e| anyhow!(e))?),
+        _ => bail!("give a scenario FILE or --preset N"),
+    };
+    scenario::load(&source, &overrides)
+}
+
+/// `--out`, or `out/NAME-COMMAND`.
+pub fn out_dir(out: &OutArgs, scenario: &Scenario, command: &str) -> PathBuf {
+    out.out.clone().unwrap_or_else(|| PathBuf::from("out").join(format!("{}-{command}", scenario.name)))
+}
+
+/// A number given on the command line, as an expression (`pi/3`, `1e3`), finite.
+pub fn number(flag: &str, text: &str) -> Result<f64> {
+    scenario::expr::evaluate(text).map_err(|e| anyhow!("{flag}: {e}"))
+}
+
+/// A number that must be > 0.
+pub fn positive(flag: &str, text: &str) -> Result<f64> {
+    let v = number(flag, text)?;
+    if v <= 0.0 {
+        bail!("{flag}: must be > 0 (got {v})");
+    }
+    Ok(v)
+}
+
+/// Prints a value as pretty JSON on stdout.
+pub fn print_json(value: &impl serde::Serialize) -> Result<()> {
+    println!("{}", serde_json::to_string_pretty(value)?);
+    Ok(())
+}
