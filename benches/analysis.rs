@@ -9,14 +9,14 @@
 use std::time::Instant;
 
 use clap::Parser;
-use rotpend::cli::Cli;
+use rotpend_app::cli::Cli;
 
 fn run(args: &[&str]) -> f64 {
     let mut all = vec!["rotpend"];
     all.extend_from_slice(args);
     let cli = Cli::parse_from(all);
     let t = Instant::now();
-    rotpend::run(cli).unwrap();
+    rotpend_app::run(cli).unwrap();
     t.elapsed().as_secs_f64()
 }
 

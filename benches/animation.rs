@@ -9,9 +9,9 @@
 use std::time::Instant;
 
 use indicatif::ProgressBar;
-use rotpend::render::scene::ViewFrame;
-use rotpend::render::video::{self, VideoFormat, VideoOptions};
-use rotpend::scenario::{self, Preset, Source};
+use rotpend_app::render::scene::ViewFrame;
+use rotpend_app::render::video::{self, VideoFormat, VideoOptions};
+use rotpend_app::scenario::{self, Preset, Source};
 
 fn render(view: ViewFrame) -> u64 {
     let mut s = scenario::load(&Source::Preset(Preset::get(3).unwrap()), &[]).unwrap();

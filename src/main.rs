@@ -6,7 +6,7 @@ use clap::Parser;
 use clap::error::ErrorKind;
 
 fn main() -> ExitCode {
-    let cli = match rotpend::cli::Cli::try_parse() {
+    let cli = match rotpend_app::cli::Cli::try_parse() {
         Ok(cli) => cli,
         Err(e)
             if matches!(
@@ -30,7 +30,12 @@ fn main() -> ExitCode {
             return ExitCode::from(2);
         }
     };
-    match rotpend::run(cli) {
+    let result = match cli.command {
+        #[cfg(feature = "viewer")]
+        rotpend_app::cli::Command::View(args) => rotpend_viewer::run(&args),
+        _ => rotpend_app::run(cli),
+    };
+    match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             // One line: the error and its causes, joined by ": ".

@@ -1,6 +1,7 @@
-//! The `rotpend` application: scenario files, the command line, CSV/JSON output and plots, on
-//! top of the physics in [`rotpend_core`]. The binary in `main.rs` only maps [`run`]'s result
-//! to an exit code.
+//! The `rotpend` application: scenario files, the command line, CSV/JSON output, plots,
+//! animations and reports, on top of the physics in [`rotpend_core`]. The `rotpend` binary only
+//! maps [`run`]'s result to an exit code (and hands `view` to the viewer crate when built with
+//! it).
 
 pub mod cli;
 pub mod commands;
@@ -23,5 +24,8 @@ pub fn run(cli: cli::Cli) -> Result<()> {
         cli::Command::Lyapunov(args) => commands::lyapunov::lyapunov(args),
         cli::Command::Sweep(args) => commands::sweep::sweep(args),
         cli::Command::Merge(args) => commands::sweep::merge(args),
+        cli::Command::View(_) => anyhow::bail!(
+            "view: this rotpend was built without the desktop viewer; build and start it with `cargo run --release --features viewer -- view --preset 3`"
+        ),
     }
 }

@@ -36,6 +36,37 @@ pub enum Command {
     Sweep(SweepArgs),
     /// Join the shard folders of a sweep run with --shard into one sweep.
     Merge(MergeArgs),
+    /// Open the desktop viewer: the pendulum live in 3-D with linked plots and controls
+    /// (needs a build with `--features viewer`).
+    View(ViewArgs),
+}
+
+#[derive(Debug, Args)]
+pub struct ViewArgs {
+    /// Scenario file (TOML).
+    #[arg(value_name = "FILE", conflicts_with = "preset")]
+    pub file: Option<PathBuf>,
+
+    /// One of the report's scenarios, 1 to 10 [default: 3].
+    #[arg(long, value_name = "N")]
+    pub preset: Option<u8>,
+
+    /// Override any scenario key by its dotted path (repeatable).
+    #[arg(long = "set", value_name = "KEY=VALUE", allow_hyphen_values = true)]
+    pub set: Vec<String>,
+
+    /// Window size in pixels.
+    #[arg(long, value_name = "WxH", value_parser = parse_size, default_value = "1280x800")]
+    pub size: (u32, u32),
+
+    /// Take screenshots after these many seconds of wall time (comma-separated), write them as
+    /// DIR/shot-1.png, DIR/shot-2.png …, print the frame rate and exit (for tests).
+    #[arg(long, value_name = "DIR", hide = true)]
+    pub screenshot: Option<PathBuf>,
+
+    /// Wall-clock times of the screenshots, seconds.
+    #[arg(long, value_name = "T1,T2,…", default_value = "1,2", hide = true)]
+    pub screenshot_at: String,
 }
 
 /// Which scenario an analysis command studies.

@@ -62,6 +62,31 @@ fn shade(c: [u8; 3], f: f32) -> [u8; 3] {
     [m(c[0]), m(c[1]), m(c[2])]
 }
 
+/// Landmark positions at time `t` in the frame a camera is fixed in: the world (the pole turned
+/// by Ω t) or the pole's own frame.
+pub fn view_positions(model: &Model, frame: ViewFrame, t: f64, s: &State) -> Positions {
+    match frame {
+        ViewFrame::World => model.positions(t, s),
+        ViewFrame::Pole => model.positions_at_pole_angle(0.0, s),
+    }
+}
+
+/// Angle of the pole (its marker) and of the floor in a view frame at time `t`, rad.
+pub fn view_angles(model: &Model, frame: ViewFrame, t: f64) -> (f64, f64) {
+    let phi = model.pole_rate() * t;
+    match frame {
+        ViewFrame::World => (phi, 0.0),
+        ViewFrame::Pole => (0.0, -phi),
+    }
+}
+
+/// The camera target and distance that frame a pendulum of reach `L = l1 + l2`, m.
+pub fn camera_framing(model: &Model) -> (Point3, f64) {
+    let p = model.params();
+    let reach = p.link1.l + p.link2.l;
+    (Point3 { x: 0.0, y: 0.0, z: -0.42 * reach }, 3.6 * reach)
+}
+
 /// Colours of the small objects, with their shading, for the animation's palette.
 pub fn key_colors() -> Vec<[u8; 3]> {
     let mut out = Vec::new();
@@ -127,10 +152,9 @@ impl SceneRenderer {
     /// A renderer for `model` seen as `view`; `title` goes in the top-right corner.
     pub fn new(model: Model, view: ViewSpec, title: &str) -> Self {
         let p = model.params();
-        let reach = p.link1.l + p.link2.l;
-        let geometry = Geometry::for_reach(reach);
-        let target = Point3 { x: 0.0, y: 0.0, z: -0.42 * reach };
-        let camera = Camera::orbit(target, 3.6 * reach, view.azimuth, view.elevation, view.width, view.height);
+        let geometry = Geometry::for_reach(p.link1.l + p.link2.l);
+        let (target, distance) = camera_framing(&model);
+        let camera = Camera::orbit(target, distance, view.azimuth, view.elevation, view.width, view.height);
         let font_px = (view.height as f32 / 36.0).clamp(9.0, 28.0);
         let mut renderer = Self {
             model,
@@ -168,19 +192,12 @@ impl SceneRenderer {
 
     /// Landmark positions at time `t` in the frame the camera is fixed in.
     pub fn view_positions(&self, t: f64, s: &State) -> Positions {
-        match self.view.frame {
-            ViewFrame::World => self.model.positions(t, s),
-            ViewFrame::Pole => self.model.positions_at_pole_angle(0.0, s),
-        }
+        view_positions(&self.model, self.view.frame, t, s)
     }
 
     /// Angle of the pole (its marker) and of the floor in the view frame at time `t`, rad.
     fn angles(&self, t: f64) -> (f64, f64) {
-        let phi = self.model.pole_rate() * t;
-        match self.view.frame {
-            ViewFrame::World => (phi, 0.0),
-            ViewFrame::Pole => (0.0, -phi),
-        }
+        view_angles(&self.model, self.view.frame, t)
     }
 
     /// Draws the frame at time `t` in state `s`; `trail` holds earlier tip positions in the view

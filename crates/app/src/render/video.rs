@@ -170,13 +170,51 @@ pub fn render(
     progress: &ProgressBar,
 ) -> Result<AnimationInfo> {
     let samples = sample(model, scenario, opts).with_context(|| format!("{}: animation", scenario.name))?;
+    let gif = opts.format.gif().then(|| dir.join("animation.gif"));
+    let mp4 = opts.format.mp4().then(|| dir.join("animation.mp4"));
+    encode(model, &scenario.name, &samples, opts, gif.as_deref(), mp4.as_deref(), progress)
+}
+
+/// Writes a GIF of given frames (`(t, state)` at `opts.fps`, e.g. recorded by the viewer).
+pub fn write_gif(
+    model: &Model,
+    title: &str,
+    frames: &[(f64, State)],
+    opts: &VideoOptions,
+    path: &Path,
+) -> Result<AnimationInfo> {
+    if frames.is_empty() {
+        bail!("{}: nothing recorded", path.display());
+    }
+    let samples = Samples {
+        times: frames.iter().map(|f| f.0).collect(),
+        states: frames.iter().map(|f| f.1).collect(),
+        substeps: 1,
+    };
+    encode(model, title, &samples, opts, Some(path), None, &ProgressBar::hidden())
+}
+
+fn encode(
+    model: &Model,
+    title: &str,
+    samples: &Samples,
+    opts: &VideoOptions,
+    gif_path: Option<&Path>,
+    mp4_path: Option<&Path>,
+    progress: &ProgressBar,
+) -> Result<AnimationInfo> {
     let (azimuth, elevation) = opts.camera();
     let view = ViewSpec { frame: opts.view, azimuth, elevation, width: opts.width, height: opts.height };
-    let mut scene = SceneRenderer::new(*model, view, &scenario.name);
+    let mut scene = SceneRenderer::new(*model, view, title);
     let tips: Vec<Point3> =
         samples.times.iter().zip(&samples.states).map(|(t, s)| scene.view_positions(*t, s).tip).collect();
-    let frames = opts.frame_count(scenario.spec.t_end);
-    let trail_samples = (opts.trail_secs / (opts.speed / opts.fps / samples.substeps as f64)).round() as usize;
+    let frames = ((samples.times.len() - 1) / samples.substeps + 1) as u64;
+    let sample_dt = if samples.times.len() > 1 {
+        (samples.times[samples.times.len() - 1] - samples.times[0]) / (samples.times.len() - 1) as f64
+    } else {
+        1.0
+    };
+    let trail_samples = (opts.trail_secs / sample_dt.max(1e-12)).round() as usize;
     let draw = |scene: &mut SceneRenderer, pixmap: &mut tiny_skia::Pixmap, k: u64| {
         let j = k as usize * samples.substeps;
         let s = &samples.states[j];
@@ -187,7 +225,7 @@ pub fn render(
     let mut files = Vec::new();
     let mut gif = None;
     let mut quantizer = None;
-    if opts.format.gif() {
+    if let Some(path) = gif_path {
         // One palette for the whole animation, from frames spread over it.
         let picks: Vec<u64> = (0..6).map(|i| i * (frames - 1) / 5).collect();
         let sample_frames: Vec<_> = picks
@@ -199,15 +237,16 @@ pub fn render(
             })
             .collect();
         let q = Quantizer::from_samples(&sample_frames, &super::scene::key_colors());
-        gif = Some(GifOut::create(&dir.join("animation.gif"), opts, q.palette())?);
+        gif = Some(GifOut::create(path, opts, q.palette())?);
         quantizer = Some(q);
-        files.push("animation.gif".to_string());
+        files.push(file_name(path));
     }
-    let mut mp4 = if opts.format.mp4() {
-        files.push("animation.mp4".to_string());
-        Some(Mp4Out::spawn(&dir.join("animation.mp4"), opts)?)
-    } else {
-        None
+    let mut mp4 = match mp4_path {
+        Some(path) => {
+            files.push(file_name(path));
+            Some(Mp4Out::spawn(path, opts)?)
+        }
+        None => None,
     };
 
     let mut pixmap = scene.new_pixmap();
@@ -244,8 +283,10 @@ pub fn render(
     })
 }
 
-/// Writes frames as the rectangle that changed since the previous frame, unchanged pixels inside
-/// it transparent: the usual GIF optimization, which cuts size and encoding time several-fold.
+fn file_name(p: &Path) -> String {
+    p.file_name().map_or_else(|| p.display().to_string(), |n| n.to_string_lossy().into_owned())
+}
+
 struct GifOut {
     path: PathBuf,
     encoder: gif::Encoder<BufWriter<File>>,

@@ -1,0 +1,135 @@
+//! The right panel: linked live plots with a time cursor, parameter changes marked.
+
+use eframe::egui::{self, Color32};
+use egui_plot::{Legend, Line, LineStyle, Plot, PlotPoints, Points, VLine};
+
+use crate::app::ViewerApp;
+
+/// Which pair the phase portrait shows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Phase {
+    /// θ₂ against θ̇₂.
+    #[default]
+    Link2,
+    /// θ₁ against θ̇₁.
+    Link1,
+    /// θ₂ against θ₁.
+    Angles,
+}
+
+/// Plot settings.
+#[derive(Default)]
+pub struct Plots {
+    phase: Phase,
+}
+
+/// Most points drawn per curve.
+const MAX_POINTS: usize = 300;
+
+const C1: Color32 = Color32::from_rgb(31, 119, 180);
+const C2: Color32 = Color32::from_rgb(255, 127, 14);
+const C3: Color32 = Color32::from_rgb(44, 160, 44);
+const C4: Color32 = Color32::from_rgb(214, 39, 40);
+
+fn wrap(x: f64) -> f64 {
+    rotpend_core::analysis::equilibria::wrap_angle(x)
+}
+
+/// Draws the plots.
+pub fn ui(app: &mut ViewerApp, ui: &mut egui::Ui) {
+    let h = app.sim.history();
+    let t = app.sim.t();
+    let changes = app.sim.changes().to_vec();
+    let ghost = app.sim.has_ghost();
+    let rows = if ghost { 5.0 } else { 4.0 };
+    let height = ((ui.available_height() - 40.0) / rows).max(80.0);
+    let link = egui::Id::unique("time-axis");
+    // At most MAX_POINTS per curve: the plots stay cheap however long the history.
+    let stride = (h.len() / MAX_POINTS).max(1);
+    let series = |f: &dyn Fn(&crate::simulation::HistorySample) -> f64| -> PlotPoints<'static> {
+        h.iter().step_by(stride).chain(h.back()).map(|s| [s.t, f(s)]).collect::<Vec<_>>().into()
+    };
+    let marks = |plot_ui: &mut egui_plot::PlotUi| {
+        plot_ui.vline(VLine::new("now", t).color(Color32::from_gray(90)));
+        for c in &changes {
+            plot_ui.vline(
+                VLine::new("parameter change", *c)
+                    .color(Color32::from_rgb(142, 68, 173))
+                    .style(LineStyle::dashed_loose()),
+            );
+        }
+    };
+    let time_plot = |id: &str| {
+        Plot::new(id.to_string())
+            .height(height)
+            .legend(Legend::default())
+            .link_axis(link, [true, false])
+            .link_cursor(link, [true, false])
+    };
+
+    time_plot("angles").y_axis_label("angle (rad)").show(ui, |p| {
+        p.line(Line::new("θ₁", series(&|s| s.state.theta1)).color(C1));
+        p.line(Line::new("θ₂", series(&|s| s.state.theta2)).color(C2));
+        marks(p);
+    });
+    time_plot("rates").y_axis_label("rate (rad/s)").show(ui, |p| {
+        p.line(Line::new("dθ₁/dt", series(&|s| s.state.theta1_dot)).color(C1));
+        p.line(Line::new("dθ₂/dt", series(&|s| s.state.theta2_dot)).color(C2));
+        marks(p);
+    });
+    time_plot("energies").y_axis_label("energy (J)").show(ui, |p| {
+        p.line(Line::new("T", series(&|s| s.energies.kinetic)).color(C1));
+        p.line(Line::new("V", series(&|s| s.energies.potential)).color(C2));
+        p.line(Line::new("E", series(&|s| s.energies.energy)).color(C3));
+        p.line(Line::new("h", series(&|s| s.energies.jacobi)).color(C4).width(2.0));
+        marks(p);
+    });
+    if ghost {
+        time_plot("ghost").y_axis_label("log₁₀ distance to ghost").show(ui, |p| {
+            let pts: Vec<[f64; 2]> = h
+                .iter()
+                .step_by(stride)
+                .filter_map(|s| s.ghost_distance.filter(|d| *d > 0.0).map(|d| [s.t, d.log10()]))
+                .collect();
+            p.line(Line::new("ghost distance", PlotPoints::from(pts)).color(Color32::DARK_GRAY));
+            marks(p);
+        });
+    }
+    ui.horizontal(|ui| {
+        ui.label("phase portrait");
+        ui.radio_value(&mut app.plots.phase, Phase::Link2, "θ₂, dθ₂/dt");
+        ui.radio_value(&mut app.plots.phase, Phase::Link1, "θ₁, dθ₁/dt");
+        ui.radio_value(&mut app.plots.phase, Phase::Angles, "θ₁, θ₂");
+    });
+    let phase = app.plots.phase;
+    let pick = move |s: &rotpend_core::model::State| match phase {
+        Phase::Link2 => [wrap(s.theta2), s.theta2_dot],
+        Phase::Link1 => [wrap(s.theta1), s.theta1_dot],
+        Phase::Angles => [wrap(s.theta1), wrap(s.theta2)],
+    };
+    let eqs = app.sim.equilibria().to_vec();
+    Plot::new("phase").height(height).data_aspect(1.0).legend(Legend::default()).show(ui, |p| {
+        // Break the curve where the wrapped angle jumps.
+        let mut piece: Vec<[f64; 2]> = Vec::new();
+        for s in h.iter().step_by(stride) {
+            let q = pick(&s.state);
+            if let Some(last) = piece.last()
+                && ((q[0] - last[0]).abs() > 3.0 || (phase == Phase::Angles && (q[1] - last[1]).abs() > 3.0))
+            {
+                p.line(Line::new("orbit", PlotPoints::from(std::mem::take(&mut piece))).color(C1));
+            }
+            piece.push(q);
+        }
+        p.line(Line::new("orbit", PlotPoints::from(piece)).color(C1));
+        p.points(Points::new("now", vec![pick(&app.sim.state())]).radius(4.0).color(C4));
+        let at = |e: &rotpend_core::analysis::equilibria::Equilibrium| match phase {
+            Phase::Link2 => [e.theta2, 0.0],
+            Phase::Link1 => [e.theta1, 0.0],
+            Phase::Angles => [e.theta1, e.theta2],
+        };
+        let stable: Vec<[f64; 2]> = eqs.iter().filter(|e| e.kind.name() == "stable").map(at).collect();
+        let unstable: Vec<[f64; 2]> = eqs.iter().filter(|e| e.kind.name() != "stable").map(at).collect();
+        p.points(Points::new("stable equilibria", stable).radius(5.0).filled(true).color(C3));
+        p.points(Points::new("unstable equilibria", unstable).radius(5.0).filled(false).color(C4));
+    });
+}

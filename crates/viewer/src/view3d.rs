@@ -1,0 +1,279 @@
+//! The 3-D view, painted with egui: the same scene as the animation (pole with its marker, floor
+//! and shadows, rods and joints in depth order, the tip's trail, the ghost), seen through the
+//! animation's camera. Drag to orbit, scroll to zoom; while paused, drag a joint to set the start.
+
+use eframe::egui::{self, Color32, Pos2, Stroke};
+use rotpend_app::render::camera::Camera;
+use rotpend_app::render::scene::{ViewFrame, camera_framing, view_angles, view_positions};
+use rotpend_core::model::{Point3, Positions, State};
+
+use crate::app::ViewerApp;
+
+/// Seconds of trail drawn behind the tip.
+const TRAIL_SECS: f64 = 2.0;
+/// Pixels within which a press grabs a joint.
+const GRAB_RADIUS: f32 = 16.0;
+
+/// Which link a drag is setting.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Grab {
+    Link1,
+    Link2,
+}
+
+/// Camera state of the view.
+pub struct View3d {
+    /// Frame the camera is fixed in.
+    pub frame: ViewFrame,
+    azimuth: f64,
+    elevation: f64,
+    zoom: f64,
+    grab: Option<Grab>,
+    shown_frame: ViewFrame,
+}
+
+impl View3d {
+    pub fn new(frame: ViewFrame) -> Self {
+        let (azimuth, elevation) = Self::default_camera(frame);
+        Self { frame, azimuth, elevation, zoom: 1.0, grab: None, shown_frame: frame }
+    }
+
+    /// The animation's default camera for a view: the pole view looks along the swing plane's
+    /// normal.
+    fn default_camera(frame: ViewFrame) -> (f64, f64) {
+        match frame {
+            ViewFrame::World => (35f64.to_radians(), 16f64.to_radians()),
+            ViewFrame::Pole => (0.0, 10f64.to_radians()),
+        }
+    }
+}
+
+const ROD1: Color32 = Color32::from_rgb(52, 101, 164);
+const ROD2: Color32 = Color32::from_rgb(222, 120, 30);
+const BOB: Color32 = Color32::from_rgb(196, 36, 36);
+const JOINT: Color32 = Color32::from_rgb(70, 70, 78);
+const POLE: Color32 = Color32::from_rgb(150, 152, 162);
+const MARKER: Color32 = Color32::from_rgb(142, 68, 173);
+
+fn to_screen(rect: egui::Rect, camera: &Camera, p: Point3) -> (Pos2, f64) {
+    let q = camera.project(p);
+    (Pos2::new(rect.min.x + q.x as f32, rect.min.y + q.y as f32), q.depth)
+}
+
+enum Solid {
+    Rod(Point3, Point3, f64, Color32),
+    Ball(Point3, f64, Color32),
+}
+
+/// Draws the view and handles its mouse input.
+pub fn ui(app: &mut ViewerApp, ui: &mut egui::Ui) {
+    let size = ui.available_size();
+    let (response, painter) = ui.allocate_painter(size, egui::Sense::click_and_drag());
+    let rect = response.rect;
+    let model = *app.sim.model();
+    let v = &mut app.view;
+    if v.frame != v.shown_frame {
+        (v.azimuth, v.elevation) = View3d::default_camera(v.frame);
+        v.shown_frame = v.frame;
+    }
+    // The pole view faces the swing plane unless the user orbits away.
+    let (target, distance) = camera_framing(&model);
+    let camera = Camera::orbit(
+        target,
+        distance / v.zoom,
+        v.azimuth,
+        v.elevation,
+        rect.width().max(1.0) as u32,
+        rect.height().max(1.0) as u32,
+    );
+    let t = app.sim.t();
+    let state = app.sim.state();
+    let pos = view_positions(&model, v.frame, t, &state);
+
+    // Input: grab a joint (paused), else orbit; scroll zooms.
+    if response.drag_started() {
+        v.grab = None;
+        if !app.playing
+            && let Some(p) = response.interact_pointer_pos()
+        {
+            let near = |q: Point3| to_screen(rect, &camera, q).0.distance(p) < GRAB_RADIUS;
+            v.grab = if near(pos.tip) {
+                Some(Grab::Link2)
+            } else if near(pos.hinge2) {
+                Some(Grab::Link1)
+            } else {
+                None
+            };
+        }
+    }
+    if response.dragged() {
+        match (v.grab, response.interact_pointer_pos()) {
+            (Some(which), Some(p)) => {
+                let mut s = State { theta1_dot: 0.0, theta2_dot: 0.0, ..state };
+                let best = (0..720)
+                    .map(|k| -std::f64::consts::PI + std::f64::consts::TAU * k as f64 / 720.0)
+                    .min_by(|a, b| {
+                        let d = |th: f64| {
+                            let mut trial = s;
+                            match which {
+                                Grab::Link1 => trial.theta1 = th,
+                                Grab::Link2 => trial.theta2 = th,
+                            }
+                            let x = view_positions(&model, v.frame, t, &trial);
+                            to_screen(rect, &camera, if which == Grab::Link1 { x.hinge2 } else { x.tip }).0.distance(p)
+                        };
+                        d(*a).total_cmp(&d(*b))
+                    })
+                    .unwrap_or(0.0);
+                match which {
+                    Grab::Link1 => s.theta1 = best,
+                    Grab::Link2 => s.theta2 = best,
+                }
+                app.start = s;
+                app.sim.reset(s);
+                app.status = format!("start set to θ = ({:.4}, {:.4}) rad", s.theta1, s.theta2);
+            }
+            _ => {
+                let d = response.drag_delta();
+                v.azimuth -= d.x as f64 * 0.01;
+                v.elevation = (v.elevation + d.y as f64 * 0.01).clamp(-1.4, 1.4);
+            }
+        }
+    }
+    if response.drag_stopped() {
+        v.grab = None;
+    }
+    if response.hovered() {
+        let scroll = ui.input(|i| i.smooth_scroll_delta.y) as f64;
+        v.zoom = (v.zoom * (scroll * 0.002).exp()).clamp(0.3, 5.0);
+    }
+
+    draw(&painter, rect, &camera, app, &pos);
+}
+
+fn draw(painter: &egui::Painter, rect: egui::Rect, camera: &Camera, app: &ViewerApp, pos: &Positions) {
+    let model = app.sim.model();
+    let frame = app.view.frame;
+    let t = app.sim.t();
+    let p = model.params();
+    let reach = p.link1.l + p.link2.l;
+    let (floor_z, half) = (-1.12 * reach, 1.3 * reach);
+    let scr = |q: Point3| to_screen(rect, camera, q);
+    painter.rect_filled(rect, 0.0, Color32::from_rgb(226, 234, 242));
+
+    // Floor, turned by the floor angle of this view.
+    let (pole_angle, floor_angle) = view_angles(model, frame, t);
+    let (sa, ca) = floor_angle.sin_cos();
+    let at = |u: f64, w: f64| Point3 { x: ca * u - sa * w, y: sa * u + ca * w, z: floor_z };
+    let corners: Vec<Pos2> =
+        [(-half, -half), (half, -half), (half, half), (-half, half)].iter().map(|&(u, w)| scr(at(u, w)).0).collect();
+    painter.add(egui::Shape::convex_polygon(corners, Color32::from_rgb(226, 222, 212), Stroke::NONE));
+    let grid = Stroke::new(1.0, Color32::from_rgb(186, 181, 170));
+    for i in 0..=12 {
+        let u = -half + 2.0 * half * i as f64 / 12.0;
+        painter.line_segment([scr(at(u, -half)).0, scr(at(u, half)).0], grid);
+        painter.line_segment([scr(at(-half, u)).0, scr(at(half, u)).0], grid);
+    }
+    // Shadows.
+    let floor = |q: Point3| Point3 { z: floor_z, ..q };
+    let shadow =
+        Stroke::new(camera.scale(0.056 * reach, scr(floor(pos.hinge2)).1) as f32, Color32::from_black_alpha(60));
+    painter.line_segment([scr(floor(pos.hinge1)).0, scr(floor(pos.hinge2)).0], shadow);
+    painter.line_segment([scr(floor(pos.hinge2)).0, scr(floor(pos.tip)).0], shadow);
+
+    // Trail of the tip.
+    let history = app.sim.history();
+    let since = t - TRAIL_SECS;
+    // Every other history sample (60 per simulated second) is plenty for a smooth trail.
+    let trail: Vec<(f64, Pos2)> = history
+        .iter()
+        .filter(|h| h.t >= since)
+        .step_by(2)
+        .map(|h| (h.t, scr(view_positions(model, frame, h.t, &h.state).tip).0))
+        .collect();
+    for w in trail.windows(2) {
+        let age = ((t - w[1].0) / TRAIL_SECS).clamp(0.0, 1.0);
+        let alpha = (230.0 * (1.0 - age)) as u8;
+        painter.line_segment([w[0].1, w[1].1], Stroke::new(2.0, Color32::from_rgba_unmultiplied(196, 36, 36, alpha)));
+    }
+
+    // Ghost, translucent, behind the solids.
+    if let Some(g) = app.sim.ghost_state() {
+        let gp = view_positions(model, frame, t, &g);
+        let ghost = Stroke::new(
+            camera.scale(0.05 * reach, scr(gp.hinge2).1) as f32,
+            Color32::from_rgba_unmultiplied(90, 90, 90, 90),
+        );
+        painter.line_segment([scr(gp.hinge1).0, scr(gp.hinge2).0], ghost);
+        painter.line_segment([scr(gp.hinge2).0, scr(gp.tip).0], ghost);
+        painter.circle_filled(
+            scr(gp.tip).0,
+            camera.scale(0.06 * reach, scr(gp.tip).1) as f32,
+            Color32::from_rgba_unmultiplied(196, 36, 36, 80),
+        );
+    }
+
+    // Solids, far to near.
+    let (s, c) = pole_angle.sin_cos();
+    let top = 0.3 * reach;
+    let marker_a = Point3 { x: 0.0, y: 0.0, z: 0.7 * top };
+    let marker_b = Point3 { x: -s * 0.22 * reach, y: c * 0.22 * reach, z: 0.7 * top };
+    let mut solids = [
+        Solid::Rod(
+            Point3 { z: top, ..Point3::default() },
+            Point3 { z: floor_z, ..Point3::default() },
+            0.03 * reach,
+            POLE,
+        ),
+        Solid::Rod(marker_a, marker_b, 0.0135 * reach, MARKER),
+        Solid::Ball(marker_b, 0.024 * reach, MARKER),
+        Solid::Rod(pos.hinge1, pos.hinge2, 0.028 * reach, ROD1),
+        Solid::Rod(pos.hinge2, pos.tip, 0.028 * reach, ROD2),
+        Solid::Ball(pos.hinge1, 0.042 * reach, JOINT),
+        Solid::Ball(pos.hinge2, 0.042 * reach, JOINT),
+        Solid::Ball(pos.tip, 0.06 * reach, BOB),
+    ];
+    let depth = |x: &Solid| match x {
+        Solid::Rod(a, b, ..) => 0.5 * (scr(*a).1 + scr(*b).1),
+        Solid::Ball(a, ..) => scr(*a).1 - 1e-9,
+    };
+    solids.sort_by(|a, b| depth(b).total_cmp(&depth(a)));
+    for solid in &solids {
+        match *solid {
+            Solid::Rod(a, b, r, color) => {
+                let (pa, da) = scr(a);
+                let (pb, db) = scr(b);
+                let w = camera.scale(2.0 * r, 0.5 * (da + db)) as f32;
+                painter.line_segment([pa, pb], Stroke::new(w, color.gamma_multiply(0.75)));
+                painter.line_segment([pa, pb], Stroke::new(w * 0.45, color));
+            }
+            Solid::Ball(a, r, color) => {
+                let (pa, da) = scr(a);
+                let rr = camera.scale(r, da) as f32;
+                painter.circle_filled(pa, rr, color.gamma_multiply(0.7));
+                painter.circle_filled(pa - egui::vec2(0.2 * rr, 0.2 * rr), rr * 0.72, color);
+                painter.circle_filled(pa - egui::vec2(0.38 * rr, 0.38 * rr), rr * 0.22, Color32::from_white_alpha(150));
+            }
+        }
+    }
+
+    // Overlay.
+    let st = app.sim.state();
+    let text = format!(
+        "t = {:.2} s\nΩ = {:.4} rad/s\nθ₁ = {:+.1}°  θ₂ = {:+.1}°\nh = {:.6} J\n{} view{}",
+        t,
+        model.pole_rate(),
+        st.theta1.to_degrees(),
+        st.theta2.to_degrees(),
+        app.sim.energies().jacobi,
+        if frame == ViewFrame::World { "world" } else { "pole" },
+        if app.playing { "" } else { "  (paused: drag a joint to set the start)" }
+    );
+    painter.text(
+        rect.min + egui::vec2(10.0, 10.0),
+        egui::Align2::LEFT_TOP,
+        text,
+        egui::FontId::proportional(15.0),
+        Color32::from_rgb(30, 30, 36),
+    );
+}
