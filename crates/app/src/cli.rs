@@ -43,17 +43,9 @@ pub enum Command {
 
 #[derive(Debug, Args)]
 pub struct ViewArgs {
-    /// Scenario file (TOML).
-    #[arg(value_name = "FILE", conflicts_with = "preset")]
-    pub file: Option<PathBuf>,
-
-    /// One of the report's scenarios, 1 to 10 [default: 3].
-    #[arg(long, value_name = "N")]
-    pub preset: Option<u8>,
-
-    /// Override any scenario key by its dotted path (repeatable).
-    #[arg(long = "set", value_name = "KEY=VALUE", allow_hyphen_values = true)]
-    pub set: Vec<String>,
+    /// The scenario to open [default: --preset 3].
+    #[command(flatten)]
+    pub scenario: ScenarioSource,
 
     /// Window size in pixels.
     #[arg(long, value_name = "WxH", value_parser = parse_size, default_value = "1280x800")]
@@ -69,9 +61,9 @@ pub struct ViewArgs {
     pub screenshot_at: String,
 }
 
-/// Which scenario an analysis command studies.
+/// A scenario named on the command line: a file or a preset, with overrides.
 #[derive(Debug, Args)]
-pub struct ScenarioArgs {
+pub struct ScenarioSource {
     /// Scenario file (TOML).
     #[arg(value_name = "FILE", conflicts_with = "preset")]
     pub file: Option<PathBuf>,
@@ -83,6 +75,13 @@ pub struct ScenarioArgs {
     /// Override any scenario key by its dotted path (repeatable), e.g. --set model.pole_rate=2*pi.
     #[arg(long = "set", value_name = "KEY=VALUE", allow_hyphen_values = true)]
     pub set: Vec<String>,
+}
+
+/// Which scenario an analysis command studies.
+#[derive(Debug, Args)]
+pub struct ScenarioArgs {
+    #[command(flatten)]
+    pub source: ScenarioSource,
 
     /// Print machine-readable JSON on stdout instead of a table.
     #[arg(long)]

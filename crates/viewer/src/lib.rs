@@ -13,17 +13,11 @@ mod view3d;
 
 use anyhow::{Result, anyhow};
 use rotpend_app::cli::ViewArgs;
-use rotpend_app::commands::common::parse_set;
-use rotpend_app::scenario::{self, Preset, Source};
+use rotpend_app::commands::common::load_source;
 
 /// `rotpend view`: loads the scenario and opens the window.
 pub fn run(args: &ViewArgs) -> Result<()> {
-    let overrides = parse_set(&args.set)?;
-    let source = match (&args.file, args.preset) {
-        (Some(path), _) => Source::File(path),
-        (None, n) => Source::Preset(Preset::get(n.unwrap_or(3)).map_err(|e| anyhow!(e))?),
-    };
-    let scenario = scenario::load(&source, &overrides)?;
+    let scenario = load_source(&args.scenario, Some(3), &[])?;
     let shots = match &args.screenshot {
         Some(dir) => Some(shots::ShotPlan::new(dir, &args.screenshot_at)?),
         None => None,

@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use anyhow::{Result, anyhow, bail};
 
-use crate::cli::{OutArgs, ScenarioArgs};
+use crate::cli::{OutArgs, ScenarioArgs, ScenarioSource};
 use crate::scenario::{self, Preset, Scenario, Source};
 
 /// `KEY=VALUE` pairs of `--set`.
@@ -21,14 +21,20 @@ pub fn parse_set(set: &[String]) -> Result<Vec<(String, String)>> {
 
 /// The scenario of an analysis command (a file or a preset, with `--set` applied).
 pub fn load(args: &ScenarioArgs, extra: &[(String, String)]) -> Result<Scenario> {
-    let mut overrides = parse_set(&args.set)?;
+    load_source(&args.source, None, extra)
+}
+
+/// The scenario named by `source` (or preset `default` when it names none), with `--set` and
+/// then `extra` applied.
+pub fn load_source(source: &ScenarioSource, default: Option<u8>, extra: &[(String, String)]) -> Result<Scenario> {
+    let mut overrides = parse_set(&source.set)?;
     overrides.extend_from_slice(extra);
-    let source = match (&args.file, args.preset) {
-        (Some(path), None) => Source::File(path),
+    let from = match (&source.file, source.preset.or(default)) {
+        (Some(path), _) => Source::File(path),
         (None, Some(n)) => Source::Preset(Preset::get(n).map_err(|e| anyhow!(e))?),
-        _ => bail!("give a scenario FILE or --preset N"),
+        (None, None) => bail!("give a scenario FILE or --preset N"),
     };
-    scenario::load(&source, &overrides)
+    scenario::load(&from, &overrides)
 }
 
 /// `--out`, or `out/NAME-COMMAND`.

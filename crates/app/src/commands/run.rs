@@ -138,14 +138,20 @@ fn run_all(args: &RunArgs, overrides: &[(String, String)], video: &VideoOptions)
 
 fn one_line(s: &Scenario, o: &RunOutcome) -> String {
     let st = &o.summary.statistics;
+    let frictionless = s.params.damping.matrix().iter().flatten().all(|v| *v == 0.0);
+    // Without friction the drift of h is the integrator's error; with it, the energy dissipated.
+    let jacobi = if frictionless {
+        format!("max|Δh| = {:.1e} J", o.summary.max_jacobi_drift)
+    } else {
+        format!("h: {:+.3} J by friction", o.summary.r#final.jacobi - o.summary.initial.jacobi)
+    };
     format!(
-        "{:<10} Ω = {:<7.4} rad/s  {} samples  {} steps ({} rejected)  max|Δh| = {:.1e} J  energy balance {:.1e} J  → {}",
+        "{:<10} Ω = {:<7.4} rad/s  {} samples  {} steps ({} rejected)  {jacobi}  energy balance {:.1e} J  → {}",
         s.name,
         s.params.pole_rate,
         st.samples,
         st.steps,
         st.rejected_steps,
-        o.summary.max_jacobi_drift,
         o.summary.energy_balance_residual,
         o.dir.display()
     )

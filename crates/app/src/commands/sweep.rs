@@ -225,7 +225,7 @@ pub fn sweep(args: &SweepArgs) -> Result<()> {
         positive("--t-end", t)?;
         extra.push(("simulate.t_end".to_string(), t.clone()));
     }
-    let _ = parse_set(&args.scenario.set)?;
+    let _ = parse_set(&args.scenario.source.set)?;
     let base = load(&args.scenario, &extra)?;
     // Check every axis value up front (a bad corner fails before hours of work).
     for a in &axes {

@@ -415,3 +415,37 @@ impl Mp4Out {
         Ok(())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used)]
+    use super::*;
+    use crate::scenario::{Preset, Source, load};
+
+    #[test]
+    fn recorded_frames_become_a_gif_with_one_frame_each() {
+        let s = load(&Source::Preset(Preset::get(4).unwrap()), &[]).unwrap();
+        let model = s.params.validate().unwrap();
+        let mut solver = Solver::new(model, 0.0, s.initial.to_array(), 10.0, s.spec.solver).unwrap();
+        let frames: Vec<(f64, State)> = (0..12)
+            .map(|k| {
+                let t = k as f64 / 30.0;
+                (t, State::from_array(&solver.advance_to(t).unwrap()))
+            })
+            .collect();
+        let dir = std::env::temp_dir().join(format!("rotpend-write-gif-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("rec.gif");
+        let opts = VideoOptions { width: 64, height: 48, ..VideoOptions::default() };
+        let info = write_gif(&model, "rec", &frames, &opts, &path).unwrap();
+        assert_eq!(info.frames, 12);
+        let mut d = gif::DecodeOptions::new().read_info(File::open(&path).unwrap()).unwrap();
+        let mut n = 0;
+        while d.read_next_frame().unwrap().is_some() {
+            n += 1;
+        }
+        assert_eq!(n, 12);
+        std::fs::remove_dir_all(&dir).unwrap();
+        assert!(write_gif(&model, "rec", &[], &opts, &path).is_err());
+    }
+}
