@@ -138,6 +138,10 @@ fn sweeps_do_not_depend_on_threads_and_shards_merge_back() {
     let run = |args: Vec<String>| ok(&rotpend(d, &args.iter().map(String::as_str).collect::<Vec<_>>()));
     run(with(&["--threads", "1", "--out", "one"]));
     run(with(&["--threads", "2", "--out", "two"]));
+    let meta: serde_json::Value =
+        serde_json::from_str(&run(with(&["--threads", "2", "--json", "--out", "three"]))).unwrap();
+    assert_eq!(meta["points_total"], serde_json::json!(63));
+    assert_eq!(meta["metric"], "final-state");
     assert_eq!(csv(d, "one"), csv(d, "two"));
     assert_eq!(csv(d, "one").lines().count(), 1 + 63);
     assert!(d.join("one/heatmap.png").is_file());

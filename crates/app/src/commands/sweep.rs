@@ -285,6 +285,9 @@ pub fn sweep(args: &SweepArgs) -> Result<()> {
     let suffix = shard.map_or(String::new(), |(k, n)| format!("-shard-{k}-of-{n}"));
     let dir = out_dir(&args.out, &base, &format!("sweep{suffix}"));
     let out = write_sweep(&dir, &meta, &rows)?;
+    if args.scenario.json {
+        return super::common::print_json(&meta);
+    }
     if !args.out.quiet {
         println!("{}: {} of {total} grid points, metric {metric} → {}", base.name, rows.len(), out.display());
     }
