@@ -5,7 +5,7 @@
 use eframe::egui::{self, Color32, Pos2, Stroke};
 use rotpend_app::render::camera::Camera;
 use rotpend_app::render::scene::{ViewFrame, camera_framing, view_angles, view_positions};
-use rotpend_core::model::{Point3, Positions, State};
+use rotpend_core::model::{Model, Point3, Positions, State};
 
 use crate::app::ViewerApp;
 
@@ -65,6 +65,34 @@ enum Solid {
     Ball(Point3, f64, Color32),
 }
 
+/// The angle of link `which` that puts its end (the middle joint for link 1, the tip for link 2)
+/// nearest the pointer on screen, the other angle held: a search over 720 angles.
+#[allow(clippy::too_many_arguments)]
+fn angle_under_pointer(
+    model: &Model,
+    frame: ViewFrame,
+    t: f64,
+    s: &State,
+    camera: &Camera,
+    rect: egui::Rect,
+    which: Grab,
+    pointer: Pos2,
+) -> f64 {
+    let distance = |th: f64| {
+        let mut trial = *s;
+        match which {
+            Grab::Link1 => trial.theta1 = th,
+            Grab::Link2 => trial.theta2 = th,
+        }
+        let x = view_positions(model, frame, t, &trial);
+        to_screen(rect, camera, if which == Grab::Link1 { x.hinge2 } else { x.tip }).0.distance(pointer)
+    };
+    (0..720)
+        .map(|k| -std::f64::consts::PI + std::f64::consts::TAU * k as f64 / 720.0)
+        .min_by(|a, b| distance(*a).total_cmp(&distance(*b)))
+        .unwrap_or(0.0)
+}
+
 /// Draws the view and handles its mouse input.
 pub fn ui(app: &mut ViewerApp, ui: &mut egui::Ui) {
     let size = ui.available_size();
@@ -110,21 +138,7 @@ pub fn ui(app: &mut ViewerApp, ui: &mut egui::Ui) {
         match (v.grab, response.interact_pointer_pos()) {
             (Some(which), Some(p)) => {
                 let mut s = State { theta1_dot: 0.0, theta2_dot: 0.0, ..state };
-                let best = (0..720)
-                    .map(|k| -std::f64::consts::PI + std::f64::consts::TAU * k as f64 / 720.0)
-                    .min_by(|a, b| {
-                        let d = |th: f64| {
-                            let mut trial = s;
-                            match which {
-                                Grab::Link1 => trial.theta1 = th,
-                                Grab::Link2 => trial.theta2 = th,
-                            }
-                            let x = view_positions(&model, v.frame, t, &trial);
-                            to_screen(rect, &camera, if which == Grab::Link1 { x.hinge2 } else { x.tip }).0.distance(p)
-                        };
-                        d(*a).total_cmp(&d(*b))
-                    })
-                    .unwrap_or(0.0);
+                let best = angle_under_pointer(&model, v.frame, t, &s, &camera, rect, which, p);
                 match which {
                     Grab::Link1 => s.theta1 = best,
                     Grab::Link2 => s.theta2 = best,
@@ -276,4 +290,49 @@ fn draw(painter: &egui::Painter, rect: egui::Rect, camera: &Camera, app: &Viewer
         egui::FontId::proportional(15.0),
         Color32::from_rgb(30, 30, 36),
     );
+}
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used)]
+    use super::*;
+    use rotpend_core::model::ModelParams;
+
+    #[test]
+    fn dragging_a_joint_picks_the_angle_under_the_pointer() {
+        let model = ModelParams { pole_rate: 2.0, ..ModelParams::default() }.validate().unwrap();
+        let rect = egui::Rect::from_min_size(Pos2::new(300.0, 0.0), egui::vec2(500.0, 800.0));
+        for frame in [ViewFrame::World, ViewFrame::Pole] {
+            let (az, el) = View3d::default_camera(frame);
+            let (target, d) = camera_framing(&model);
+            let camera = Camera::orbit(target, d, az, el, 500, 800);
+            let t = 0.8;
+            let wanted = State { theta1: 0.9, theta2: -1.3, ..State::default() };
+            let x = view_positions(&model, frame, t, &wanted);
+            let start = State { theta1: 0.2, theta2: 0.4, ..State::default() };
+            let th1 = angle_under_pointer(
+                &model,
+                frame,
+                t,
+                &start,
+                &camera,
+                rect,
+                Grab::Link1,
+                to_screen(rect, &camera, x.hinge2).0,
+            );
+            assert!((th1 - 0.9).abs() < 0.01, "{frame:?}: θ1 = {th1}");
+            let held = State { theta1: 0.9, ..start };
+            let th2 = angle_under_pointer(
+                &model,
+                frame,
+                t,
+                &held,
+                &camera,
+                rect,
+                Grab::Link2,
+                to_screen(rect, &camera, x.tip).0,
+            );
+            assert!((th2 + 1.3).abs() < 0.01, "{frame:?}: θ2 = {th2}");
+        }
+    }
 }
