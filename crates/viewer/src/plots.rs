@@ -108,7 +108,7 @@ pub fn ui(app: &mut ViewerApp, ui: &mut egui::Ui) {
         Phase::Angles => [wrap(s.theta1), wrap(s.theta2)],
     };
     let eqs = app.sim.equilibria().to_vec();
-    Plot::new("phase").height(height).data_aspect(1.0).legend(Legend::default()).show(ui, |p| {
+    Plot::new("phase").height(height).legend(Legend::default()).show(ui, |p| {
         // Break the curve where the wrapped angle jumps.
         let mut piece: Vec<[f64; 2]> = Vec::new();
         for s in h.iter().step_by(stride) {

@@ -4,7 +4,7 @@
 
 use eframe::egui::{self, Color32, Pos2, Stroke};
 use rotpend_app::render::camera::Camera;
-use rotpend_app::render::scene::{ViewFrame, camera_framing, view_angles, view_positions};
+use rotpend_app::render::scene::{self, Geometry, ViewFrame, camera_framing, view_angles, view_positions};
 use rotpend_core::model::{Model, Point3, Positions, State};
 
 use crate::app::ViewerApp;
@@ -48,12 +48,10 @@ impl View3d {
     }
 }
 
-const ROD1: Color32 = Color32::from_rgb(52, 101, 164);
-const ROD2: Color32 = Color32::from_rgb(222, 120, 30);
-const BOB: Color32 = Color32::from_rgb(196, 36, 36);
-const JOINT: Color32 = Color32::from_rgb(70, 70, 78);
-const POLE: Color32 = Color32::from_rgb(150, 152, 162);
-const MARKER: Color32 = Color32::from_rgb(142, 68, 173);
+/// A colour of the animation's scene.
+fn color(c: [u8; 3]) -> Color32 {
+    Color32::from_rgb(c[0], c[1], c[2])
+}
 
 fn to_screen(rect: egui::Rect, camera: &Camera, p: Point3) -> (Pos2, f64) {
     let q = camera.project(p);
@@ -104,11 +102,13 @@ pub fn ui(app: &mut ViewerApp, ui: &mut egui::Ui) {
         (v.azimuth, v.elevation) = View3d::default_camera(v.frame);
         v.shown_frame = v.frame;
     }
-    // The pole view faces the swing plane unless the user orbits away.
+    // The pole view faces the swing plane unless the user orbits away. The framing is made for a
+    // square picture; a narrow view moves the camera back so the swinging links still fit across.
     let (target, distance) = camera_framing(&model);
+    let fit = (rect.height() / rect.width().max(1.0)).max(1.0) as f64;
     let camera = Camera::orbit(
         target,
-        distance / v.zoom,
+        fit * distance / v.zoom,
         v.azimuth,
         v.elevation,
         rect.width().max(1.0) as u32,
@@ -169,9 +169,8 @@ fn draw(painter: &egui::Painter, rect: egui::Rect, camera: &Camera, app: &Viewer
     let model = app.sim.model();
     let frame = app.view.frame;
     let t = app.sim.t();
-    let p = model.params();
-    let reach = p.link1.l + p.link2.l;
-    let (floor_z, half) = (-1.12 * reach, 1.3 * reach);
+    let g = Geometry::of(model);
+    let (floor_z, half) = (g.floor_z, g.floor_half);
     let scr = |q: Point3| to_screen(rect, camera, q);
     painter.rect_filled(rect, 0.0, Color32::from_rgb(226, 234, 242));
 
@@ -181,8 +180,8 @@ fn draw(painter: &egui::Painter, rect: egui::Rect, camera: &Camera, app: &Viewer
     let at = |u: f64, w: f64| Point3 { x: ca * u - sa * w, y: sa * u + ca * w, z: floor_z };
     let corners: Vec<Pos2> =
         [(-half, -half), (half, -half), (half, half), (-half, half)].iter().map(|&(u, w)| scr(at(u, w)).0).collect();
-    painter.add(egui::Shape::convex_polygon(corners, Color32::from_rgb(226, 222, 212), Stroke::NONE));
-    let grid = Stroke::new(1.0, Color32::from_rgb(186, 181, 170));
+    painter.add(egui::Shape::convex_polygon(corners, color(scene::FLOOR), Stroke::NONE));
+    let grid = Stroke::new(1.0, color(scene::GRID));
     for i in 0..=12 {
         let u = -half + 2.0 * half * i as f64 / 12.0;
         painter.line_segment([scr(at(u, -half)).0, scr(at(u, half)).0], grid);
@@ -191,7 +190,7 @@ fn draw(painter: &egui::Painter, rect: egui::Rect, camera: &Camera, app: &Viewer
     // Shadows.
     let floor = |q: Point3| Point3 { z: floor_z, ..q };
     let shadow =
-        Stroke::new(camera.scale(0.056 * reach, scr(floor(pos.hinge2)).1) as f32, Color32::from_black_alpha(60));
+        Stroke::new(camera.scale(2.0 * g.rod_radius, scr(floor(pos.hinge2)).1) as f32, Color32::from_black_alpha(60));
     painter.line_segment([scr(floor(pos.hinge1)).0, scr(floor(pos.hinge2)).0], shadow);
     painter.line_segment([scr(floor(pos.hinge2)).0, scr(floor(pos.tip)).0], shadow);
 
@@ -208,44 +207,47 @@ fn draw(painter: &egui::Painter, rect: egui::Rect, camera: &Camera, app: &Viewer
     for w in trail.windows(2) {
         let age = ((t - w[1].0) / TRAIL_SECS).clamp(0.0, 1.0);
         let alpha = (230.0 * (1.0 - age)) as u8;
-        painter.line_segment([w[0].1, w[1].1], Stroke::new(2.0, Color32::from_rgba_unmultiplied(196, 36, 36, alpha)));
+        painter.line_segment(
+            [w[0].1, w[1].1],
+            Stroke::new(2.0, Color32::from_rgba_unmultiplied(scene::TRAIL[0], scene::TRAIL[1], scene::TRAIL[2], alpha)),
+        );
     }
 
     // Ghost, translucent, behind the solids.
-    if let Some(g) = app.sim.ghost_state() {
-        let gp = view_positions(model, frame, t, &g);
+    if let Some(gs) = app.sim.ghost_state() {
+        let gp = view_positions(model, frame, t, &gs);
         let ghost = Stroke::new(
-            camera.scale(0.05 * reach, scr(gp.hinge2).1) as f32,
+            camera.scale(2.0 * g.rod_radius, scr(gp.hinge2).1) as f32,
             Color32::from_rgba_unmultiplied(90, 90, 90, 90),
         );
         painter.line_segment([scr(gp.hinge1).0, scr(gp.hinge2).0], ghost);
         painter.line_segment([scr(gp.hinge2).0, scr(gp.tip).0], ghost);
+        let [r, gr, b] = scene::BOB;
         painter.circle_filled(
             scr(gp.tip).0,
-            camera.scale(0.06 * reach, scr(gp.tip).1) as f32,
-            Color32::from_rgba_unmultiplied(196, 36, 36, 80),
+            camera.scale(g.bob_radius, scr(gp.tip).1) as f32,
+            Color32::from_rgba_unmultiplied(r, gr, b, 80),
         );
     }
 
     // Solids, far to near.
     let (s, c) = pole_angle.sin_cos();
-    let top = 0.3 * reach;
-    let marker_a = Point3 { x: 0.0, y: 0.0, z: 0.7 * top };
-    let marker_b = Point3 { x: -s * 0.22 * reach, y: c * 0.22 * reach, z: 0.7 * top };
+    let marker_a = Point3 { x: 0.0, y: 0.0, z: 0.7 * g.pole_top };
+    let marker_b = Point3 { x: -s * g.marker_length, y: c * g.marker_length, z: 0.7 * g.pole_top };
     let mut solids = [
         Solid::Rod(
-            Point3 { z: top, ..Point3::default() },
+            Point3 { z: g.pole_top, ..Point3::default() },
             Point3 { z: floor_z, ..Point3::default() },
-            0.03 * reach,
-            POLE,
+            g.pole_radius,
+            color(scene::POLE),
         ),
-        Solid::Rod(marker_a, marker_b, 0.0135 * reach, MARKER),
-        Solid::Ball(marker_b, 0.024 * reach, MARKER),
-        Solid::Rod(pos.hinge1, pos.hinge2, 0.028 * reach, ROD1),
-        Solid::Rod(pos.hinge2, pos.tip, 0.028 * reach, ROD2),
-        Solid::Ball(pos.hinge1, 0.042 * reach, JOINT),
-        Solid::Ball(pos.hinge2, 0.042 * reach, JOINT),
-        Solid::Ball(pos.tip, 0.06 * reach, BOB),
+        Solid::Rod(marker_a, marker_b, 0.45 * g.pole_radius, color(scene::MARKER)),
+        Solid::Ball(marker_b, 0.8 * g.pole_radius, color(scene::MARKER)),
+        Solid::Rod(pos.hinge1, pos.hinge2, g.rod_radius, color(scene::ROD1)),
+        Solid::Rod(pos.hinge2, pos.tip, g.rod_radius, color(scene::ROD2)),
+        Solid::Ball(pos.hinge1, g.joint_radius, color(scene::JOINT)),
+        Solid::Ball(pos.hinge2, g.joint_radius, color(scene::JOINT)),
+        Solid::Ball(pos.tip, g.bob_radius, color(scene::BOB)),
     ];
     let depth = |x: &Solid| match x {
         Solid::Rod(a, b, ..) => 0.5 * (scr(*a).1 + scr(*b).1),
@@ -254,18 +256,18 @@ fn draw(painter: &egui::Painter, rect: egui::Rect, camera: &Camera, app: &Viewer
     solids.sort_by(|a, b| depth(b).total_cmp(&depth(a)));
     for solid in &solids {
         match *solid {
-            Solid::Rod(a, b, r, color) => {
+            Solid::Rod(a, b, r, tint) => {
                 let (pa, da) = scr(a);
                 let (pb, db) = scr(b);
                 let w = camera.scale(2.0 * r, 0.5 * (da + db)) as f32;
-                painter.line_segment([pa, pb], Stroke::new(w, color.gamma_multiply(0.75)));
-                painter.line_segment([pa, pb], Stroke::new(w * 0.45, color));
+                painter.line_segment([pa, pb], Stroke::new(w, tint.gamma_multiply(0.75)));
+                painter.line_segment([pa, pb], Stroke::new(w * 0.45, tint));
             }
-            Solid::Ball(a, r, color) => {
+            Solid::Ball(a, r, tint) => {
                 let (pa, da) = scr(a);
                 let rr = camera.scale(r, da) as f32;
-                painter.circle_filled(pa, rr, color.gamma_multiply(0.7));
-                painter.circle_filled(pa - egui::vec2(0.2 * rr, 0.2 * rr), rr * 0.72, color);
+                painter.circle_filled(pa, rr, tint.gamma_multiply(0.7));
+                painter.circle_filled(pa - egui::vec2(0.2 * rr, 0.2 * rr), rr * 0.72, tint);
                 painter.circle_filled(pa - egui::vec2(0.38 * rr, 0.38 * rr), rr * 0.22, Color32::from_white_alpha(150));
             }
         }

@@ -37,18 +37,18 @@ pub struct ViewSpec {
     pub height: u32,
 }
 
-const ROD1: [u8; 3] = [52, 101, 164];
-const ROD2: [u8; 3] = [222, 120, 30];
-const BOB: [u8; 3] = [196, 36, 36];
-const JOINT: [u8; 3] = [70, 70, 78];
-const POLE: [u8; 3] = [150, 152, 162];
-const MARKER: [u8; 3] = [142, 68, 173];
-const FLOOR: [u8; 3] = [226, 222, 212];
-const GRID: [u8; 3] = [186, 181, 170];
+pub const ROD1: [u8; 3] = [52, 101, 164];
+pub const ROD2: [u8; 3] = [222, 120, 30];
+pub const BOB: [u8; 3] = [196, 36, 36];
+pub const JOINT: [u8; 3] = [70, 70, 78];
+pub const POLE: [u8; 3] = [150, 152, 162];
+pub const MARKER: [u8; 3] = [142, 68, 173];
+pub const FLOOR: [u8; 3] = [226, 222, 212];
+pub const GRID: [u8; 3] = [186, 181, 170];
 const SKY_TOP: [u8; 3] = [196, 210, 228];
 const SKY_BOTTOM: [u8; 3] = [238, 240, 244];
-const TRAIL: [u8; 3] = [196, 36, 36];
-const INK: [u8; 3] = [30, 30, 36];
+pub const TRAIL: [u8; 3] = [196, 36, 36];
+pub const INK: [u8; 3] = [30, 30, 36];
 
 fn rgb(c: [u8; 3], alpha: f32) -> Color {
     Color::from_rgba8(c[0], c[1], c[2], (alpha.clamp(0.0, 1.0) * 255.0) as u8)
@@ -99,20 +99,35 @@ pub fn key_colors() -> Vec<[u8; 3]> {
     out
 }
 
-/// Sizes of the scene, m, scaled to the pendulum's reach `L = l1 + l2`.
+/// Sizes of the scene, m, scaled to the pendulum's reach `L = l1 + l2`: shared by the
+/// animation and the viewer.
 #[derive(Debug, Clone, Copy)]
-struct Geometry {
-    rod_radius: f64,
-    joint_radius: f64,
-    bob_radius: f64,
-    pole_radius: f64,
-    pole_top: f64,
-    floor_z: f64,
-    floor_half: f64,
-    marker_length: f64,
+pub struct Geometry {
+    /// Radius of the links' rods.
+    pub rod_radius: f64,
+    /// Radius of the hinges' balls.
+    pub joint_radius: f64,
+    /// Radius of the tip's bob.
+    pub bob_radius: f64,
+    /// Radius of the pole.
+    pub pole_radius: f64,
+    /// Height of the pole's top above the top hinge.
+    pub pole_top: f64,
+    /// Height of the floor.
+    pub floor_z: f64,
+    /// Half the floor's side.
+    pub floor_half: f64,
+    /// Length of the marker arm that shows the pole turning.
+    pub marker_length: f64,
 }
 
 impl Geometry {
+    /// The sizes for a model.
+    pub fn of(model: &Model) -> Self {
+        let p = model.params();
+        Self::for_reach(p.link1.l + p.link2.l)
+    }
+
     fn for_reach(reach: f64) -> Self {
         Self {
             rod_radius: 0.028 * reach,
@@ -151,8 +166,7 @@ pub struct SceneRenderer {
 impl SceneRenderer {
     /// A renderer for `model` seen as `view`; `title` goes in the top-right corner.
     pub fn new(model: Model, view: ViewSpec, title: &str) -> Self {
-        let p = model.params();
-        let geometry = Geometry::for_reach(p.link1.l + p.link2.l);
+        let geometry = Geometry::of(&model);
         let (target, distance) = camera_framing(&model);
         let camera = Camera::orbit(target, distance, view.azimuth, view.elevation, view.width, view.height);
         let font_px = (view.height as f32 / 36.0).clamp(9.0, 28.0);
