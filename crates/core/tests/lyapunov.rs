@@ -24,7 +24,6 @@ fn run_from(model: Model, start: State, t_end: f64) -> ([f64; 4], f64) {
         renormalize_every: 0.5,
         solver: SolverOptions { rtol: 1e-10, atol: 1e-10, ..Default::default() },
     };
-    let d = model.damping_matrix();
     let (mut trace_sum, mut n) = (0.0, 0usize);
     let result = spectrum::<_, 4, 20>(
         model,
@@ -33,11 +32,7 @@ fn run_from(model: Model, start: State, t_end: f64) -> ([f64; 4], f64) {
         |_| {},
         |_, y| {
             let s = State::from_array(y);
-            let m = model.mass_matrix(s.theta1, s.theta2);
-            let det = m[0][0] * m[1][1] - m[0][1] * m[1][0];
-            let inv = [[m[1][1] / det, -m[0][1] / det], [-m[1][0] / det, m[0][0] / det]];
-            let tr = inv[0][0] * d[0][0] + inv[0][1] * d[1][0] + inv[1][0] * d[0][1] + inv[1][1] * d[1][1];
-            trace_sum -= tr;
+            trace_sum -= model.damping_rate(s.theta1, s.theta2);
             n += 1;
         },
     )

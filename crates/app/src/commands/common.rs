@@ -56,6 +56,19 @@ pub fn positive(flag: &str, text: &str) -> Result<f64> {
     Ok(v)
 }
 
+/// A progress bar on stderr counting `len` items called `unit` (hidden when `hidden` or empty).
+pub fn progress_bar(len: u64, unit: &str, hidden: bool) -> indicatif::ProgressBar {
+    if hidden || len == 0 {
+        return indicatif::ProgressBar::hidden();
+    }
+    let bar = indicatif::ProgressBar::new(len);
+    let template = format!("{{bar:30}} {{pos}}/{{len}} {unit}  {{msg}}  [{{elapsed}} < {{eta}}]");
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(&template).unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    bar
+}
+
 /// Prints a value as pretty JSON on stdout.
 pub fn print_json(value: &impl serde::Serialize) -> Result<()> {
     println!("{}", serde_json::to_string_pretty(value)?);

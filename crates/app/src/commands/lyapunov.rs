@@ -28,12 +28,8 @@ pub fn lyapunov(args: &LyapunovArgs) -> Result<()> {
     let t_end = positive("--t-end", &args.t_end)?;
     let every = positive("--every", &args.every)?;
     let opts = LyapunovOptions { t_end, renormalize_every: every, solver: s.spec.solver };
-    let bar = if args.out.quiet || args.scenario.json {
-        indicatif::ProgressBar::hidden()
-    } else {
-        indicatif::ProgressBar::new((t_end / every).ceil() as u64)
-    };
-    let d = model.damping_matrix();
+    let bar =
+        super::common::progress_bar((t_end / every).ceil() as u64, "intervals", args.out.quiet || args.scenario.json);
     let (mut trace_sum, mut samples) = (0.0, 0usize);
     let result = spectrum::<_, 4, 20>(
         model,
@@ -42,9 +38,7 @@ pub fn lyapunov(args: &LyapunovArgs) -> Result<()> {
         |_| bar.inc(1),
         |_, y| {
             let st = State::from_array(y);
-            let m = model.mass_matrix(st.theta1, st.theta2);
-            let det = m[0][0] * m[1][1] - m[0][1] * m[1][0];
-            trace_sum -= (m[1][1] * d[0][0] - m[0][1] * d[1][0] - m[1][0] * d[0][1] + m[0][0] * d[1][1]) / det;
+            trace_sum -= model.damping_rate(st.theta1, st.theta2);
             samples += 1;
         },
     )

@@ -55,11 +55,7 @@ pub fn poincare(args: &PoincareArgs) -> Result<()> {
     if starts.is_empty() {
         bail!("--section {}: no state on the section has the Jacobi integral h = {h0} J of the start", args.section);
     }
-    let bar = if args.out.quiet || args.scenario.json {
-        indicatif::ProgressBar::hidden()
-    } else {
-        indicatif::ProgressBar::new(starts.len() as u64)
-    };
+    let bar = super::common::progress_bar(starts.len() as u64, "starts", args.out.quiet || args.scenario.json);
     let mut csv = String::from("start,t,theta1,theta2,theta1_dot,theta2_dot,jacobi\n");
     let mut rows = Vec::new();
     let mut series = Vec::new();

@@ -4,7 +4,7 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use anyhow::{Context, Result, anyhow, bail};
-use indicatif::{ProgressBar, ProgressStyle};
+use indicatif::ProgressBar;
 use rotpend_core::analysis::linear_stability::equilibrium_start;
 use rotpend_core::simulate::{RunError, simulate};
 
@@ -78,15 +78,6 @@ fn frames_of(s: &Scenario, video: &VideoOptions) -> u64 {
     if video.format == VideoFormat::None { 0 } else { video.frame_count(s.spec.t_end) }
 }
 
-fn progress_bar(len: u64, quiet: bool) -> ProgressBar {
-    let bar = if quiet || len == 0 { ProgressBar::hidden() } else { ProgressBar::new(len) };
-    bar.set_style(
-        ProgressStyle::with_template("{bar:30} {pos}/{len} frames  {msg}  [{elapsed} < {eta}]")
-            .unwrap_or_else(|_| ProgressStyle::default_bar()),
-    );
-    bar
-}
-
 pub fn run(args: &RunArgs) -> Result<()> {
     let overrides = overrides(args)?;
     let video = video_options(&args.video);
@@ -101,7 +92,7 @@ pub fn run(args: &RunArgs) -> Result<()> {
     };
     let scenario = scenario::load(&source, &overrides)?;
     let dir = args.out.clone().unwrap_or_else(|| Path::new("out").join(&scenario.name));
-    let bar = progress_bar(frames_of(&scenario, &video), args.quiet);
+    let bar = super::common::progress_bar(frames_of(&scenario, &video), "frames", args.quiet);
     let outcome = run_one(&scenario, &dir, args.quiet, &video, &bar)?;
     bar.finish_and_clear();
     if !args.quiet {
@@ -115,7 +106,7 @@ fn run_all(args: &RunArgs, overrides: &[(String, String)], video: &VideoOptions)
     // Resolve every scenario first, so a bad override fails before anything is written.
     let scenarios =
         PRESETS.iter().map(|p| scenario::load(&Source::Preset(p), overrides)).collect::<Result<Vec<_>>>()?;
-    let bar = progress_bar(scenarios.iter().map(|s| frames_of(s, video)).sum(), args.quiet);
+    let bar = super::common::progress_bar(scenarios.iter().map(|s| frames_of(s, video)).sum(), "frames", args.quiet);
     let mut lines = Vec::new();
     let mut dirs = Vec::new();
     for s in &scenarios {

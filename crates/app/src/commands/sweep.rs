@@ -4,7 +4,7 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 use anyhow::{Context, Result, anyhow, bail};
-use indicatif::{ParallelProgressIterator, ProgressBar};
+use indicatif::ParallelProgressIterator;
 use rayon::prelude::*;
 use rotpend_core::analysis::equilibria::{nearest, settled_on};
 use rotpend_core::analysis::lyapunov::{LyapunovOptions, spectrum};
@@ -242,11 +242,8 @@ pub fn sweep(args: &SweepArgs) -> Result<()> {
     }
     let indices: Vec<u64> = (0..total).filter(|i| shard.is_none_or(|(k, n)| (*i as usize) % n == k - 1)).collect();
     let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().context("cannot start worker threads")?;
-    let bar = if args.out.quiet { ProgressBar::hidden() } else { ProgressBar::new(indices.len() as u64) };
-    bar.set_style(
-        indicatif::ProgressStyle::with_template("{bar:30} {pos}/{len} runs  [{elapsed} < {eta}]")
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-    );
+    let bar = super::common::progress_bar(indices.len() as u64, "runs", args.out.quiet);
+
     let rows: Vec<Result<String>> = pool.install(|| {
         indices
             .par_iter()

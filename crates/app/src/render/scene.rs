@@ -299,12 +299,7 @@ impl SceneRenderer {
         pb.line_to(pts[2].x as f32, pts[2].y as f32);
         let width = self.camera.scale(2.0 * self.geometry.rod_radius, pts[1].depth) as f32;
         if let Some(path) = pb.finish() {
-            let stroke = Stroke {
-                width,
-                line_cap: tiny_skia::LineCap::Round,
-                line_join: tiny_skia::LineJoin::Round,
-                ..Stroke::default()
-            };
+            let stroke = round_stroke(width);
             pixmap.stroke_path(&path, &paint, &stroke, Transform::identity(), None);
         }
         let pole = self.camera.project(self.on_floor(Point3::default()));
@@ -337,12 +332,7 @@ impl SceneRenderer {
                 let mut paint = Paint::default();
                 paint.set_color(rgb(TRAIL, alpha));
                 let width = (self.view.height as f32 / 240.0).max(1.0) * (0.6 + 0.6 * band as f32 / bands as f32);
-                let stroke = Stroke {
-                    width,
-                    line_cap: tiny_skia::LineCap::Round,
-                    line_join: tiny_skia::LineJoin::Round,
-                    ..Stroke::default()
-                };
+                let stroke = round_stroke(width);
                 pixmap.stroke_path(&path, &paint, &stroke, Transform::identity(), None);
             }
         }
@@ -475,6 +465,11 @@ impl SceneRenderer {
 enum Solid {
     Rod { a: Point3, b: Point3, radius: f64, color: [u8; 3] },
     Ball { at: Point3, radius: f64, color: [u8; 3] },
+}
+
+/// A stroke with round caps and joins.
+fn round_stroke(width: f32) -> Stroke {
+    Stroke { width, line_cap: tiny_skia::LineCap::Round, line_join: tiny_skia::LineJoin::Round, ..Stroke::default() }
 }
 
 fn fill(pixmap: &mut Pixmap, path: Option<tiny_skia::Path>, shader: Option<Shader<'static>>, fallback: [u8; 3]) {

@@ -147,6 +147,15 @@ impl Model {
         self.omega2 * self.izz_rate(s)
     }
 
+    /// `tr(M⁻¹D)`, 1/s: the rate at which friction contracts phase-space volume, so the time
+    /// average of `−tr(M⁻¹D)` along an orbit is the sum of its Lyapunov exponents (0 without
+    /// friction).
+    pub fn damping_rate(&self, theta1: f64, theta2: f64) -> f64 {
+        let [[m11, m12], [m21, m22]] = self.mass_matrix(theta1, theta2);
+        let d = &self.d;
+        (m22 * d[0][0] - m12 * d[1][0] - m21 * d[0][1] + m11 * d[1][1]) / (m11 * m22 - m12 * m21)
+    }
+
     /// The power dissipated by friction, `θ̇ᵀ D θ̇`, W (≥ 0).
     pub fn dissipated_power(&self, s: &State) -> f64 {
         let [q1, q2] = self.friction_forces(s.theta1_dot, s.theta2_dot);

@@ -106,19 +106,6 @@ pub(crate) fn dop853_error<const N: usize>(
     h.abs() * err5 / (N as f64 * deno).sqrt()
 }
 
-/// The first four terms shared by Hermite, DOPRI5 and DOP853 dense output:
-/// `y0`, `Δy`, `h f0 − Δy`, `Δy − h f1 − (h f0 − Δy)`.
-fn hermite_terms<const N: usize>(
-    t0: f64,
-    h: f64,
-    y0: &[f64; N],
-    y1: &[f64; N],
-    f0: &[f64; N],
-    f1: &[f64; N],
-) -> DenseSegment<N> {
-    DenseSegment::hermite(t0, h, y0, y1, f0, f1)
-}
-
 /// Dense output of an RK4 step: cubic Hermite from the end values and slopes.
 pub(crate) fn rk4_dense<const N: usize>(
     t0: f64,
@@ -127,7 +114,7 @@ pub(crate) fn rk4_dense<const N: usize>(
     y1: &[f64; N],
     k: &Stages<N>,
 ) -> DenseSegment<N> {
-    hermite_terms(t0, h, y0, y1, &k[0], &k[4])
+    DenseSegment::hermite(t0, h, y0, y1, &k[0], &k[4])
 }
 
 /// Dense output of a DOPRI5 step (Hairer's `contd5`): fourth order, no extra evaluations.
@@ -138,7 +125,7 @@ pub(crate) fn dopri5_dense<const N: usize>(
     y1: &[f64; N],
     k: &Stages<N>,
 ) -> DenseSegment<N> {
-    let mut seg = hermite_terms(t0, h, y0, y1, &k[0], &k[6]);
+    let mut seg = DenseSegment::hermite(t0, h, y0, y1, &k[0], &k[6]);
     let zero = [0.0; N];
     seg.r[4] = combine(&zero, h, &tableau::DOPRI5_DENSE, k);
     seg.terms = 5;
@@ -159,7 +146,7 @@ pub(crate) fn dop853_dense<Sys: OdeSystem<N>, const N: usize>(
         let y_stage = combine(y0, h, a, k);
         k[13 + i] = sys.rhs(t0 + c * h, &y_stage);
     }
-    let mut seg = hermite_terms(t0, h, y0, y1, &k[0], &k[12]);
+    let mut seg = DenseSegment::hermite(t0, h, y0, y1, &k[0], &k[12]);
     let zero = [0.0; N];
     for (i, d) in tableau::DOP853_DENSE.iter().enumerate() {
         seg.r[4 + i] = combine(&zero, h, d, k);
