@@ -33,23 +33,27 @@ impl Default for RunSpec {
 impl RunSpec {
     /// Checks the sampling fields, naming the one at fault.
     pub fn validate(&self) -> Result<(), SpecError> {
-        let bad = |field, reason: String| Err(SpecError { field, reason });
+        let bad = |field, value, reason: String| Err(SpecError { field, value, reason });
         if !(self.t_end.is_finite() && self.t_end > 0.0) {
-            return bad("t_end", format!("must be a finite number > 0 s (got {})", self.t_end));
+            return bad("t_end", Some(self.t_end), "must be a finite number > 0 s".into());
         }
         if !(self.dt_out.is_finite() && self.dt_out > 0.0) {
-            return bad("dt_out", format!("must be a finite number > 0 s (got {})", self.dt_out));
+            return bad("dt_out", Some(self.dt_out), "must be a finite number > 0 s".into());
         }
         if self.dt_out > self.t_end {
-            return bad("dt_out", format!("must not exceed t_end = {} s (got {})", self.t_end, self.dt_out));
+            return bad("dt_out", Some(self.dt_out), format!("must not exceed t_end = {} s", self.t_end));
         }
         let rows = self.sample_count();
         if rows > MAX_SAMPLES {
-            return bad("dt_out", format!("would give {rows} samples, more than {MAX_SAMPLES}; use a larger dt_out"));
+            return bad(
+                "dt_out",
+                None,
+                format!("would give {rows} samples, more than {MAX_SAMPLES}; use a larger dt_out"),
+            );
         }
         self.solver.validate().or_else(|e| match e {
-            SolveError::InvalidOptions { field, reason } => bad(field, reason),
-            other => bad("solver", other.to_string()),
+            SolveError::InvalidOptions { field, value, reason } => bad(field, value, reason),
+            other => bad("solver", None, other.to_string()),
         })
     }
 
@@ -75,11 +79,13 @@ impl RunSpec {
 
 /// A sampling field out of its domain.
 #[derive(Debug, Clone, PartialEq, Error)]
-#[error("{field}: {reason}")]
+#[error("{field}: {reason}{}", crate::ode::got(.value))]
 pub struct SpecError {
     /// The field (`t_end`, `dt_out`, `rtol`, …).
     pub field: &'static str,
-    /// Why.
+    /// The offending value, when one number is at fault.
+    pub value: Option<f64>,
+    /// Why (the domain it must lie in).
     pub reason: String,
 }
 

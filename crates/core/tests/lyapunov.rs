@@ -29,7 +29,7 @@ fn run_from(model: Model, start: State, t_end: f64) -> ([f64; 4], f64) {
         model,
         start.to_array(),
         &opts,
-        |_| {},
+        |_| std::ops::ControlFlow::Continue(()),
         |_, y| {
             let s = State::from_array(y);
             trace_sum -= model.damping_rate(s.theta1, s.theta2);

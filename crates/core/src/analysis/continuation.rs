@@ -82,32 +82,7 @@ pub fn continue_branches(base: &ModelParams, from: f64, to: f64, steps: usize) -
         let (w0, w1) = (omega(k - 1), omega(k));
         let (prev_model, model) = (model_at(base, w0)?, model_at(base, w1)?);
         let found = find_all(&model);
-        // Secant predictions.
-        let predict = |branch: &[BranchPoint]| {
-            let last = branch[branch.len() - 1];
-            let (x, y) = (last.equilibrium.theta1, last.equilibrium.theta2);
-            if branch.len() < 2 {
-                return (x, y);
-            }
-            let before = branch[branch.len() - 2];
-            let span = last.pole_rate - before.pole_rate;
-            if span.abs() < 1e-15 {
-                return (x, y);
-            }
-            let f = (w1 - last.pole_rate) / span;
-            (x + f * wrap_angle(x - before.equilibrium.theta1), y + f * wrap_angle(y - before.equilibrium.theta2))
-        };
-        let mut pairs: Vec<(f64, usize, usize)> = Vec::new();
-        for &b in &active {
-            let p = predict(&out.branches[b]);
-            for (i, eq) in found.iter().enumerate() {
-                let d = torus_distance(p, (eq.theta1, eq.theta2));
-                if d < MAX_JUMP {
-                    pairs.push((d, b, i));
-                }
-            }
-        }
-        pairs.sort_by(|x, y| x.0.total_cmp(&y.0));
+        let pairs = nearest_pairs(&out.branches, &active, &found, w1);
         let (mut branch_done, mut eq_taken) = (Vec::new(), vec![false; found.len()]);
         let mut next_active = Vec::new();
         let mut critical_here = Vec::new();
@@ -131,33 +106,79 @@ pub fn continue_branches(base: &ModelParams, from: f64, to: f64, steps: usize) -
             out.branches[b].push(BranchPoint { pole_rate: w1, equilibrium: eq });
             next_active.push(b);
         }
-        for (i, eq) in found.iter().enumerate() {
-            if eq_taken[i] {
-                continue;
-            }
-            let parent = critical_here
-                .iter()
-                .map(|c| (torus_distance((c.theta1, c.theta2), (eq.theta1, eq.theta2)), c))
-                .filter(|(d, _)| *d < MAX_JUMP)
-                .min_by(|x, y| x.0.total_cmp(&y.0));
-            let mut branch = Vec::new();
-            if let Some((_, c)) = parent {
-                let root = Equilibrium {
-                    theta1: c.theta1,
-                    theta2: c.theta2,
-                    kind: EquilibriumKind::Degenerate,
-                    effective_potential: model_at(base, c.pole_rate)?.effective_potential(c.theta1, c.theta2),
-                };
-                branch.push(BranchPoint { pole_rate: c.pole_rate, equilibrium: root });
-            }
-            branch.push(BranchPoint { pole_rate: w1, equilibrium: *eq });
-            out.branches.push(branch);
+        for (eq, _) in found.iter().zip(&eq_taken).filter(|(_, taken)| !**taken) {
+            out.branches.push(new_branch(base, &critical_here, *eq, w1)?);
             next_active.push(out.branches.len() - 1);
         }
         active = next_active;
     }
     out.critical.sort_by(|a, b| a.pole_rate.total_cmp(&b.pole_rate));
     Ok(out)
+}
+
+/// The secant prediction of where `branch` lies at Ω = `w1`.
+fn predict(branch: &[BranchPoint], w1: f64) -> (f64, f64) {
+    let last = branch[branch.len() - 1];
+    let (x, y) = (last.equilibrium.theta1, last.equilibrium.theta2);
+    if branch.len() < 2 {
+        return (x, y);
+    }
+    let before = branch[branch.len() - 2];
+    let span = last.pole_rate - before.pole_rate;
+    if span.abs() < 1e-15 {
+        return (x, y);
+    }
+    let f = (w1 - last.pole_rate) / span;
+    (x + f * wrap_angle(x - before.equilibrium.theta1), y + f * wrap_angle(y - before.equilibrium.theta2))
+}
+
+/// Every (distance, branch, equilibrium) pair within [`MAX_JUMP`] of a branch's prediction,
+/// nearest first.
+fn nearest_pairs(
+    branches: &[Vec<BranchPoint>],
+    active: &[usize],
+    found: &[Equilibrium],
+    w1: f64,
+) -> Vec<(f64, usize, usize)> {
+    let mut pairs: Vec<(f64, usize, usize)> = Vec::new();
+    for &b in active {
+        let p = predict(&branches[b], w1);
+        for (i, eq) in found.iter().enumerate() {
+            let d = torus_distance(p, (eq.theta1, eq.theta2));
+            if d < MAX_JUMP {
+                pairs.push((d, b, i));
+            }
+        }
+    }
+    pairs.sort_by(|x, y| x.0.total_cmp(&y.0));
+    pairs
+}
+
+/// A new branch through `eq` at Ω = `w1`, rooted at the critical point of this step nearest to
+/// it (the pitchfork it was born in), if any is within [`MAX_JUMP`].
+fn new_branch(
+    base: &ModelParams,
+    critical_here: &[CriticalPoint],
+    eq: Equilibrium,
+    w1: f64,
+) -> Result<Vec<BranchPoint>, ParamError> {
+    let parent = critical_here
+        .iter()
+        .map(|c| (torus_distance((c.theta1, c.theta2), (eq.theta1, eq.theta2)), c))
+        .filter(|(d, _)| *d < MAX_JUMP)
+        .min_by(|x, y| x.0.total_cmp(&y.0));
+    let mut branch = Vec::new();
+    if let Some((_, c)) = parent {
+        let root = Equilibrium {
+            theta1: c.theta1,
+            theta2: c.theta2,
+            kind: EquilibriumKind::Degenerate,
+            effective_potential: model_at(base, c.pole_rate)?.effective_potential(c.theta1, c.theta2),
+        };
+        branch.push(BranchPoint { pole_rate: c.pole_rate, equilibrium: root });
+    }
+    branch.push(BranchPoint { pole_rate: w1, equilibrium: eq });
+    Ok(branch)
 }
 
 /// Bisection on Ω for det K = 0 along branch `branch` between its last point and `w1`.

@@ -12,6 +12,7 @@ pub const DEGENERACY_TOLERANCE: f64 = 1e-9;
 /// The kind of a relative equilibrium, from the eigenvalues of `K = Hess U`. Without damping
 /// there is no gyroscopic term, so an equilibrium is stable exactly when `K` is positive definite.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize), serde(rename_all = "lowercase"))]
 pub enum EquilibriumKind {
     /// A minimum of U: stable.
     Stable,
@@ -160,30 +161,15 @@ pub fn find_all(model: &Model) -> Vec<Equilibrium> {
     found
 }
 
-/// Largest rate, rad/s, of a state that has come to rest.
-pub const AT_REST_RATE: f64 = 1e-4;
-/// Largest distance, rad, of a state at rest from the equilibrium it sits on.
-pub const AT_REST_DISTANCE: f64 = 1e-4;
-
 /// The relative equilibrium Newton's method reaches from a state's angles, the whole turns
 /// `(n1, n2)` between the state's angles and it, and the distance (rad, largest of the two
-/// wrapped differences).
+/// wrapped differences). [`crate::analysis::end_state`] builds on it.
 pub fn nearest(model: &Model, s: &State) -> Option<(Equilibrium, [i64; 2], f64)> {
     let eq = refine(model, s.theta1, s.theta2)?;
     let d1 = wrap_angle(s.theta1 - eq.theta1);
     let d2 = wrap_angle(s.theta2 - eq.theta2);
     let turns = |x: f64, e: f64| ((x - e) / TAU).round() as i64;
     Some((eq, [turns(s.theta1, eq.theta1), turns(s.theta2, eq.theta2)], d1.abs().max(d2.abs())))
-}
-
-/// The equilibrium a state has settled on: at rest (rates below [`AT_REST_RATE`]) and within
-/// [`AT_REST_DISTANCE`] of a relative equilibrium; with the whole turns as in [`nearest`].
-pub fn settled_on(model: &Model, s: &State) -> Option<(Equilibrium, [i64; 2])> {
-    if s.theta1_dot.abs().max(s.theta2_dot.abs()) > AT_REST_RATE {
-        return None;
-    }
-    let (eq, turns, distance) = nearest(model, s)?;
-    (distance <= AT_REST_DISTANCE).then_some((eq, turns))
 }
 
 #[cfg(test)]

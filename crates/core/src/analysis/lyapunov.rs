@@ -2,13 +2,9 @@
 //! periodic QR (modified Gram–Schmidt) re-orthonormalization (Benettin et al. 1980; Shimada &
 //! Nagashima 1979). Generic: nothing here knows about pendulums.
 
-use crate::ode::{OdeSystem, SolveError, Solver, SolverOptions};
+use std::ops::ControlFlow;
 
-/// A system that can give its Jacobian `∂f/∂y`.
-pub trait Jacobian<const N: usize>: OdeSystem<N> {
-    /// `J[i][j] = ∂f_i/∂y_j` at `(t, y)`.
-    fn jacobian(&self, t: f64, y: &[f64; N]) -> [[f64; N]; N];
-}
+use crate::ode::{Jacobian, OdeSystem, SolveError, Solver, SolverOptions};
 
 /// The state and its tangent matrix in one vector of `M = N + N²` components:
 /// `[y, Φ row by row]`, column `j` of Φ being tangent vector `j`.
@@ -80,17 +76,18 @@ fn orthonormalize<const N: usize>(phi: &mut [f64]) -> [f64; N] {
 }
 
 /// Estimates the full spectrum from `y0`; `on_interval(t)` is called after each
-/// re-orthonormalization (for progress bars), and `observe(t, y)` at eight points per interval
-/// (for time averages along the orbit).
+/// re-orthonormalization (for progress bars; `ControlFlow::Break` stops the run with
+/// [`SolveError::Stopped`]), and `observe(t, y)` at eight points per interval (for time averages
+/// along the orbit).
 pub fn spectrum<S: Jacobian<N> + Clone, const N: usize, const M: usize>(
     system: S,
     y0: [f64; N],
     options: &LyapunovOptions,
-    mut on_interval: impl FnMut(f64),
+    mut on_interval: impl FnMut(f64) -> ControlFlow<()>,
     mut observe: impl FnMut(f64, &[f64; N]),
 ) -> Result<LyapunovSpectrum<N>, SolveError> {
     assert_eq!(M, N + N * N, "the variational system of N components has N + N² of them");
-    let bad = |field, reason: &str| Err(SolveError::InvalidOptions { field, reason: reason.to_string() });
+    let bad = |field, reason: &str| Err(SolveError::InvalidOptions { field, value: None, reason: reason.to_string() });
     if !(options.t_end.is_finite() && options.t_end > 0.0) {
         return bad("t_end", "must be a finite number > 0 s");
     }
@@ -130,7 +127,9 @@ pub fn spectrum<S: Jacobian<N> + Clone, const N: usize, const M: usize>(
             est[j] = sums[j] / t;
         }
         history.push((t, est));
-        on_interval(t);
+        if on_interval(t).is_break() {
+            return Err(SolveError::Stopped { t });
+        }
         t_prev = t;
     }
     let mut exponents = history.last().map_or([0.0; N], |h| h.1);
@@ -160,7 +159,9 @@ mod tests {
 
     fn exponents(a: [[f64; 2]; 2]) -> [f64; 2] {
         let opts = LyapunovOptions { t_end: 200.0, renormalize_every: 0.5, solver: SolverOptions::default() };
-        spectrum::<_, 2, 6>(Linear(a), [1.0, 0.5], &opts, |_| {}, |_, _| {}).unwrap_or_else(|e| panic!("{e}")).exponents
+        spectrum::<_, 2, 6>(Linear(a), [1.0, 0.5], &opts, |_| ControlFlow::Continue(()), |_, _| {})
+            .unwrap_or_else(|e| panic!("{e}"))
+            .exponents
     }
 
     /// A linear system's exponents are its eigenvalues' real parts; over 200 s the transient

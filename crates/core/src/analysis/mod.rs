@@ -1,6 +1,8 @@
-//! Analysis of the dynamics: relative equilibria and their linear stability.
+//! Analysis of the dynamics: relative equilibria and their linear stability, how a run ends,
+//! Lyapunov exponents and Poincaré sections.
 
 pub mod continuation;
+pub mod end_state;
 pub mod equilibria;
 pub mod linear_stability;
 pub mod lyapunov;

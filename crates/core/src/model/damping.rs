@@ -60,7 +60,7 @@ impl Damping {
     pub fn validate(&self) -> Result<(), ParamError> {
         let nonneg = |field: &str, v: f64| {
             finite(field, v)?;
-            if v < 0.0 { Err(ParamError::new(field, format!("must be ≥ 0 N·m·s/rad (got {v})"))) } else { Ok(()) }
+            if v < 0.0 { Err(ParamError::value(field, v, "must be ≥ 0 N·m·s/rad")) } else { Ok(()) }
         };
         match *self {
             Damping::Absolute { c1, c2, c12 } => {
@@ -68,11 +68,10 @@ impl Damping {
                 nonneg("damping.c2", c2)?;
                 finite("damping.c12", c12)?;
                 if c12 * c12 > 4.0 * c1 * c2 * (1.0 + PSD_TOLERANCE) {
-                    return Err(ParamError::new(
+                    return Err(ParamError::value(
                         "damping.c12",
-                        format!(
-                            "c12² ≤ 4 c1 c2 is needed for non-negative dissipation (got c12 = {c12}, c1 = {c1}, c2 = {c2})"
-                        ),
+                        c12,
+                        format!("c12² ≤ 4 c1 c2 is needed for non-negative dissipation (c1 = {c1}, c2 = {c2})"),
                     ));
                 }
             }
@@ -86,17 +85,25 @@ impl Damping {
                 }
                 let scale = d.iter().flatten().fold(0.0f64, |s, v| s.max(v.abs()));
                 if (d[0][1] - d[1][0]).abs() > PSD_TOLERANCE * scale {
-                    return Err(ParamError::new("damping.matrix", format!("must be symmetric (got {d:?})")));
+                    return Err(ParamError::new(
+                        "damping.matrix",
+                        format!("must be symmetric (got {})", matrix_text(&d)),
+                    ));
                 }
                 let det = d[0][0] * d[1][1] - d[0][1] * d[1][0];
                 if d[0][0] < 0.0 || d[1][1] < 0.0 || det < -PSD_TOLERANCE * scale * scale {
                     return Err(ParamError::new(
                         "damping.matrix",
-                        format!("must be positive semi-definite (got {d:?})"),
+                        format!("must be positive semi-definite (got {})", matrix_text(&d)),
                     ));
                 }
             }
         }
         Ok(())
     }
+}
+
+/// `[[a, b], [c, d]]`, as the matrix is written in a scenario file.
+fn matrix_text(d: &[[f64; 2]; 2]) -> String {
+    format!("[[{}, {}], [{}, {}]]", d[0][0], d[0][1], d[1][0], d[1][1])
 }

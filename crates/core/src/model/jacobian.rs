@@ -1,7 +1,7 @@
 //! The Jacobian of the pendulum's right-hand side, for the variational equations.
 
 use super::{Model, State};
-use crate::analysis::lyapunov::Jacobian;
+use crate::ode::Jacobian;
 
 /// Relative step of the central differences (error ~1e-10 relative: ample for Lyapunov
 /// exponents, which are long-time averages).

@@ -28,25 +28,29 @@ impl Link {
         let field = |f: &str| format!("{name}.{f}");
         let Link { m, l, a, j, axial } = *self;
         for (f, v) in [("m", m), ("l", l), ("a", a), ("j", j), ("axial", axial)] {
-            finite(&field(f), v)?;
+            // The field's name is formatted only for an error: sweeps validate per point.
+            if !v.is_finite() {
+                finite(&field(f), v)?;
+            }
         }
         if m <= 0.0 {
-            return Err(ParamError::new(field("m"), format!("mass must be > 0 kg (got {m})")));
+            return Err(ParamError::value(field("m"), m, "mass must be > 0 kg"));
         }
         if l <= 0.0 {
-            return Err(ParamError::new(field("l"), format!("length must be > 0 m (got {l})")));
+            return Err(ParamError::value(field("l"), l, "length must be > 0 m"));
         }
         if !(0.0..=l).contains(&a) {
-            return Err(ParamError::new(
+            return Err(ParamError::value(
                 field("a"),
-                format!("centre of mass must lie on the rod, 0 ≤ a ≤ l = {l} m (got {a})"),
+                a,
+                format!("centre of mass must lie on the rod, 0 ≤ a ≤ l = {l} m"),
             ));
         }
         if j < 0.0 {
-            return Err(ParamError::new(field("j"), format!("inertia must be ≥ 0 kg·m² (got {j})")));
+            return Err(ParamError::value(field("j"), j, "inertia must be ≥ 0 kg·m²"));
         }
         if axial < 0.0 {
-            return Err(ParamError::new(field("axial"), format!("inertia must be ≥ 0 kg·m² (got {axial})")));
+            return Err(ParamError::value(field("axial"), axial, "inertia must be ≥ 0 kg·m²"));
         }
         Ok(())
     }

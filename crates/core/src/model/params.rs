@@ -42,7 +42,7 @@ impl ModelParams {
         self.link2.validate("link2")?;
         finite("g", self.g)?;
         if self.g < 0.0 {
-            return Err(ParamError::new("g", format!("must be ≥ 0 m/s² (got {})", self.g)));
+            return Err(ParamError::value("g", self.g, "must be ≥ 0 m/s²"));
         }
         finite("pole_rate", self.pole_rate)?;
         self.damping.validate()?;

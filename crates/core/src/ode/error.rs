@@ -2,6 +2,11 @@
 
 use thiserror::Error;
 
+/// ` (got v)` after an error's reason, or nothing when no single number is at fault.
+pub(crate) fn got(value: &Option<f64>) -> String {
+    value.map_or(String::new(), |v| format!(" (got {v})"))
+}
+
 /// An integration that cannot proceed. Every variant says where (time `t`, s) and why.
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum SolveError {
@@ -39,12 +44,20 @@ pub enum SolveError {
         /// Integration bound, s.
         t_max: f64,
     },
+    /// The caller asked the run to stop (Ctrl-C, say).
+    #[error("stopped at t = {t} s")]
+    Stopped {
+        /// Time reached, s.
+        t: f64,
+    },
     /// The solver options are unusable.
-    #[error("{field}: {reason}")]
+    #[error("{field}: {reason}{}", got(.value))]
     InvalidOptions {
         /// The option at fault.
         field: &'static str,
-        /// Why.
+        /// The offending value, when one number is at fault.
+        value: Option<f64>,
+        /// Why (the domain it must lie in).
         reason: String,
     },
 }

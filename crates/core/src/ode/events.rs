@@ -1,6 +1,61 @@
 //! Locating where a scalar function of the state crosses zero inside a step, on the dense output.
 
-use super::DenseSegment;
+use super::{DenseSegment, OdeSystem, SolveError, Solver};
+
+/// Points per step at which [`first_crossing`] samples the event functions on the dense output,
+/// so that a function crossing zero twice within one long step is still seen.
+const SUBDIVISIONS: usize = 4;
+
+/// An event function of the state: an event happens where it changes sign.
+pub type EventFn<'a, const N: usize> = &'a dyn Fn(&[f64; N]) -> f64;
+
+/// Where an event function first crossed zero.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Crossing<const N: usize> {
+    /// Which of the event functions, by index.
+    pub event: usize,
+    /// When, s.
+    pub t: f64,
+    /// The interpolated state there.
+    pub y: [f64; N],
+}
+
+/// Steps `solver` to its bound until one of `events` changes sign, and locates the earliest such
+/// crossing on the dense output to `time_tolerance` (s). Each step's interpolant is sampled at
+/// [`SUBDIVISIONS`] points, and the crossing is located between the samples that bracket it.
+/// Returns `None` when no event crosses before the bound.
+pub fn first_crossing<S: OdeSystem<N>, const N: usize>(
+    solver: &mut Solver<S, N>,
+    events: &[EventFn<'_, N>],
+    time_tolerance: f64,
+) -> Result<Option<Crossing<N>>, SolveError> {
+    while solver.t() < solver.t_bound() {
+        solver.step()?;
+        let seg = solver.dense_segment();
+        let (t0, t1) = (seg.t0, seg.t1());
+        let (mut ta, mut ya) = (t0, seg.eval(t0));
+        for p in 1..=SUBDIVISIONS {
+            let tb = if p == SUBDIVISIONS { t1 } else { t0 + (t1 - t0) * p as f64 / SUBDIVISIONS as f64 };
+            let yb = seg.eval(tb);
+            let earliest = events
+                .iter()
+                .enumerate()
+                .filter_map(|(event, g)| {
+                    let (ga, gb) = (g(&ya), g(&yb));
+                    (ga.signum() != gb.signum()).then(|| {
+                        let (t, y) = locate_crossing(seg, g, (ta, ga), (tb, gb), time_tolerance);
+                        Crossing { event, t, y }
+                    })
+                })
+                .min_by(|a, b| a.t.total_cmp(&b.t));
+            if earliest.is_some() {
+                return Ok(earliest);
+            }
+            (ta, ya) = (tb, yb);
+        }
+    }
+    Ok(None)
+}
 
 /// Locates `t` in `[ta, tb]` with `g(y(t)) = 0`, given `g(y(ta))` and `g(y(tb))` of opposite
 /// signs, by the Illinois variant of regula falsi on the step's interpolant (Dowell & Jarratt
@@ -46,6 +101,31 @@ pub fn locate_crossing<const N: usize>(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::ode::{Method, SolverOptions};
+
+    /// A harmonic oscillator y'' = −y from (1, 0): y = cos t.
+    struct Oscillator;
+    impl OdeSystem<2> for Oscillator {
+        fn rhs(&self, _t: f64, y: &[f64; 2]) -> [f64; 2] {
+            [y[1], -y[0]]
+        }
+    }
+
+    #[test]
+    fn first_crossing_is_the_earliest_of_several_events() {
+        let opts = SolverOptions { method: Method::Dop853, rtol: 1e-12, atol: 1e-12, ..SolverOptions::default() };
+        let mut solver = Solver::new(Oscillator, 0.0, [1.0, 0.0], 10.0, opts).unwrap_or_else(|e| panic!("{e}"));
+        // cos t = −0.5 first at 2π/3; cos t = 0 first at π/2.
+        let events: [EventFn<2>; 2] = [&|y| y[0] + 0.5, &|y| y[0]];
+        let c = first_crossing(&mut solver, &events, 1e-13)
+            .unwrap_or_else(|e| panic!("{e}"))
+            .unwrap_or_else(|| panic!("crosses"));
+        assert_eq!(c.event, 1);
+        assert!((c.t - std::f64::consts::FRAC_PI_2).abs() < 1e-10, "{}", c.t);
+        // None when nothing crosses before the bound.
+        let mut solver = Solver::new(Oscillator, 0.0, [1.0, 0.0], 1.0, opts).unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(first_crossing(&mut solver, &events, 1e-13).unwrap_or_else(|e| panic!("{e}")), None);
+    }
 
     #[test]
     fn finds_the_root_of_an_interpolated_cubic() {

@@ -17,6 +17,7 @@ pub mod tableau;
 
 pub use dense::DenseSegment;
 pub use error::SolveError;
+pub(crate) use error::got;
 pub use options::{Method, SolverOptions, SolverStats};
 pub use solver::Solver;
-pub use system::OdeSystem;
+pub use system::{Jacobian, OdeSystem};

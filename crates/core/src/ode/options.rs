@@ -69,27 +69,28 @@ impl Default for SolverOptions {
 impl SolverOptions {
     /// Checks every option, naming the field at fault.
     pub fn validate(&self) -> Result<(), SolveError> {
-        let bad = |field, reason: &str| Err(SolveError::InvalidOptions { field, reason: reason.to_string() });
+        let bad =
+            |field, value, reason: &str| Err(SolveError::InvalidOptions { field, value, reason: reason.to_string() });
         if let Method::Rk4 { dt } = self.method
             && !(dt.is_finite() && dt > 0.0)
         {
-            return bad("dt", &format!("the RK4 step must be a finite number > 0 s (got {dt})"));
+            return bad("dt", Some(dt), "the RK4 step must be a finite number > 0 s");
         }
         for (field, tol) in [("rtol", self.rtol), ("atol", self.atol)] {
             if !(tol > 0.0 && tol < 1.0) {
-                return bad(field, &format!("a tolerance must lie in (0, 1) (got {tol})"));
+                return bad(field, Some(tol), "a tolerance must lie in (0, 1)");
             }
         }
         if !(self.h_max > 0.0) {
-            return bad("h_max", &format!("must be > 0 s (got {})", self.h_max));
+            return bad("h_max", Some(self.h_max), "must be > 0 s");
         }
         if let Some(h) = self.h_init
             && !(h.is_finite() && h > 0.0)
         {
-            return bad("h_init", &format!("must be a finite number > 0 s (got {h})"));
+            return bad("h_init", Some(h), "must be a finite number > 0 s");
         }
         if self.max_steps == 0 {
-            return bad("max_steps", "must be at least 1");
+            return bad("max_steps", None, "must be at least 1");
         }
         Ok(())
     }

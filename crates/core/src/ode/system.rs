@@ -15,3 +15,10 @@ impl<const N: usize, S: OdeSystem<N> + ?Sized> OdeSystem<N> for &S {
         (**self).rhs(t, y)
     }
 }
+
+/// A system that can also give its Jacobian `∂f/∂y`, for the variational equations and for
+/// linear stability.
+pub trait Jacobian<const N: usize>: OdeSystem<N> {
+    /// `J[i][j] = ∂f_i/∂y_j` at `(t, y)`.
+    fn jacobian(&self, t: f64, y: &[f64; N]) -> [[f64; N]; N];
+}

@@ -7,6 +7,22 @@
 //! Grammar: `expr = term (("+" | "-") term)*`, `term = unary (("*" | "/") unary)*`,
 //! `unary = ("-" | "+") unary | primary`, `primary = number ["pi"] | "pi" | "tau" | "(" expr ")"`,
 //! and an optional unit at the very end: `deg` (× π/180), `rad` (× 1), `rpm` (× 2π/60).
+//!
+//! Hostile text is refused, never a crash: parentheses and signs nest at most [`MAX_DEPTH`]
+//! levels (the parser recurses once per level; past that it stops at once, so its time is linear
+//! in the text), and errors quote at most [`QUOTE_CHARS`] characters of it.
+
+/// Deepest nesting of parentheses and signs, levels.
+pub const MAX_DEPTH: usize = 100;
+/// Longest piece of an expression quoted in an error, characters.
+pub const QUOTE_CHARS: usize = 40;
+
+/// `text`, shortened to [`QUOTE_CHARS`] characters with `…` when longer, for error messages.
+pub fn quote(text: &str) -> String {
+    let mut chars = text.chars();
+    let head: String = chars.by_ref().take(QUOTE_CHARS).collect();
+    if chars.next().is_some() { format!("{head}…") } else { head }
+}
 
 /// π as an unevaluated sum hi + lo (hi = f64 π, lo = the rounding error).
 const PI_DD: Dd = Dd { hi: std::f64::consts::PI, lo: 1.2246467991473532e-16 };
@@ -59,7 +75,7 @@ impl Dd {
 
 /// Evaluates an expression; the error says what was expected where.
 pub fn evaluate(text: &str) -> Result<f64, String> {
-    let mut p = Parser { chars: text.chars().collect(), pos: 0 };
+    let mut p = Parser { chars: text.chars().collect(), pos: 0, depth: 0 };
     let value = p.expr()?;
     p.skip_space();
     let value = match p.word().as_deref() {
@@ -67,19 +83,24 @@ pub fn evaluate(text: &str) -> Result<f64, String> {
         Some("deg") | Some("°") => value.mul(PI_DD).div(Dd::from(180.0)),
         Some("rad") => value,
         Some("rpm") => value.mul(PI_DD).div(Dd::from(30.0)),
-        Some(other) => return Err(format!("unknown unit `{other}` in \"{text}\" (use deg, rad or rpm)")),
+        Some(other) => {
+            return Err(format!("unknown unit `{}` in \"{}\" (use deg, rad or rpm)", quote(other), quote(text)));
+        }
     };
     p.skip_space();
     if p.pos < p.chars.len() {
-        return Err(format!("unexpected `{}` in \"{text}\"", p.chars[p.pos..].iter().collect::<String>()));
+        let rest: String = p.chars[p.pos..].iter().collect();
+        return Err(format!("unexpected `{}` in \"{}\"", quote(&rest), quote(text)));
     }
     let v = value.value();
-    if v.is_finite() { Ok(v) } else { Err(format!("\"{text}\" is not a finite number")) }
+    if v.is_finite() { Ok(v) } else { Err(format!("\"{}\" is not a finite number", quote(text))) }
 }
 
 struct Parser {
     chars: Vec<char>,
     pos: usize,
+    /// Current nesting of parentheses and signs.
+    depth: usize,
 }
 
 impl Parser {
@@ -137,22 +158,34 @@ impl Parser {
             }
         }
     }
+    /// Runs `inner` one nesting level deeper, refusing past [`MAX_DEPTH`].
+    fn nested(&mut self, inner: impl FnOnce(&mut Self) -> Result<Dd, String>) -> Result<Dd, String> {
+        if self.depth >= MAX_DEPTH {
+            return Err(format!("expression nested deeper than {MAX_DEPTH} levels"));
+        }
+        self.depth += 1;
+        let v = inner(self);
+        self.depth -= 1;
+        v
+    }
     fn unary(&mut self) -> Result<Dd, String> {
         if self.eat('-') {
-            return Ok(self.unary()?.neg());
+            return self.nested(|p| Ok(p.unary()?.neg()));
         }
         if self.eat('+') {
-            return self.unary();
+            return self.nested(Self::unary);
         }
         self.primary()
     }
     fn primary(&mut self) -> Result<Dd, String> {
         if self.eat('(') {
-            let v = self.expr()?;
-            if !self.eat(')') {
-                return Err("missing `)`".into());
-            }
-            return Ok(v);
+            return self.nested(|p| {
+                let v = p.expr()?;
+                if !p.eat(')') {
+                    return Err("missing `)`".into());
+                }
+                Ok(v)
+            });
         }
         self.skip_space();
         let start = self.pos;
@@ -176,7 +209,7 @@ impl Parser {
         }
         let number = if self.pos > start {
             let s: String = self.chars[start..self.pos].iter().filter(|&&c| c != '_').collect();
-            Some(Dd::from(s.parse::<f64>().map_err(|_| format!("`{s}` is not a number"))?))
+            Some(Dd::from(s.parse::<f64>().map_err(|_| format!("`{}` is not a number", quote(&s)))?))
         } else {
             None
         };
@@ -200,7 +233,7 @@ impl Parser {
 
 #[cfg(test)]
 mod tests {
-    use super::evaluate;
+    use super::{MAX_DEPTH, evaluate};
     use std::f64::consts::{FRAC_PI_2, FRAC_PI_3, FRAC_PI_4, FRAC_PI_6, PI, TAU};
 
     #[test]
@@ -237,5 +270,24 @@ mod tests {
         assert!(evaluate("(1").unwrap_err().contains(")"));
         assert!(evaluate("nan").is_err());
         assert!(evaluate("1e400").is_err());
+    }
+
+    #[test]
+    fn deep_nesting_is_refused_not_a_stack_overflow() {
+        let nested = |n: usize| format!("{}1{}", "(".repeat(n), ")".repeat(n));
+        assert_eq!(evaluate(&nested(MAX_DEPTH)), Ok(1.0));
+        let err = evaluate(&nested(MAX_DEPTH + 1)).unwrap_err();
+        assert_eq!(err, format!("expression nested deeper than {MAX_DEPTH} levels"));
+        // The case that crashed: 100 000 levels, in parentheses and in signs.
+        assert!(evaluate(&nested(100_000)).unwrap_err().contains("nested deeper"));
+        assert!(evaluate(&format!("{}1", "-".repeat(5_000))).unwrap_err().contains("nested deeper"));
+        assert!(evaluate(&format!("{}1", "-(".repeat(2_000))).unwrap_err().contains("nested deeper"));
+    }
+
+    #[test]
+    fn errors_quote_long_text_briefly() {
+        let err = evaluate(&format!("1{}", "x".repeat(5_000))).unwrap_err();
+        assert!(err.chars().count() < 200, "{err}");
+        assert!(err.contains('…'));
     }
 }

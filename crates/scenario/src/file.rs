@@ -33,7 +33,9 @@ impl<'de> Deserialize<'de> for Num {
                 Ok(Num(v as f64))
             }
             fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<Num, E> {
-                expr::evaluate(v).map(Num).map_err(|why| E::custom(format!("cannot evaluate \"{v}\": {why}")))
+                expr::evaluate(v)
+                    .map(Num)
+                    .map_err(|why| E::custom(format!("cannot evaluate \"{}\": {why}", expr::quote(v))))
             }
         }
         d.deserialize_any(Visitor)
@@ -94,13 +96,64 @@ pub struct LinkSection {
     pub axial: Option<Num>,
 }
 
+/// The form of the viscous damping (PHYSICS §5), as `model.damping.kind` names it.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum DampingKind {
+    /// Torques against the absolute rates (c1, c2, c12).
+    #[default]
+    Absolute,
+    /// Torques against the hinge rates (c1, c2).
+    Joint,
+    /// A full 2×2 matrix.
+    Matrix,
+}
+
+impl DampingKind {
+    /// The name in files and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            DampingKind::Absolute => "absolute",
+            DampingKind::Joint => "joint",
+            DampingKind::Matrix => "matrix",
+        }
+    }
+}
+
+/// The integrator, as `simulate.integrator` names it.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum IntegratorKind {
+    /// Classical fixed-step RK4 (step `simulate.dt`).
+    Rk4,
+    /// Dormand–Prince 5(4).
+    Dopri5,
+    /// Hairer's DOP853.
+    #[default]
+    Dop853,
+}
+
+impl IntegratorKind {
+    /// Every integrator, in the order the help lists them.
+    pub const ALL: [IntegratorKind; 3] = [IntegratorKind::Rk4, IntegratorKind::Dopri5, IntegratorKind::Dop853];
+
+    /// The name in files and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            IntegratorKind::Rk4 => "rk4",
+            IntegratorKind::Dopri5 => "dopri5",
+            IntegratorKind::Dop853 => "dop853",
+        }
+    }
+}
+
 /// `[model.damping]`.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct DampingSection {
     /// `absolute` (default), `joint` or `matrix`.
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub kind: Option<String>,
+    pub kind: Option<DampingKind>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub c1: Option<Num>,
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -137,7 +190,7 @@ pub struct SimulateSection {
     pub dt_out: Option<Num>,
     /// `rk4`, `dopri5` or `dop853`.
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub integrator: Option<String>,
+    pub integrator: Option<IntegratorKind>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub rtol: Option<Num>,
     #[serde(skip_serializing_if = "Option::is_none")]

@@ -1,0 +1,226 @@
+//! Every key a scenario file may hold, by its dotted path (the `--set` and `--grid` names): the
+//! one list that unknown-key errors, `--set`, sweeps and typed get/set all read.
+//!
+//! A numeric key carries the place it fills in a [`ScenarioFile`], so setting a number needs no
+//! TOML text and no parsing. A test checks that the list and the serde structs name the same keys.
+
+use crate::error::KeyError;
+use crate::file::{LinkSection, Num, ScenarioFile};
+
+/// The place of a numeric key in a scenario file.
+type NumberSlot = fn(&mut ScenarioFile) -> &mut Option<Num>;
+
+/// What a key holds.
+#[derive(Debug, Clone, Copy)]
+pub enum KeyKind {
+    /// A number or an expression (`"pi/3"`, `"60 deg"`); reachable by typed get/set and sweeps.
+    Number(NumberSlot),
+    /// A whole number.
+    Count(fn(&mut ScenarioFile) -> &mut Option<u64>),
+    /// A word from a fixed set, or free text.
+    Text,
+    /// A 2×2 matrix of numbers.
+    Matrix,
+}
+
+/// One key of a scenario file.
+#[derive(Debug, Clone, Copy)]
+pub struct Key {
+    /// Dotted path, e.g. `model.link1.m`.
+    pub path: &'static str,
+    /// Meaning and unit, for help texts.
+    pub doc: &'static str,
+    /// What it holds.
+    pub kind: KeyKind,
+}
+
+impl Key {
+    /// Whether typed get/set and sweeps reach it.
+    pub fn is_number(&self) -> bool {
+        matches!(self.kind, KeyKind::Number(_))
+    }
+
+    /// The key's number in `file`, creating its table when absent; `None` for keys that are not
+    /// numbers.
+    pub fn slot<'a>(&self, file: &'a mut ScenarioFile) -> Option<&'a mut Option<Num>> {
+        match self.kind {
+            KeyKind::Number(slot) => Some(slot(file)),
+            _ => None,
+        }
+    }
+}
+
+fn link1(f: &mut ScenarioFile) -> &mut LinkSection {
+    f.model.link1.get_or_insert_with(Default::default)
+}
+
+fn link2(f: &mut ScenarioFile) -> &mut LinkSection {
+    f.model.link2.get_or_insert_with(Default::default)
+}
+
+const fn number(path: &'static str, doc: &'static str, slot: NumberSlot) -> Key {
+    Key { path, doc, kind: KeyKind::Number(slot) }
+}
+
+/// Every key, in the order a scenario file lists them.
+pub const KEYS: &[Key] = &[
+    Key { path: "name", doc: "name of the run and of its output folder", kind: KeyKind::Text },
+    number("model.g", "gravity, m/s²", |f| &mut f.model.g),
+    number("model.pole_rate", "Ω, the pole's spin, rad/s", |f| &mut f.model.pole_rate),
+    number("model.link1.m", "link 1 mass, kg", |f| &mut link1(f).m),
+    number("model.link1.l", "link 1 length, m", |f| &mut link1(f).l),
+    number("model.link1.a", "link 1 hinge to centre of mass, m (default l/2)", |f| &mut link1(f).a),
+    number("model.link1.j", "link 1 transverse inertia about its centre, kg·m² (default m l²/12)", |f| {
+        &mut link1(f).j
+    }),
+    number("model.link1.axial", "link 1 inertia about its own axis, kg·m²", |f| &mut link1(f).axial),
+    number("model.link2.m", "link 2 mass, kg", |f| &mut link2(f).m),
+    number("model.link2.l", "link 2 length, m", |f| &mut link2(f).l),
+    number("model.link2.a", "link 2 hinge to centre of mass, m (default l/2)", |f| &mut link2(f).a),
+    number("model.link2.j", "link 2 transverse inertia about its centre, kg·m² (default m l²/12)", |f| {
+        &mut link2(f).j
+    }),
+    number("model.link2.axial", "link 2 inertia about its own axis, kg·m²", |f| &mut link2(f).axial),
+    Key { path: "model.damping.kind", doc: "absolute | joint | matrix", kind: KeyKind::Text },
+    number("model.damping.c1", "damping coefficient 1, N·m·s/rad", |f| &mut damping(f).c1),
+    number("model.damping.c2", "damping coefficient 2, N·m·s/rad", |f| &mut damping(f).c2),
+    number("model.damping.c12", "coupling damping coefficient, N·m·s/rad", |f| &mut damping(f).c12),
+    Key {
+        path: "model.damping.matrix",
+        doc: "damping matrix [[d11, d12], [d21, d22]], N·m·s/rad",
+        kind: KeyKind::Matrix,
+    },
+    number("initial.theta1", "θ1(0), rad from straight down", |f| &mut f.initial.theta1),
+    number("initial.theta2", "θ2(0), rad", |f| &mut f.initial.theta2),
+    number("initial.theta1_dot", "θ̇1(0), rad/s", |f| &mut f.initial.theta1_dot),
+    number("initial.theta2_dot", "θ̇2(0), rad/s", |f| &mut f.initial.theta2_dot),
+    number("simulate.t_end", "length of the run, s", |f| &mut f.simulate.t_end),
+    number("simulate.dt_out", "sampling interval, s", |f| &mut f.simulate.dt_out),
+    Key { path: "simulate.integrator", doc: "rk4 | dopri5 | dop853", kind: KeyKind::Text },
+    number("simulate.rtol", "relative tolerance", |f| &mut f.simulate.rtol),
+    number("simulate.atol", "absolute tolerance", |f| &mut f.simulate.atol),
+    number("simulate.dt", "RK4 step, s", |f| &mut f.simulate.dt),
+    Key {
+        path: "simulate.max_steps",
+        doc: "step budget, accepted plus rejected",
+        kind: KeyKind::Count(|f| &mut f.simulate.max_steps),
+    },
+];
+
+fn damping(f: &mut ScenarioFile) -> &mut crate::file::DampingSection {
+    f.model.damping.get_or_insert_with(Default::default)
+}
+
+/// The key at `path`, or an unknown-key error with the nearest valid one.
+pub fn find(path: &str) -> Result<&'static Key, KeyError> {
+    KEYS.iter().find(|k| k.path == path).ok_or_else(|| unknown_key(path))
+}
+
+/// The numeric key at `path`, or an error that says why it is not one.
+pub fn find_number(path: &str) -> Result<&'static Key, KeyError> {
+    let key = find(path)?;
+    if key.is_number() { Ok(key) } else { Err(KeyError::new(path, "is not a number")) }
+}
+
+/// Whether `path` names a table (`model`, `model.link1`, …): a proper prefix of some key.
+pub fn is_table(path: &str) -> bool {
+    KEYS.iter().any(|k| k.path.len() > path.len() && k.path.starts_with(path) && k.path[path.len()..].starts_with('.'))
+}
+
+/// The tables, by dotted path, in the order of [`KEYS`].
+pub fn tables() -> Vec<&'static str> {
+    let mut out: Vec<&'static str> = Vec::new();
+    for k in KEYS {
+        let mut end = 0;
+        while let Some(dot) = k.path[end..].find('.') {
+            end += dot;
+            let table = &k.path[..end];
+            if !out.contains(&table) {
+                out.push(table);
+            }
+            end += 1;
+        }
+    }
+    out
+}
+
+/// The known key closest to `unknown`, if any is plausibly meant.
+pub fn suggest(unknown: &str) -> Option<&'static str> {
+    let last = |p: &str| p.rsplit('.').next().unwrap_or(p).to_string();
+    let unknown_last = last(unknown);
+    tables()
+        .into_iter()
+        .chain(KEYS.iter().map(|k| k.path))
+        .map(|k| {
+            let full = strsim::levenshtein(unknown, k);
+            // The right name in the wrong table counts as close.
+            let by_name = strsim::levenshtein(&unknown_last, &last(k)) + 1;
+            (full.min(by_name), k)
+        })
+        .min()
+        .filter(|(d, _)| *d <= 3.max(unknown_last.len() / 3))
+        .map(|(_, k)| k)
+}
+
+/// An unknown key, described with the nearest valid one.
+pub fn unknown_key(path: &str) -> KeyError {
+    let path = &crate::expr::quote(path);
+    match suggest(path) {
+        Some(k) => KeyError::new(path, format!("unknown key; did you mean `{k}`?")),
+        None => {
+            let all: Vec<&str> = KEYS.iter().map(|k| k.path).collect();
+            KeyError::new(path, format!("unknown key (valid keys: {})", all.join(", ")))
+        }
+    }
+}
+
+/// Checks every key of a parsed file (recursively) against the known ones.
+pub fn check(table: &toml::Table, prefix: &str) -> Result<(), KeyError> {
+    for (key, value) in table {
+        let path = if prefix.is_empty() { key.clone() } else { format!("{prefix}.{key}") };
+        if is_table(&path) {
+            match value {
+                toml::Value::Table(t) => check(t, &path)?,
+                _ => return Err(KeyError::new(&path, format!("must be a table ([{path}])"))),
+            }
+        } else if !KEYS.iter().any(|k| k.path == path) {
+            return Err(unknown_key(&path));
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn suggestions_find_the_nearest_key() {
+        assert_eq!(suggest("model.pole_rat"), Some("model.pole_rate"));
+        assert_eq!(suggest("model.link1.mm"), Some("model.link1.m"));
+        assert_eq!(suggest("model.link2.axail"), Some("model.link2.axial"));
+        assert_eq!(suggest("pole_rate"), Some("model.pole_rate"));
+        assert_eq!(suggest("simulate.tend"), Some("simulate.t_end"));
+        assert_eq!(suggest("initial.theta_1"), Some("initial.theta1"));
+        assert_eq!(suggest("completely.unrelated.thing"), None);
+    }
+
+    #[test]
+    fn tables_are_the_prefixes_of_the_keys() {
+        assert_eq!(tables(), ["model", "model.link1", "model.link2", "model.damping", "initial", "simulate"]);
+        assert!(is_table("model.link1") && !is_table("model.link1.m") && !is_table("mod"));
+    }
+
+    #[test]
+    fn each_numeric_slot_is_its_own_field() {
+        // Write a distinct number through every slot; each must read back its own.
+        let mut file = ScenarioFile::default();
+        let numbers: Vec<&Key> = KEYS.iter().filter(|k| k.is_number()).collect();
+        for (i, k) in numbers.iter().enumerate() {
+            *k.slot(&mut file).unwrap_or_else(|| panic!("{}", k.path)) = Some(Num(i as f64));
+        }
+        for (i, k) in numbers.iter().enumerate() {
+            assert_eq!(*k.slot(&mut file).unwrap_or_else(|| panic!("{}", k.path)), Some(Num(i as f64)), "{}", k.path);
+        }
+    }
+}

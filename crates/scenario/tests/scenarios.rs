@@ -1,0 +1,143 @@
+//! Scenarios as a user meets them: presets, files, `--set`, typed keys.
+
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+use rotpend_core::model::{Damping, Link};
+use rotpend_scenario::file::ScenarioFile;
+use rotpend_scenario::keys::{self, KEYS, KeyKind};
+use rotpend_scenario::{PRESETS, Preset, Scenario, Source, load};
+
+fn preset(n: u8) -> Scenario {
+    load(&Source::Preset(Preset::get(n).unwrap()), &[]).unwrap()
+}
+
+#[test]
+fn presets_resolve_to_the_report_values() {
+    let s = preset(4);
+    assert_eq!(s.name, "report-04");
+    assert_eq!(s.params.pole_rate, std::f64::consts::PI);
+    assert_eq!(s.initial.theta1, std::f64::consts::FRAC_PI_3);
+    assert_eq!(s.params.damping, Damping::Absolute { c1: 2.0, c2: 2.0, c12: 0.0 });
+    assert_eq!(s.params.link1, Link::uniform_rod(1.0, 1.0));
+    assert_eq!(preset(9).params.pole_rate, std::f64::consts::TAU);
+}
+
+#[test]
+fn resolved_toml_loads_back_identically() {
+    for p in &PRESETS {
+        let s = preset(p.number);
+        let dir = std::env::temp_dir().join(format!("rotpend-roundtrip-{}-{}", std::process::id(), p.number));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("s.toml");
+        std::fs::write(&path, s.to_toml().unwrap()).unwrap();
+        assert_eq!(load(&Source::File(&path), &[]).unwrap(), s);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}
+
+#[test]
+fn overrides_take_expressions_and_create_tables() {
+    let p = Source::Preset(Preset::get(1).unwrap());
+    let s = load(&p, &[("model.pole_rate".into(), "2*pi".into()), ("model.link2.m".into(), "0.5".into())]).unwrap();
+    assert_eq!(s.params.pole_rate, std::f64::consts::TAU);
+    assert_eq!(s.params.link2.m, 0.5);
+    assert_eq!(s.params.link2.j, 0.5 / 12.0, "j follows the new mass");
+    let err = load(&p, &[("model.pole_rat".into(), "1".into())]).unwrap_err().to_string();
+    assert!(err.contains("did you mean `model.pole_rate`"), "{err}");
+}
+
+/// Every dotted path of the values in a TOML table.
+fn value_paths(table: &toml::Table, prefix: &str, out: &mut Vec<String>) {
+    for (k, v) in table {
+        let path = if prefix.is_empty() { k.clone() } else { format!("{prefix}.{k}") };
+        match v {
+            toml::Value::Table(t) => value_paths(t, &path, out),
+            _ => out.push(path),
+        }
+    }
+}
+
+#[test]
+fn every_key_of_every_preset_file_round_trips_through_typed_get_and_set() {
+    for p in &PRESETS {
+        let text = p.to_toml();
+        let s = preset(p.number);
+        let mut paths = Vec::new();
+        value_paths(&text.parse().unwrap(), "", &mut paths);
+        assert!(paths.len() >= 20, "preset {}: {paths:?}", p.number);
+        for path in &paths {
+            let key = keys::find(path).unwrap_or_else(|e| panic!("preset {}: {e}", p.number));
+            if !key.is_number() {
+                continue;
+            }
+            let v = s.number(path).unwrap();
+            // The same number set back changes nothing; a new one reads back as itself.
+            assert_eq!(s.with_numbers(&[(key, v)]).unwrap(), s, "{path}");
+            let changed = v * 0.5 + 0.25;
+            let mut t = s.clone();
+            let typed = t.set_number(path, changed);
+            // Typed set and `--set` agree, in what they give and in what they refuse.
+            let by_text = load(&Source::Preset(p), &[(path.clone(), format!("{changed:?}"))]);
+            match (typed, by_text) {
+                (Ok(()), Ok(by_text)) => {
+                    assert_eq!(t.number(path).unwrap(), changed, "{path}");
+                    assert_ne!(t, s, "{path}");
+                    assert_eq!(t, by_text, "{path}");
+                }
+                (Err(typed), Err(by_text)) => assert_eq!(Some(&typed), by_text.key_error(), "{path}"),
+                (typed, by_text) => panic!("{path}: typed {typed:?}, --set {by_text:?}"),
+            }
+        }
+    }
+}
+
+#[test]
+fn the_key_list_and_the_file_structs_name_the_same_keys() {
+    // Every key of the list is a field of the file (the structs deny unknown fields)…
+    let mut table = toml::Table::new();
+    for k in KEYS {
+        let raw = match k.kind {
+            KeyKind::Number(_) => "1.0",
+            KeyKind::Count(_) => "7",
+            KeyKind::Matrix => "[[1, 0], [0, 1]]",
+            KeyKind::Text if k.path.ends_with("kind") => "joint",
+            KeyKind::Text if k.path.ends_with("integrator") => "rk4",
+            KeyKind::Text => "x",
+        };
+        rotpend_scenario::apply_override(&mut table, k.path, raw).unwrap();
+    }
+    let file: ScenarioFile = toml::Value::Table(table).try_into().unwrap();
+    // …and every field of the file is in the list.
+    let mut paths = Vec::new();
+    value_paths(&toml::to_string(&file).unwrap().parse().unwrap(), "", &mut paths);
+    let mut listed: Vec<String> = KEYS.iter().map(|k| k.path.to_string()).collect();
+    paths.sort();
+    listed.sort();
+    assert_eq!(paths, listed);
+}
+
+#[test]
+fn typed_keys_refuse_what_they_cannot_set() {
+    let s = preset(3);
+    assert!(s.number("model.damping.kind").unwrap_err().to_string().contains("is not a number"));
+    assert!(s.number("model.pole_rat").unwrap_err().to_string().contains("did you mean `model.pole_rate`"));
+    let e = s.clone().set_number("model.link1.m", -1.0).unwrap_err();
+    assert_eq!((e.key.as_str(), e.value), ("model.link1.m", Some(-1.0)));
+    assert_eq!(e.to_string(), "model.link1.m: mass must be > 0 kg (got -1)");
+    // The RK4 step is not used by DOP853, so it has no value to read.
+    assert!(s.number("simulate.dt").unwrap_err().to_string().contains("not used"));
+}
+
+#[test]
+fn errors_carry_origin_key_value_and_reason_as_data() {
+    let e = load(&Source::Text { label: "cell", text: "[model]\ng = -2\n", name: "scenario" }, &[]).unwrap_err();
+    assert_eq!(e.origin, "cell");
+    let k = e.key_error().unwrap();
+    assert_eq!((k.key.as_str(), k.value), ("model.g", Some(-2.0)));
+    assert_eq!(e.to_string(), "cell: model.g: must be ≥ 0 m/s² (got -2)");
+    let e = load(&Source::Text { label: "cell", text: "[model\n", name: "scenario" }, &[]).unwrap_err();
+    assert!(matches!(e.problem, rotpend_scenario::Problem::MalformedToml { line: 1, .. }), "{e}");
+    let missing = std::path::Path::new("/nonexistent/rotpend.toml");
+    let e = load(&Source::File(missing), &[]).unwrap_err();
+    assert!(std::error::Error::source(&e).is_some(), "the I/O error is chained");
+}
