@@ -8,10 +8,9 @@
 
 use std::time::Instant;
 
-use indicatif::ProgressBar;
-use rotpend_app::render::scene::ViewFrame;
-use rotpend_app::render::video::{self, VideoFormat, VideoOptions};
-use rotpend_app::scenario::{self, Preset, Source};
+use rotpend_render::scene::ViewFrame;
+use rotpend_render::video::{self, VideoFormat, VideoOptions};
+use rotpend_scenario::{self as scenario, Preset, Source};
 
 fn render(view: ViewFrame) -> u64 {
     let mut s = scenario::load(&Source::Preset(Preset::get(3).unwrap()), &[]).unwrap();
@@ -19,7 +18,7 @@ fn render(view: ViewFrame) -> u64 {
     let model = s.params.validate().unwrap();
     let dir = tempfile::tempdir().unwrap();
     let opts = VideoOptions { format: VideoFormat::Gif, view, ..VideoOptions::default() };
-    video::render(&model, &s, dir.path(), &opts, &ProgressBar::hidden()).unwrap().frames
+    video::render(&model, &s, dir.path(), &opts, &|_| {}).unwrap().frames
 }
 
 fn main() {

@@ -30,9 +30,13 @@ fn main() -> ExitCode {
             return ExitCode::from(2);
         }
     };
+    // Ctrl-C and SIGTERM remove the staging folders of unfinished output before exiting.
+    if let Err(e) = rotpend_app::output::staging::remove_on_interrupt() {
+        eprintln!("warning: {e:#}");
+    }
     let result = match cli.command {
         #[cfg(feature = "viewer")]
-        rotpend_app::cli::Command::View(args) => rotpend_viewer::run(&args),
+        rotpend_app::cli::Command::View(args) => view(&args),
         _ => rotpend_app::run(cli),
     };
     match result {
@@ -43,4 +47,16 @@ fn main() -> ExitCode {
             ExitCode::from(2)
         }
     }
+}
+
+/// `rotpend view`: resolves the scenario (preset 3 when none is named) and opens the viewer.
+#[cfg(feature = "viewer")]
+fn view(args: &rotpend_app::cli::ViewArgs) -> anyhow::Result<()> {
+    let scenario = rotpend_app::commands::common::load_source(&args.scenario, Some(3), &[])?;
+    let screenshots = match &args.screenshot {
+        Some(dir) => Some(rotpend_viewer::ShotPlan::new(dir, &args.screenshot_at)?),
+        None => None,
+    };
+    let options = rotpend_viewer::Options { size: args.size, screenshots };
+    rotpend_viewer::run(scenario, options).map_err(|e| anyhow::Error::new(e).context("view"))
 }

@@ -2,8 +2,11 @@
 
 use eframe::egui::{self, Color32};
 use egui_plot::{Legend, Line, LineStyle, Plot, PlotPoints, Points, VLine};
+use rotpend_core::analysis::equilibria::{Equilibrium, EquilibriumKind};
+use rotpend_core::model::State;
 
-use crate::app::ViewerApp;
+use crate::action::Action;
+use crate::simulation::{HistorySample, LiveSim};
 
 /// Which pair the phase portrait shows.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -35,23 +38,42 @@ fn wrap(x: f64) -> f64 {
     rotpend_core::analysis::equilibria::wrap_angle(x)
 }
 
-/// Draws the plots.
-pub fn ui(app: &mut ViewerApp, ui: &mut egui::Ui) {
-    let h = app.sim.history();
-    let t = app.sim.t();
-    let changes = app.sim.changes().to_vec();
-    let ghost = app.sim.has_ghost();
-    let rows = if ghost { 5.0 } else { 4.0 };
-    let height = ((ui.available_height() - 40.0) / rows).max(80.0);
+impl Plots {
+    /// Draws the plots; they change nothing else, so no action comes back.
+    pub fn ui(&mut self, ui: &mut egui::Ui, sim: &LiveSim) -> Vec<Action> {
+        let rows = if sim.has_ghost() { 5.0 } else { 4.0 };
+        let height = ((ui.available_height() - 40.0) / rows).max(80.0);
+        time_plots(ui, sim, height);
+        ui.horizontal(|ui| {
+            ui.label("phase portrait");
+            ui.radio_value(&mut self.phase, Phase::Link2, "θ₂, dθ₂/dt");
+            ui.radio_value(&mut self.phase, Phase::Link1, "θ₁, dθ₁/dt");
+            ui.radio_value(&mut self.phase, Phase::Angles, "θ₁, θ₂");
+        });
+        phase_plot(ui, sim, self.phase, height);
+        Vec::new()
+    }
+}
+
+/// Every `stride`-th history sample and the last: at most about MAX_POINTS per curve, so the
+/// plots stay cheap however long the history.
+fn stride(sim: &LiveSim) -> usize {
+    (sim.history().len() / MAX_POINTS).max(1)
+}
+
+/// Angles, rates, energies and the ghost's distance against time, on one linked time axis.
+fn time_plots(ui: &mut egui::Ui, sim: &LiveSim, height: f32) {
+    let h = sim.history();
+    let t = sim.t();
+    let changes = sim.changes();
     let link = egui::Id::unique("time-axis");
-    // At most MAX_POINTS per curve: the plots stay cheap however long the history.
-    let stride = (h.len() / MAX_POINTS).max(1);
-    let series = |f: &dyn Fn(&crate::simulation::HistorySample) -> f64| -> PlotPoints<'static> {
+    let stride = stride(sim);
+    let series = |f: &dyn Fn(&HistorySample) -> f64| -> PlotPoints<'static> {
         h.iter().step_by(stride).chain(h.back()).map(|s| [s.t, f(s)]).collect::<Vec<_>>().into()
     };
     let marks = |plot_ui: &mut egui_plot::PlotUi| {
         plot_ui.vline(VLine::new("now", t).color(Color32::from_gray(90)));
-        for c in &changes {
+        for c in changes {
             plot_ui.vline(
                 VLine::new("parameter change", *c)
                     .color(Color32::from_rgb(142, 68, 173))
@@ -66,7 +88,6 @@ pub fn ui(app: &mut ViewerApp, ui: &mut egui::Ui) {
             .link_axis(link, [true, false])
             .link_cursor(link, [true, false])
     };
-
     time_plot("angles").y_axis_label("angle (rad)").show(ui, |p| {
         p.line(Line::new("θ₁", series(&|s| s.state.theta1)).color(C1));
         p.line(Line::new("θ₂", series(&|s| s.state.theta2)).color(C2));
@@ -84,7 +105,7 @@ pub fn ui(app: &mut ViewerApp, ui: &mut egui::Ui) {
         p.line(Line::new("h", series(&|s| s.energies.jacobi)).color(C4).width(2.0));
         marks(p);
     });
-    if ghost {
+    if sim.has_ghost() {
         time_plot("ghost").y_axis_label("log₁₀ distance to ghost").show(ui, |p| {
             let pts: Vec<[f64; 2]> = h
                 .iter()
@@ -95,23 +116,25 @@ pub fn ui(app: &mut ViewerApp, ui: &mut egui::Ui) {
             marks(p);
         });
     }
-    ui.horizontal(|ui| {
-        ui.label("phase portrait");
-        ui.radio_value(&mut app.plots.phase, Phase::Link2, "θ₂, dθ₂/dt");
-        ui.radio_value(&mut app.plots.phase, Phase::Link1, "θ₁, dθ₁/dt");
-        ui.radio_value(&mut app.plots.phase, Phase::Angles, "θ₁, θ₂");
-    });
-    let phase = app.plots.phase;
-    let pick = move |s: &rotpend_core::model::State| match phase {
+}
+
+/// The orbit in the chosen phase plane, the current point and the equilibria.
+fn phase_plot(ui: &mut egui::Ui, sim: &LiveSim, phase: Phase, height: f32) {
+    let pick = |s: &State| match phase {
         Phase::Link2 => [wrap(s.theta2), s.theta2_dot],
         Phase::Link1 => [wrap(s.theta1), s.theta1_dot],
         Phase::Angles => [wrap(s.theta1), wrap(s.theta2)],
     };
-    let eqs = app.sim.equilibria().to_vec();
+    let at = |e: &Equilibrium| match phase {
+        Phase::Link2 => [e.theta2, 0.0],
+        Phase::Link1 => [e.theta1, 0.0],
+        Phase::Angles => [e.theta1, e.theta2],
+    };
+    let stride = stride(sim);
     Plot::new("phase").height(height).legend(Legend::default()).show(ui, |p| {
         // Break the curve where the wrapped angle jumps.
         let mut piece: Vec<[f64; 2]> = Vec::new();
-        for s in h.iter().step_by(stride) {
+        for s in sim.history().iter().step_by(stride) {
             let q = pick(&s.state);
             if let Some(last) = piece.last()
                 && ((q[0] - last[0]).abs() > 3.0 || (phase == Phase::Angles && (q[1] - last[1]).abs() > 3.0))
@@ -121,14 +144,11 @@ pub fn ui(app: &mut ViewerApp, ui: &mut egui::Ui) {
             piece.push(q);
         }
         p.line(Line::new("orbit", PlotPoints::from(piece)).color(C1));
-        p.points(Points::new("now", vec![pick(&app.sim.state())]).radius(4.0).color(C4));
-        let at = |e: &rotpend_core::analysis::equilibria::Equilibrium| match phase {
-            Phase::Link2 => [e.theta2, 0.0],
-            Phase::Link1 => [e.theta1, 0.0],
-            Phase::Angles => [e.theta1, e.theta2],
-        };
-        let stable: Vec<[f64; 2]> = eqs.iter().filter(|e| e.kind.name() == "stable").map(at).collect();
-        let unstable: Vec<[f64; 2]> = eqs.iter().filter(|e| e.kind.name() != "stable").map(at).collect();
+        p.points(Points::new("now", vec![pick(&sim.state())]).radius(4.0).color(C4));
+        let (stable, unstable): (Vec<&Equilibrium>, Vec<&Equilibrium>) =
+            sim.equilibria().iter().partition(|e| e.kind == EquilibriumKind::Stable);
+        let stable: Vec<[f64; 2]> = stable.into_iter().map(at).collect();
+        let unstable: Vec<[f64; 2]> = unstable.into_iter().map(at).collect();
         p.points(Points::new("stable equilibria", stable).radius(5.0).filled(true).color(C3));
         p.points(Points::new("unstable equilibria", unstable).radius(5.0).filled(false).color(C4));
     });

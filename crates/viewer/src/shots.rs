@@ -4,8 +4,9 @@
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
 
-use anyhow::{Result, anyhow, bail};
 use eframe::egui;
+
+use crate::error::ViewerError;
 
 /// When to take which screenshot.
 pub struct ShotPlan {
@@ -19,7 +20,7 @@ pub struct ShotPlan {
 
 impl ShotPlan {
     /// Parses `1,2` into times and checks the folder can be written.
-    pub fn new(dir: &Path, times: &str) -> Result<Self> {
+    pub fn new(dir: &Path, times: &str) -> Result<Self, ViewerError> {
         let times: Vec<f64> = times
             .split(',')
             .map(|t| {
@@ -27,13 +28,13 @@ impl ShotPlan {
                     .parse::<f64>()
                     .ok()
                     .filter(|v| v.is_finite() && *v >= 0.0)
-                    .ok_or_else(|| anyhow!("--screenshot-at: \"{t}\" is not a time in seconds"))
+                    .ok_or_else(|| ViewerError::ScreenshotTime { text: t.to_string() })
             })
-            .collect::<Result<_>>()?;
+            .collect::<Result<_, _>>()?;
         if times.is_empty() {
-            bail!("--screenshot-at: give at least one time");
+            return Err(ViewerError::NoScreenshotTimes);
         }
-        std::fs::create_dir_all(dir).map_err(|e| anyhow!("--screenshot {}: {e}", dir.display()))?;
+        std::fs::create_dir_all(dir).map_err(|source| ViewerError::ScreenshotDir { dir: dir.to_path_buf(), source })?;
         Ok(Self { dir: dir.to_path_buf(), times, next: 0, pending: Arc::new(Mutex::new(0)), frames: 0, started: None })
     }
 

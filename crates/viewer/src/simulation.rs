@@ -7,10 +7,12 @@
 
 use std::collections::VecDeque;
 
-use rotpend_app::scenario::Scenario;
 use rotpend_core::analysis::equilibria::{Equilibrium, find_all};
 use rotpend_core::model::{Energies, Model, ModelParams, ParamError, State};
 use rotpend_core::ode::{SolveError, Solver, SolverOptions};
+use rotpend_scenario::Scenario;
+
+use crate::error::ViewerError;
 
 /// Interval of the plotted history, s of simulated time.
 pub const HISTORY_DT: f64 = 1.0 / 120.0;
@@ -50,6 +52,8 @@ pub struct LiveSim {
     ghost: Option<Solver<Model, 4>>,
     t: f64,
     state: State,
+    /// The state at t = 0 of this run: where a reset returns to.
+    start: State,
     ghost_state: Option<State>,
     segment: Segment,
     history: VecDeque<HistorySample>,
@@ -60,11 +64,8 @@ pub struct LiveSim {
 
 impl LiveSim {
     /// A simulation of `scenario`'s model and start, with its integrator.
-    pub fn new(scenario: &Scenario) -> Result<Self, SolveError> {
-        let model = scenario
-            .params
-            .validate()
-            .map_err(|e| SolveError::InvalidOptions { field: "model", reason: e.to_string() })?;
+    pub fn new(scenario: &Scenario) -> Result<Self, ViewerError> {
+        let model = scenario.params.validate()?;
         let options = scenario.spec.solver;
         let solver = Solver::new(model, 0.0, scenario.initial.to_array(), f64::INFINITY, options)?;
         let mut sim = Self {
@@ -75,6 +76,7 @@ impl LiveSim {
             ghost: None,
             t: 0.0,
             state: scenario.initial,
+            start: scenario.initial,
             ghost_state: None,
             segment: Segment { t0: 0.0, start: scenario.initial },
             history: VecDeque::new(),
@@ -95,6 +97,11 @@ impl LiveSim {
     /// Current state.
     pub fn state(&self) -> State {
         self.state
+    }
+
+    /// The state at t = 0 of this run, where [`LiveSim::restart`] returns to.
+    pub fn start(&self) -> State {
+        self.start
     }
 
     /// The ghost's state, if a ghost runs.
@@ -210,10 +217,16 @@ impl LiveSim {
         Ok(())
     }
 
-    /// Starts again from `start` at t = 0 (history cleared).
+    /// Starts again from this run's start at t = 0 (history cleared).
+    pub fn restart(&mut self) {
+        self.reset(self.start);
+    }
+
+    /// Starts again from `start` at t = 0 (history cleared); `start` becomes this run's start.
     pub fn reset(&mut self, start: State) {
         self.t = 0.0;
         self.state = start;
+        self.start = start;
         self.solver.restart(0.0, start.to_array());
         self.history.clear();
         self.changes.clear();
@@ -263,8 +276,8 @@ impl LiveSim {
 mod tests {
     #![allow(clippy::unwrap_used)]
     use super::*;
-    use rotpend_app::scenario::{Preset, Source, load};
     use rotpend_core::model::Damping;
+    use rotpend_scenario::{Preset, Source, load};
 
     fn preset(n: u8) -> Scenario {
         load(&Source::Preset(Preset::get(n).unwrap()), &[]).unwrap()
@@ -347,6 +360,20 @@ mod tests {
         for i in 0..4 {
             assert!((a[i] - b[i]).abs() < 1e-8, "component {i}: {} vs {}", a[i], b[i]);
         }
+    }
+
+    #[test]
+    fn a_restart_returns_to_the_last_start() {
+        let mut live = LiveSim::new(&preset(3)).unwrap();
+        let first = live.start();
+        live.advance_by(0.5).unwrap();
+        live.restart();
+        assert_eq!((live.t(), live.state()), (0.0, first));
+        let other = State { theta1: 0.2, ..first };
+        live.reset(other);
+        live.advance_by(0.5).unwrap();
+        live.restart();
+        assert_eq!((live.t(), live.state(), live.start()), (0.0, other, other));
     }
 
     #[test]

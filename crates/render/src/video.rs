@@ -4,18 +4,19 @@
 use std::borrow::Cow;
 use std::fs::File;
 use std::io::{BufWriter, Write};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Child, Command, Stdio};
 
 use anyhow::{Context, Result, anyhow, bail};
-use indicatif::ProgressBar;
 use rotpend_core::model::{Model, Point3, State};
 use rotpend_core::ode::Solver;
 use serde::{Deserialize, Serialize};
 
-use super::palette::{Quantizer, TRANSPARENT};
-use super::scene::{Overlay, SceneRenderer, ViewFrame, ViewSpec};
-use crate::scenario::Scenario;
+use rotpend_scenario::Scenario;
+
+use crate::paint_skia::SceneRenderer;
+use crate::palette::{Quantizer, TRANSPARENT};
+use crate::scene::{Overlay, ViewFrame, ViewSpec, key_colors};
 
 /// Which files an animation is written to.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -81,11 +82,10 @@ impl Default for VideoOptions {
 impl VideoOptions {
     /// Camera azimuth and elevation, rad.
     pub fn camera(&self) -> (f64, f64) {
-        let (az, el) = self.camera_deg.unwrap_or(match self.view {
-            ViewFrame::World => (35.0, 16.0),
-            ViewFrame::Pole => (0.0, 10.0),
-        });
-        (az.to_radians(), el.to_radians())
+        match self.camera_deg {
+            Some((az, el)) => (az.to_radians(), el.to_radians()),
+            None => self.view.default_camera(),
+        }
     }
 
     /// Checks what cannot be checked by the flag parsers alone (run before any output exists).
@@ -161,13 +161,14 @@ fn sample(model: &Model, scenario: &Scenario, opts: &VideoOptions) -> Result<Sam
     Ok(Samples { times, states, substeps })
 }
 
-/// Renders the animation of `scenario` into `dir` (a staging folder).
+/// Renders the animation of `scenario` into `dir` (a staging folder); `progress` is told of
+/// each frame written.
 pub fn render(
     model: &Model,
     scenario: &Scenario,
     dir: &Path,
     opts: &VideoOptions,
-    progress: &ProgressBar,
+    progress: &dyn Fn(u64),
 ) -> Result<AnimationInfo> {
     let samples = sample(model, scenario, opts).with_context(|| format!("{}: animation", scenario.name))?;
     let gif = opts.format.gif().then(|| dir.join("animation.gif"));
@@ -191,7 +192,56 @@ pub fn write_gif(
         states: frames.iter().map(|f| f.1).collect(),
         substeps: 1,
     };
-    encode(model, title, &samples, opts, Some(path), None, &ProgressBar::hidden())
+    encode(model, title, &samples, opts, Some(path), None, &|_| {})
+}
+
+/// The frames of an animation: the samples, drawn by the scene with the trail behind the tip.
+struct Frames<'a> {
+    model: Model,
+    samples: &'a Samples,
+    renderer: SceneRenderer,
+    /// The tip at every sample, in the view frame.
+    tips: Vec<Point3>,
+    /// Samples of trail behind each frame.
+    trail_samples: usize,
+}
+
+impl<'a> Frames<'a> {
+    fn new(model: &Model, title: &str, samples: &'a Samples, opts: &VideoOptions) -> Self {
+        let (azimuth, elevation) = opts.camera();
+        let view = ViewSpec { frame: opts.view, azimuth, elevation, width: opts.width, height: opts.height };
+        let renderer = SceneRenderer::new(*model, view, title);
+        let tips = samples.times.iter().zip(&samples.states).map(|(t, s)| renderer.view_positions(*t, s).tip).collect();
+        let n = samples.times.len();
+        let sample_dt = if n > 1 { (samples.times[n - 1] - samples.times[0]) / (n - 1) as f64 } else { 1.0 };
+        let trail_samples = (opts.trail_secs / sample_dt.max(1e-12)).round() as usize;
+        Self { model: *model, samples, renderer, tips, trail_samples }
+    }
+
+    fn count(&self) -> u64 {
+        ((self.samples.times.len() - 1) / self.samples.substeps + 1) as u64
+    }
+
+    /// Draws frame `k` into `pixmap`.
+    fn draw(&mut self, pixmap: &mut tiny_skia::Pixmap, k: u64) {
+        let j = k as usize * self.samples.substeps;
+        let s = &self.samples.states[j];
+        let overlay = Overlay { t: self.samples.times[j], jacobi: self.model.energies(s).jacobi };
+        self.renderer.render(pixmap, s, overlay, &self.tips[j.saturating_sub(self.trail_samples)..=j]);
+    }
+
+    /// One palette for the whole animation, from frames spread over it.
+    fn palette(&mut self) -> Quantizer {
+        let last = self.count() - 1;
+        let picks: Vec<tiny_skia::Pixmap> = (0..6)
+            .map(|i| {
+                let mut p = self.renderer.new_pixmap();
+                self.draw(&mut p, i * last / 5);
+                p
+            })
+            .collect();
+        Quantizer::from_samples(&picks, &key_colors())
+    }
 }
 
 fn encode(
@@ -201,44 +251,14 @@ fn encode(
     opts: &VideoOptions,
     gif_path: Option<&Path>,
     mp4_path: Option<&Path>,
-    progress: &ProgressBar,
+    progress: &dyn Fn(u64),
 ) -> Result<AnimationInfo> {
-    let (azimuth, elevation) = opts.camera();
-    let view = ViewSpec { frame: opts.view, azimuth, elevation, width: opts.width, height: opts.height };
-    let mut scene = SceneRenderer::new(*model, view, title);
-    let tips: Vec<Point3> =
-        samples.times.iter().zip(&samples.states).map(|(t, s)| scene.view_positions(*t, s).tip).collect();
-    let frames = ((samples.times.len() - 1) / samples.substeps + 1) as u64;
-    let sample_dt = if samples.times.len() > 1 {
-        (samples.times[samples.times.len() - 1] - samples.times[0]) / (samples.times.len() - 1) as f64
-    } else {
-        1.0
-    };
-    let trail_samples = (opts.trail_secs / sample_dt.max(1e-12)).round() as usize;
-    let draw = |scene: &mut SceneRenderer, pixmap: &mut tiny_skia::Pixmap, k: u64| {
-        let j = k as usize * samples.substeps;
-        let s = &samples.states[j];
-        let overlay = Overlay { t: samples.times[j], jacobi: model.energies(s).jacobi };
-        scene.render(pixmap, s, overlay, &tips[j.saturating_sub(trail_samples)..=j]);
-    };
-
+    let mut frames = Frames::new(model, title, samples, opts);
     let mut files = Vec::new();
     let mut gif = None;
-    let mut quantizer = None;
     if let Some(path) = gif_path {
-        // One palette for the whole animation, from frames spread over it.
-        let picks: Vec<u64> = (0..6).map(|i| i * (frames - 1) / 5).collect();
-        let sample_frames: Vec<_> = picks
-            .iter()
-            .map(|&k| {
-                let mut p = scene.new_pixmap();
-                draw(&mut scene, &mut p, k);
-                p
-            })
-            .collect();
-        let q = Quantizer::from_samples(&sample_frames, &super::scene::key_colors());
-        gif = Some(GifOut::create(path, opts, q.palette())?);
-        quantizer = Some(q);
+        let quantizer = frames.palette();
+        gif = Some((GifOut::create(path, opts, quantizer.palette())?, quantizer));
         files.push(file_name(path));
     }
     let mut mp4 = match mp4_path {
@@ -249,35 +269,31 @@ fn encode(
         None => None,
     };
 
-    let mut pixmap = scene.new_pixmap();
+    let mut pixmap = frames.renderer.new_pixmap();
     let mut indices = Vec::new();
-    for k in 0..frames {
-        draw(&mut scene, &mut pixmap, k);
-        if let (Some(g), Some(q)) = (gif.as_mut(), quantizer.as_ref()) {
+    for k in 0..frames.count() {
+        frames.draw(&mut pixmap, k);
+        if let Some((g, q)) = gif.as_mut() {
             q.indices(&pixmap, &mut indices);
             g.write(&indices, opts.gif_delay(k))?;
         }
         if let Some(m) = mp4.as_mut() {
             m.write(pixmap.data())?;
         }
-        progress.inc(1);
+        progress(1);
     }
-    if let Some(g) = gif {
+    if let Some((g, _)) = gif {
         g.finish()?;
     }
     if let Some(m) = mp4 {
         m.finish()?;
     }
-    let view = match opts.view {
-        ViewFrame::World => "world",
-        ViewFrame::Pole => "pole",
-    };
     Ok(AnimationInfo {
         files,
-        frames,
+        frames: frames.count(),
         fps: opts.fps,
         speed: opts.speed,
-        view: view.into(),
+        view: opts.view.name().into(),
         width: opts.width,
         height: opts.height,
     })
@@ -287,8 +303,10 @@ fn file_name(p: &Path) -> String {
     p.file_name().map_or_else(|| p.display().to_string(), |n| n.to_string_lossy().into_owned())
 }
 
+/// Errors name the file, not the (staging) folder it is written in: the caller knows which
+/// folder the user asked for.
 struct GifOut {
-    path: PathBuf,
+    name: String,
     encoder: gif::Encoder<BufWriter<File>>,
     width: u16,
     height: u16,
@@ -298,12 +316,13 @@ struct GifOut {
 
 impl GifOut {
     fn create(path: &Path, opts: &VideoOptions, palette: &[u8]) -> Result<Self> {
-        let file = File::create(path).with_context(|| format!("{}: cannot create", path.display()))?;
+        let name = file_name(path);
+        let file = File::create(path).with_context(|| format!("{name}: cannot create"))?;
         let (width, height) = (opts.width as u16, opts.height as u16);
         let mut encoder = gif::Encoder::new(BufWriter::with_capacity(1 << 20, file), width, height, palette)
-            .map_err(|e| anyhow!("{}: {e}", path.display()))?;
-        encoder.set_repeat(gif::Repeat::Infinite).map_err(|e| anyhow!("{}: {e}", path.display()))?;
-        Ok(Self { path: path.to_path_buf(), encoder, width, height, previous: Vec::new(), patch: Vec::new() })
+            .map_err(|e| anyhow!("{name}: {e}"))?;
+        encoder.set_repeat(gif::Repeat::Infinite).map_err(|e| anyhow!("{name}: {e}"))?;
+        Ok(Self { name, encoder, width, height, previous: Vec::new(), patch: Vec::new() })
     }
 
     fn write(&mut self, indices: &[u8], delay: u16) -> Result<()> {
@@ -348,21 +367,21 @@ impl GifOut {
                 ..gif::Frame::default()
             }
         };
-        self.encoder.write_frame(&frame).map_err(|e| anyhow!("{}: cannot write: {e}", self.path.display()))?;
+        self.encoder.write_frame(&frame).map_err(|e| anyhow!("{}: cannot write: {e}", self.name))?;
         self.previous.clear();
         self.previous.extend_from_slice(indices);
         Ok(())
     }
 
     fn finish(self) -> Result<()> {
-        let path = self.path.clone();
-        let mut writer = self.encoder.into_inner().map_err(|e| anyhow!("{}: cannot write: {e}", path.display()))?;
-        writer.flush().with_context(|| format!("{}: cannot write", path.display()))
+        let name = self.name;
+        let mut writer = self.encoder.into_inner().map_err(|e| anyhow!("{name}: cannot write: {e}"))?;
+        writer.flush().with_context(|| format!("{name}: cannot write"))
     }
 }
 
 struct Mp4Out {
-    path: PathBuf,
+    name: String,
     child: Child,
 }
 
@@ -393,15 +412,15 @@ impl Mp4Out {
             .stderr(Stdio::piped())
             .spawn()
             .context("--video mp4: cannot start ffmpeg")?;
-        Ok(Self { path: path.to_path_buf(), child })
+        Ok(Self { name: file_name(path), child })
     }
 
     fn write(&mut self, rgba: &[u8]) -> Result<()> {
         match self.child.stdin.as_mut() {
             Some(stdin) => {
-                stdin.write_all(rgba).with_context(|| format!("{}: ffmpeg stopped reading frames", self.path.display()))
+                stdin.write_all(rgba).with_context(|| format!("{}: ffmpeg stopped reading frames", self.name))
             }
-            None => bail!("{}: ffmpeg has no input", self.path.display()),
+            None => bail!("{}: ffmpeg has no input", self.name),
         }
     }
 
@@ -410,7 +429,7 @@ impl Mp4Out {
         let out = self.child.wait_with_output().context("ffmpeg did not finish")?;
         if !out.status.success() {
             let msg = String::from_utf8_lossy(&out.stderr).trim().replace('\n', " ");
-            bail!("{}: ffmpeg failed: {msg}", self.path.display());
+            bail!("{}: ffmpeg failed: {msg}", self.name);
         }
         Ok(())
     }
@@ -420,7 +439,7 @@ impl Mp4Out {
 mod tests {
     #![allow(clippy::unwrap_used)]
     use super::*;
-    use crate::scenario::{Preset, Source, load};
+    use rotpend_scenario::{Preset, Source, load};
 
     #[test]
     fn recorded_frames_become_a_gif_with_one_frame_each() {

@@ -5,6 +5,9 @@ use std::collections::HashMap;
 use ab_glyph::{Font, FontRef, PxScale, ScaleFont, point};
 use tiny_skia::Pixmap;
 
+/// DejaVu Sans (see `assets/fonts/DejaVu-LICENSE.txt`), for the frames and the plots.
+pub const FONT: &[u8] = include_bytes!("../assets/fonts/DejaVuSans.ttf");
+
 /// A glyph's coverage mask and metrics at one size.
 struct GlyphMask {
     /// Offset of the mask from the pen position, px.
@@ -26,7 +29,7 @@ pub struct TextRenderer {
 impl TextRenderer {
     /// The bundled font at `size_px`.
     pub fn new(size_px: f32) -> Self {
-        let font = match FontRef::try_from_slice(crate::output::plots::FONT) {
+        let font = match FontRef::try_from_slice(FONT) {
             Ok(f) => f,
             // The font is compiled in and known to parse; a corrupt build would fail its tests.
             Err(_) => unreachable!("the bundled font parses"),

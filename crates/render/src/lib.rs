@@ -1,0 +1,37 @@
+//! # rotpend-render
+//!
+//! Pictures of the pendulum in 3-D. One scene, any painter:
+//!
+//! - [`camera`]: a perspective camera, world → screen through one transform;
+//! - [`scene`]: the scene of a frame (floor, shadows, trail, pole, rods and joints far to near,
+//!   the overlay) built once as a [`primitive::DisplayList`] of screen-space primitives;
+//! - [`paint_skia`]: the tiny-skia painter of that list, for the animation's frames (the desktop
+//!   viewer has an egui painter of the same list);
+//! - [`text`], [`palette`], [`video`]: the bundled font, the GIF palette, and the animation
+//!   writers (GIF with a fixed palette, MP4 through ffmpeg).
+//!
+//! It depends on the physics core and the scenario crate only; neither the command line nor
+//! the viewer's GUI toolkit is needed to draw a frame.
+//!
+//! ```
+//! use rotpend_core::model::{ModelParams, State};
+//! use rotpend_render::paint_skia::SkiaPainter;
+//! use rotpend_render::scene::{FrameContent, Overlay, Scene, ViewFrame, ViewSpec};
+//!
+//! let model = ModelParams::default().validate().unwrap();
+//! let (azimuth, elevation) = ViewFrame::World.default_camera();
+//! let view = ViewSpec { frame: ViewFrame::World, azimuth, elevation, width: 160, height: 120 };
+//! let scene = Scene::new(model, view, "example");
+//! let state = State { theta1: 0.5, ..State::default() };
+//! let list = scene.build(&FrameContent::new(state, Overlay { t: 0.0, jacobi: 0.0 }, &[]));
+//! let mut pixmap = tiny_skia::Pixmap::new(160, 120).unwrap();
+//! SkiaPainter::new().paint(&mut pixmap, &list);
+//! ```
+
+pub mod camera;
+pub mod paint_skia;
+pub mod palette;
+pub mod primitive;
+pub mod scene;
+pub mod text;
+pub mod video;
