@@ -4,6 +4,10 @@ use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
 
+pub use crate::commands::sweep::metric::Metric;
+use rotpend_scenario::expr::quote;
+use rotpend_scenario::file::IntegratorKind;
+
 /// rotpend: a double pendulum hanging from a vertical pole that spins at a constant rate Ω.
 ///
 /// Simulates the report's ten scenarios and any scenario file, writing the trajectory (CSV),
@@ -159,19 +163,6 @@ pub struct LyapunovArgs {
     pub every: String,
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum MetricArg {
-    /// Which equilibrium the run ends on (basins of attraction; mirror images and 2π windings
-    /// told apart), or "moving".
-    FinalState,
-    /// First time a link passes over the top, s (empty if never).
-    FlipTime,
-    /// Largest Lyapunov exponent over the run, 1/s.
-    Lyapunov,
-    /// max |h − h(0)| over the run's steps, J.
-    JacobiDrift,
-}
-
 #[derive(Debug, Args)]
 pub struct SweepArgs {
     #[command(flatten)]
@@ -186,7 +177,7 @@ pub struct SweepArgs {
 
     /// What to record for each run.
     #[arg(long, value_enum)]
-    pub metric: MetricArg,
+    pub metric: Metric,
 
     /// Length of each run, s [default: the scenario's simulate.t_end].
     #[arg(long, value_name = "SECONDS", allow_hyphen_values = true)]
@@ -333,10 +324,13 @@ pub enum ViewArg {
     Pole,
 }
 
-fn parse_size(s: &str) -> Result<(u32, u32), String> {
-    let (w, h) =
-        s.split_once(['x', 'X']).ok_or_else(|| format!("expected WIDTHxHEIGHT such as 640x640 (got \"{s}\")"))?;
-    let parse = |v: &str| v.trim().parse::<u32>().map_err(|_| format!("\"{v}\" is not a whole number of pixels"));
+/// `--size WxH`: whole pixels, 16 to 4096 each.
+pub fn parse_size(s: &str) -> Result<(u32, u32), String> {
+    let (w, h) = s
+        .split_once(['x', 'X'])
+        .ok_or_else(|| format!("expected WIDTHxHEIGHT such as 640x640 (got \"{}\")", quote(s)))?;
+    let parse =
+        |v: &str| v.trim().parse::<u32>().map_err(|_| format!("\"{}\" is not a whole number of pixels", quote(v)));
     let (w, h) = (parse(w)?, parse(h)?);
     if !(16..=4096).contains(&w) || !(16..=4096).contains(&h) {
         return Err(format!("width and height must be between 16 and 4096 pixels (got {w}x{h})"));
@@ -344,16 +338,17 @@ fn parse_size(s: &str) -> Result<(u32, u32), String> {
     Ok((w, h))
 }
 
-fn parse_camera(s: &str) -> Result<(f64, f64), String> {
+/// `--camera AZ,EL`: degrees, elevation in [−89, 89].
+pub fn parse_camera(s: &str) -> Result<(f64, f64), String> {
     let (a, e) = s
         .split_once(',')
-        .ok_or_else(|| format!("expected AZIMUTH,ELEVATION in degrees such as 35,16 (got \"{s}\")"))?;
+        .ok_or_else(|| format!("expected AZIMUTH,ELEVATION in degrees such as 35,16 (got \"{}\")", quote(s)))?;
     let parse = |v: &str| {
         v.trim()
             .parse::<f64>()
             .ok()
             .filter(|x| x.is_finite())
-            .ok_or_else(|| format!("\"{v}\" is not a number of degrees"))
+            .ok_or_else(|| format!("\"{}\" is not a number of degrees", quote(v)))
     };
     let (a, e) = (parse(a)?, parse(e)?);
     if !(-89.0..=89.0).contains(&e) {
@@ -362,21 +357,24 @@ fn parse_camera(s: &str) -> Result<(f64, f64), String> {
     Ok((a, e))
 }
 
-fn parse_positive(s: &str) -> Result<f64, String> {
+/// A finite number > 0.
+pub fn parse_positive(s: &str) -> Result<f64, String> {
     match s.trim().parse::<f64>() {
         Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
-        _ => Err(format!("must be a finite number > 0 (got \"{s}\")")),
+        _ => Err(format!("must be a finite number > 0 (got \"{}\")", quote(s))),
     }
 }
 
-fn parse_non_negative(s: &str) -> Result<f64, String> {
+/// A finite number ≥ 0.
+pub fn parse_non_negative(s: &str) -> Result<f64, String> {
     match s.trim().parse::<f64>() {
         Ok(v) if v.is_finite() && v >= 0.0 => Ok(v),
-        _ => Err(format!("must be a finite number ≥ 0 (got \"{s}\")")),
+        _ => Err(format!("must be a finite number ≥ 0 (got \"{}\")", quote(s))),
     }
 }
 
-fn parse_fps(s: &str) -> Result<f64, String> {
+/// `--fps`: a finite number in (0, 100].
+pub fn parse_fps(s: &str) -> Result<f64, String> {
     let v = parse_positive(s)?;
     if v > 100.0 {
         return Err(format!("at most 100 frames per second (GIF delays are whole centiseconds; got {v})"));
@@ -394,13 +392,20 @@ pub enum IntegratorArg {
     Dop853,
 }
 
-impl IntegratorArg {
-    pub fn name(self) -> &'static str {
-        match self {
-            IntegratorArg::Rk4 => "rk4",
-            IntegratorArg::Dopri5 => "dopri5",
-            IntegratorArg::Dop853 => "dop853",
+impl From<IntegratorArg> for IntegratorKind {
+    fn from(arg: IntegratorArg) -> Self {
+        match arg {
+            IntegratorArg::Rk4 => IntegratorKind::Rk4,
+            IntegratorArg::Dopri5 => IntegratorKind::Dopri5,
+            IntegratorArg::Dop853 => IntegratorKind::Dop853,
         }
+    }
+}
+
+impl IntegratorArg {
+    /// The name in scenario files.
+    pub fn name(self) -> &'static str {
+        IntegratorKind::from(self).name()
     }
 }
 

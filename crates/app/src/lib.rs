@@ -6,9 +6,7 @@
 pub mod cli;
 pub mod commands;
 pub mod output;
-pub mod render;
 pub mod report;
-pub mod scenario;
 
 use anyhow::Result;
 

@@ -155,6 +155,7 @@ impl eframe::App for ViewerApp {
             egui::ScrollArea::vertical().show(ui, |ui| {
                 actions = self.controls.ui(ui, &self.sim, &session);
                 ui.separator();
+                ui.label(self.sim.motion_text());
                 ui.label(&self.status);
             });
         });

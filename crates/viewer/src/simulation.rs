@@ -7,6 +7,7 @@
 
 use std::collections::VecDeque;
 
+use rotpend_core::analysis::end_state::{EndState, Motion, classify_end};
 use rotpend_core::analysis::equilibria::{Equilibrium, find_all};
 use rotpend_core::model::{Energies, Model, ModelParams, ParamError, State};
 use rotpend_core::ode::{SolveError, Solver, SolverOptions};
@@ -109,7 +110,26 @@ impl LiveSim {
         self.ghost_state
     }
 
-    /// The model.
+    /// How the pendulum stands now, by the core's end-state classifier.
+    pub fn end_state(&self) -> EndState {
+        classify_end(self.model(), &self.state())
+    }
+
+    /// How the pendulum stands now, for the status line: at rest on, settling onto, or moving
+    /// (the core's end-state classifier, as in `summary.json`).
+    pub fn motion_text(&self) -> String {
+        let e = self.end_state();
+        match (e.motion, e.near) {
+            (Motion::Moving, _) | (_, None) => format!("moving (largest rate {:.3} rad/s)", e.max_rate),
+            (motion, Some(n)) => {
+                let how = if motion == Motion::AtRest { "at rest on" } else { "settling onto" };
+                let eq = n.equilibrium;
+                format!("{how} the {} equilibrium ({:.4}, {:.4}) rad", eq.kind.name(), eq.theta1, eq.theta2)
+            }
+        }
+    }
+
+    /// The model being simulated.
     pub fn model(&self) -> &Model {
         &self.model
     }
@@ -321,6 +341,17 @@ mod tests {
         live.advance_by(0.5).unwrap();
         assert!((live.t() - 1.8).abs() < 1e-12);
         assert!(live.set_params(ModelParams { g: -1.0, ..p }).is_err());
+    }
+
+    #[test]
+    fn the_status_says_how_the_pendulum_stands() {
+        let mut live = LiveSim::new(&preset(4)).unwrap();
+        assert!(live.motion_text().starts_with("moving"), "{}", live.motion_text());
+        // Damped preset 4 settles on the tilted stable equilibrium well within 40 s.
+        live.advance_by(40.0).unwrap();
+        let text = live.motion_text();
+        assert!(text.contains("stable equilibrium (0.6862, 0.8516)"), "{text}");
+        assert_eq!(live.end_state().motion, Motion::AtRest, "{text}");
     }
 
     #[test]

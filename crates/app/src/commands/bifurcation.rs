@@ -3,7 +3,7 @@
 use std::fmt::Write as _;
 
 use anyhow::{Context, Result, anyhow, bail};
-use rotpend_core::analysis::continuation::{BranchPoint, continue_branches};
+use rotpend_core::analysis::continuation::{Bifurcation, BranchPoint, continue_branches};
 use rotpend_core::analysis::equilibria::EquilibriumKind;
 use serde::Serialize;
 
@@ -18,8 +18,8 @@ pub struct CriticalRow {
     pub pole_rate: f64,
     pub theta1: f64,
     pub theta2: f64,
-    pub kind_below: &'static str,
-    pub kind_above: &'static str,
+    pub kind_below: EquilibriumKind,
+    pub kind_above: EquilibriumKind,
 }
 
 /// Splits a branch into pieces of one stability and without ±π wrap jumps, for drawing.
@@ -45,8 +45,8 @@ fn pieces(branch: &[BranchPoint], coord: impl Fn(&BranchPoint) -> f64) -> Vec<(b
     out
 }
 
-pub fn bifurcation(args: &BifurcationArgs) -> Result<()> {
-    let s = load(&args.scenario, &[])?;
+/// `--pole-rate FROM:TO` and `--steps`, checked.
+fn range(args: &BifurcationArgs) -> Result<(f64, f64)> {
     let (from, to) = args
         .pole_rate
         .split_once(':')
@@ -58,36 +58,23 @@ pub fn bifurcation(args: &BifurcationArgs) -> Result<()> {
     if args.steps == 0 || args.steps > 1_000_000 {
         bail!("--steps: must be between 1 and 1000000 (got {})", args.steps);
     }
-    let bif = continue_branches(&s.params, from, to, args.steps).map_err(|e| anyhow!("model.{e}"))?;
-    let dir = out_dir(&args.out, &s, "bifurcation");
-    let staged = StagedDir::create(&dir)?;
+    Ok((from, to))
+}
+
+/// `branches.csv`: every point of every branch.
+fn branches_csv(bif: &Bifurcation) -> String {
     let mut csv = String::from("pole_rate,theta1,theta2,kind,branch\n");
     for (b, branch) in bif.branches.iter().enumerate() {
         for p in branch {
-            let _ = writeln!(
-                csv,
-                "{},{},{},{},{b}",
-                p.pole_rate,
-                p.equilibrium.theta1,
-                p.equilibrium.theta2,
-                p.equilibrium.kind.name()
-            );
+            let e = &p.equilibrium;
+            let _ = writeln!(csv, "{},{},{},{},{b}", p.pole_rate, e.theta1, e.theta2, e.kind.name());
         }
     }
-    std::fs::write(staged.file("branches.csv"), csv).context("cannot write branches.csv")?;
-    let critical: Vec<CriticalRow> = bif
-        .critical
-        .iter()
-        .map(|c| CriticalRow {
-            pole_rate: c.pole_rate,
-            theta1: c.theta1,
-            theta2: c.theta2,
-            kind_below: c.kind_below.name(),
-            kind_above: c.kind_above.name(),
-        })
-        .collect();
-    std::fs::write(staged.file("critical.json"), serde_json::to_string_pretty(&critical)? + "\n")
-        .context("cannot write critical.json")?;
+    csv
+}
+
+/// The two panels (θ₁*, θ₂* against Ω), a colour per branch, solid where stable.
+fn panels(bif: &Bifurcation) -> [Panel; 2] {
     let panel = |label: &str, coord: &dyn Fn(&BranchPoint) -> f64, marks: Vec<(f64, f64)>| {
         let mut series = Vec::new();
         for (b, branch) in bif.branches.iter().enumerate() {
@@ -102,30 +89,56 @@ pub fn bifurcation(args: &BifurcationArgs) -> Result<()> {
         }
         Panel { x_label: "pole rate Ω (rad/s)".into(), y_label: label.into(), series, markers: marks, legend: false }
     };
-    let panels = [
+    [
         panel("θ₁* (rad)", &|p| p.equilibrium.theta1, bif.critical.iter().map(|c| (c.pole_rate, c.theta1)).collect()),
         panel("θ₂* (rad)", &|p| p.equilibrium.theta2, bif.critical.iter().map(|c| (c.pole_rate, c.theta2)).collect()),
-    ];
+    ]
+}
+
+fn print_table(critical: &[CriticalRow]) {
+    println!("{:>16} {:>12} {:>12}  change", "Ω (rad/s)", "θ1 (rad)", "θ2 (rad)");
+    for c in critical {
+        println!(
+            "{:>16.12} {:>12.6} {:>12.6}  {} → {}",
+            c.pole_rate,
+            c.theta1,
+            c.theta2,
+            c.kind_below.name(),
+            c.kind_above.name()
+        );
+    }
+}
+
+/// `rotpend bifurcation`.
+pub fn bifurcation(args: &BifurcationArgs) -> Result<()> {
+    let s = load(&args.scenario, &[])?;
+    let (from, to) = range(args)?;
+    let bif = continue_branches(&s.params, from, to, args.steps).map_err(|e| anyhow!("model.{e}"))?;
+    let staged = StagedDir::create(&out_dir(&args.out, &s, "bifurcation"))?;
+    std::fs::write(staged.file("branches.csv"), branches_csv(&bif)).context("cannot write branches.csv")?;
+    let critical: Vec<CriticalRow> = bif
+        .critical
+        .iter()
+        .map(|c| CriticalRow {
+            pole_rate: c.pole_rate,
+            theta1: c.theta1,
+            theta2: c.theta2,
+            kind_below: c.kind_below,
+            kind_above: c.kind_above,
+        })
+        .collect();
+    std::fs::write(staged.file("critical.json"), serde_json::to_string_pretty(&critical)? + "\n")
+        .context("cannot write critical.json")?;
     let title = format!("{}: equilibria against Ω (solid stable, dashed unstable, rings: critical spins)", s.name);
-    plots::draw_both(&staged.file(""), "bifurcation", &title, &panels)?;
+    plots::draw_both(&staged.file(""), "bifurcation", &title, &panels(&bif))?;
     let dir = staged.commit()?;
     if args.scenario.json {
         return print_json(&critical);
     }
     if !args.out.quiet {
-        println!(
-            "{}: {} branches over Ω ∈ [{from}, {to}] rad/s, {} critical spins:",
-            s.name,
-            bif.branches.len(),
-            critical.len()
-        );
-        println!("{:>16} {:>12} {:>12}  change", "Ω (rad/s)", "θ1 (rad)", "θ2 (rad)");
-        for c in &critical {
-            println!(
-                "{:>16.12} {:>12.6} {:>12.6}  {} → {}",
-                c.pole_rate, c.theta1, c.theta2, c.kind_below, c.kind_above
-            );
-        }
+        let n = bif.branches.len();
+        println!("{}: {n} branches over Ω ∈ [{from}, {to}] rad/s, {} critical spins:", s.name, critical.len());
+        print_table(&critical);
         println!("→ {}", dir.display());
     }
     Ok(())

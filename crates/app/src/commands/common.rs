@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use anyhow::{Result, anyhow, bail};
 
 use crate::cli::{OutArgs, ScenarioArgs, ScenarioSource};
-use crate::scenario::{self, Preset, Scenario, Source};
+use rotpend_scenario::{self as scenario, Preset, Scenario, Source};
 
 /// `KEY=VALUE` pairs of `--set`.
 pub fn parse_set(set: &[String]) -> Result<Vec<(String, String)>> {
@@ -34,7 +34,7 @@ pub fn load_source(source: &ScenarioSource, default: Option<u8>, extra: &[(Strin
         (None, Some(n)) => Source::Preset(Preset::get(n).map_err(|e| anyhow!(e))?),
         (None, None) => bail!("give a scenario FILE or --preset N"),
     };
-    scenario::load(&from, &overrides)
+    Ok(scenario::load(&from, &overrides)?)
 }
 
 /// `--out`, or `out/NAME-COMMAND`.

@@ -3,6 +3,7 @@
 use anyhow::{Result, anyhow};
 use rotpend_core::analysis::equilibria::{EquilibriumKind, find_all};
 use rotpend_core::analysis::linear_stability::{Eigenvalue, Linearization};
+use rotpend_core::model::Model;
 use serde::Serialize;
 
 use super::common::{load, print_json};
@@ -15,7 +16,7 @@ pub struct EquilibriumRow {
     pub theta2: f64,
     /// U, J.
     pub effective_potential: f64,
-    pub kind: &'static str,
+    pub kind: EquilibriumKind,
     /// Eigenvalues without damping, [re, im] in 1/s.
     pub eigenvalues: Vec<[f64; 2]>,
     /// Eigenvalues with the scenario's damping.
@@ -28,13 +29,12 @@ fn pairs(ev: &[Eigenvalue; 4]) -> Vec<[f64; 2]> {
     ev.iter().map(|e| [e.re, e.im]).collect()
 }
 
-pub fn equilibria(args: &EquilibriaArgs) -> Result<()> {
-    let s = load(&args.scenario, &[])?;
-    let model = s.params.validate().map_err(|e| anyhow!("model.{e}"))?;
-    let rows: Vec<EquilibriumRow> = find_all(&model)
+/// Every relative equilibrium of `model`, with its linear stability.
+pub fn rows(model: &Model) -> Vec<EquilibriumRow> {
+    find_all(model)
         .into_iter()
         .map(|eq| {
-            let lin = Linearization::at(&model, eq.theta1, eq.theta2);
+            let lin = Linearization::at(model, eq.theta1, eq.theta2);
             let ev = lin.eigenvalues(false);
             let mut natural_frequencies: Vec<f64> = Vec::new();
             if eq.kind == EquilibriumKind::Stable {
@@ -45,13 +45,20 @@ pub fn equilibria(args: &EquilibriaArgs) -> Result<()> {
                 theta1: eq.theta1,
                 theta2: eq.theta2,
                 effective_potential: eq.effective_potential,
-                kind: eq.kind.name(),
+                kind: eq.kind,
                 eigenvalues: pairs(&ev),
                 eigenvalues_damped: pairs(&lin.eigenvalues(true)),
                 natural_frequencies,
             }
         })
-        .collect();
+        .collect()
+}
+
+/// `rotpend equilibria`.
+pub fn equilibria(args: &EquilibriaArgs) -> Result<()> {
+    let s = load(&args.scenario, &[])?;
+    let model = s.params.validate().map_err(|e| anyhow!("model.{e}"))?;
+    let rows = rows(&model);
     if args.scenario.json {
         return print_json(&rows);
     }
@@ -74,7 +81,7 @@ pub fn equilibria(args: &EquilibriaArgs) -> Result<()> {
             r.theta1.to_degrees(),
             r.theta2.to_degrees(),
             r.effective_potential,
-            r.kind,
+            r.kind.name(),
             ev.join(" "),
             nf.join(", ")
         );

@@ -1,10 +1,12 @@
 //! `rotpend lyapunov`.
 
 use std::fmt::Write as _;
+use std::ops::ControlFlow;
 
 use anyhow::{Context, Result, anyhow};
-use rotpend_core::analysis::lyapunov::{LyapunovOptions, spectrum};
+use rotpend_core::analysis::lyapunov::{LyapunovOptions, LyapunovSpectrum, spectrum};
 use rotpend_core::model::State;
+use rotpend_scenario::Scenario;
 use serde::Serialize;
 
 use super::common::{load, out_dir, positive, print_json};
@@ -12,30 +14,33 @@ use crate::cli::LyapunovArgs;
 use crate::output::plots::{self, CYCLE, Panel, Series, Style};
 use crate::output::staging::StagedDir;
 
+/// The spectrum as `--json` prints it.
 #[derive(Debug, Serialize)]
-struct LyapunovJson {
+pub struct LyapunovJson {
     /// 1/s, largest first.
-    exponents: [f64; 4],
-    sum: f64,
+    pub exponents: [f64; 4],
+    pub sum: f64,
     /// Time average of −tr(M⁻¹D) along the orbit, 1/s: what the sum must equal.
-    mean_minus_trace: f64,
-    t_end: f64,
+    pub mean_minus_trace: f64,
+    pub t_end: f64,
 }
 
-pub fn lyapunov(args: &LyapunovArgs) -> Result<()> {
-    let s = load(&args.scenario, &[])?;
+/// The spectrum of `s` over `t_end` s, re-orthonormalized every `every` s, with the running
+/// estimates; `on_interval` is called after each interval and stops the run with `Break`.
+pub fn compute(
+    s: &Scenario,
+    t_end: f64,
+    every: f64,
+    mut on_interval: impl FnMut() -> ControlFlow<()>,
+) -> Result<(LyapunovJson, LyapunovSpectrum<4>)> {
     let model = s.params.validate().map_err(|e| anyhow!("model.{e}"))?;
-    let t_end = positive("--t-end", &args.t_end)?;
-    let every = positive("--every", &args.every)?;
     let opts = LyapunovOptions { t_end, renormalize_every: every, solver: s.spec.solver };
-    let bar =
-        super::common::progress_bar((t_end / every).ceil() as u64, "intervals", args.out.quiet || args.scenario.json);
     let (mut trace_sum, mut samples) = (0.0, 0usize);
     let result = spectrum::<_, 4, 20>(
         model,
         s.initial.to_array(),
         &opts,
-        |_| bar.inc(1),
+        |_| on_interval(),
         |_, y| {
             let st = State::from_array(y);
             trace_sum -= model.damping_rate(st.theta1, st.theta2);
@@ -43,9 +48,24 @@ pub fn lyapunov(args: &LyapunovArgs) -> Result<()> {
         },
     )
     .map_err(|e| anyhow!("{}: {e}", s.name))?;
-    bar.finish_and_clear();
     let mean_minus_trace = trace_sum / samples.max(1) as f64;
     let sum: f64 = result.exponents.iter().sum();
+    Ok((LyapunovJson { exponents: result.exponents, sum, mean_minus_trace, t_end }, result))
+}
+
+/// `rotpend lyapunov`.
+pub fn lyapunov(args: &LyapunovArgs) -> Result<()> {
+    let s = load(&args.scenario, &[])?;
+    let t_end = positive("--t-end", &args.t_end)?;
+    let every = positive("--every", &args.every)?;
+    let bar =
+        super::common::progress_bar((t_end / every).ceil() as u64, "intervals", args.out.quiet || args.scenario.json);
+    let (out, result) = compute(&s, t_end, every, || {
+        bar.inc(1);
+        ControlFlow::Continue(())
+    })?;
+    bar.finish_and_clear();
+    let (sum, mean_minus_trace) = (out.sum, out.mean_minus_trace);
     let dir = out_dir(&args.out, &s, "lyapunov");
     let staged = StagedDir::create(&dir)?;
     let mut csv = String::from("t,lambda1,lambda2,lambda3,lambda4\n");
@@ -74,7 +94,6 @@ pub fn lyapunov(args: &LyapunovArgs) -> Result<()> {
     );
     plots::draw_both(&staged.file(""), "lyapunov", &title, &[panel])?;
     let dir = staged.commit()?;
-    let out = LyapunovJson { exponents: result.exponents, sum, mean_minus_trace, t_end };
     if args.scenario.json {
         return print_json(&out);
     }

@@ -3,7 +3,7 @@
 use anyhow::{Result, anyhow};
 
 use crate::cli::PresetsArgs;
-use crate::scenario::{PRESETS, Preset};
+use rotpend_scenario::{PRESETS, Preset};
 
 pub fn presets(args: &PresetsArgs) -> Result<()> {
     match args.toml {

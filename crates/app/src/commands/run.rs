@@ -13,10 +13,10 @@ use crate::output::plots::{self, PlotData};
 use crate::output::staging::StagedDir;
 use crate::output::summary::Summary;
 use crate::output::trajectory::TrajectoryWriter;
-use crate::render::scene::ViewFrame;
-use crate::render::video::{self, VideoFormat, VideoOptions};
 use crate::report::{RunRecord, write_page};
-use crate::scenario::{self, PRESETS, Preset, Scenario, Source};
+use rotpend_render::scene::ViewFrame;
+use rotpend_render::video::{self, VideoFormat, VideoOptions};
+use rotpend_scenario::{self as scenario, PRESETS, Preset, Scenario, Source};
 
 /// What one finished run reports.
 #[derive(Debug)]
@@ -105,7 +105,7 @@ fn run_all(args: &RunArgs, overrides: &[(String, String)], video: &VideoOptions)
     let root = args.out.clone().unwrap_or_else(|| PathBuf::from("out"));
     // Resolve every scenario first, so a bad override fails before anything is written.
     let scenarios =
-        PRESETS.iter().map(|p| scenario::load(&Source::Preset(p), overrides)).collect::<Result<Vec<_>>>()?;
+        PRESETS.iter().map(|p| scenario::load(&Source::Preset(p), overrides)).collect::<Result<Vec<_>, _>>()?;
     let bar = super::common::progress_bar(scenarios.iter().map(|s| frames_of(s, video)).sum(), "frames", args.quiet);
     let mut lines = Vec::new();
     let mut dirs = Vec::new();
@@ -136,7 +136,7 @@ fn one_line(s: &Scenario, o: &RunOutcome) -> String {
     } else {
         format!("h: {:+.3} J by friction", o.summary.r#final.jacobi - o.summary.initial.jacobi)
     };
-    format!(
+    let mut line = format!(
         "{:<10} Ω = {:<7.4} rad/s  {} samples  {} steps ({} rejected)  {jacobi}  energy balance {:.1e} J  → {}",
         s.name,
         s.params.pole_rate,
@@ -145,7 +145,11 @@ fn one_line(s: &Scenario, o: &RunOutcome) -> String {
         st.rejected_steps,
         o.summary.energy_balance_residual,
         o.dir.display()
-    )
+    );
+    for w in &o.summary.warnings {
+        line.push_str(&format!("\nwarning: {}: {w}", s.name));
+    }
+    line
 }
 
 /// Runs one scenario into `dir` (staged, then moved into place).
@@ -183,19 +187,24 @@ pub fn run_one(
         other => anyhow!("{}: integration failed: {other}", scenario.name),
     })?;
     writer.finish()?;
-    std::fs::write(staged.file("scenario.toml"), scenario.to_toml()?).context("cannot write scenario.toml")?;
-    let title = title(scenario);
-    plots::states(&staged.file(""), &format!("{title} — states"), &plot)?;
-    plots::energy(&staged.file(""), &format!("{title} — energy"), &plot)?;
-    let animation = if video.format == VideoFormat::None {
-        None
-    } else {
-        Some(video::render(&model, scenario, &staged.file(""), video, progress)?)
+    let outputs = || -> Result<Summary> {
+        let toml = scenario.to_toml().context("scenario.toml: cannot encode")?;
+        std::fs::write(staged.file("scenario.toml"), toml).context("scenario.toml: cannot write")?;
+        let title = title(scenario);
+        plots::states(&staged.file(""), &format!("{title} — states"), &plot)?;
+        plots::energy(&staged.file(""), &format!("{title} — energy"), &plot)?;
+        let animation = if video.format == VideoFormat::None {
+            None
+        } else {
+            Some(video::render(&model, scenario, &staged.file(""), video, &|frames| progress.inc(frames))?)
+        };
+        let summary =
+            Summary::new(&model, scenario, &report, equilibrium.as_ref(), animation, started.elapsed().as_secs_f64());
+        let json = serde_json::to_string_pretty(&summary).context("summary.json: cannot encode")?;
+        std::fs::write(staged.file("summary.json"), json + "\n").context("summary.json: cannot write")?;
+        Ok(summary)
     };
-    let summary =
-        Summary::new(&model, scenario, &report, equilibrium.as_ref(), animation, started.elapsed().as_secs_f64());
-    let json = serde_json::to_string_pretty(&summary).context("cannot encode summary.json")?;
-    std::fs::write(staged.file("summary.json"), json + "\n").context("cannot write summary.json")?;
+    let summary = outputs().with_context(|| dir.display().to_string())?;
     let dir = staged.commit()?;
     Ok(RunOutcome { dir, summary })
 }

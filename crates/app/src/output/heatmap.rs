@@ -4,7 +4,8 @@
 use std::collections::HashMap;
 use std::path::Path;
 
-use anyhow::{Result, anyhow};
+use anyhow::{Context, Result, anyhow};
+use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::plots::{CYCLE, FONT_FAMILY, register_font};
@@ -19,6 +20,8 @@ pub enum Cell {
 }
 
 const MISSING: RGBColor = RGBColor(215, 215, 220);
+/// Picture size, px.
+const SIZE: (u32, u32) = (1260, 900);
 
 /// Viridis, by five stops.
 fn ramp(x: f64) -> RGBColor {
@@ -41,140 +44,199 @@ fn ramp(x: f64) -> RGBColor {
     RGBColor(253, 231, 37)
 }
 
-/// Draws `cells` (index = i1 + n1·i2) over the axes `(key, from, to, n)` into a PNG.
-pub fn draw(
-    path: &Path,
-    title: &str,
-    axes: &[(String, f64, f64, usize)],
-    cells: &[Cell],
-    value_label: &str,
-) -> Result<()> {
-    register_font();
-    let root = BitMapBackend::new(path, (1260, 900)).into_drawing_area();
-    let err = |e: &dyn std::fmt::Display| anyhow!("{}: cannot draw: {e}", path.display());
-    root.fill(&WHITE).map_err(|e| err(&e))?;
-    let root = root.titled(title, (FONT_FAMILY, 22)).map_err(|e| err(&e))?;
-    let (main, side) = root.split_horizontally(900);
+/// How cells are coloured: a ramp over the numbers' range, or a colour per category (most
+/// frequent first; `moving` and empty cells grey).
+struct Colours<'a> {
+    lo: f64,
+    hi: f64,
+    categories: Vec<(&'a str, usize)>,
+}
 
-    // Colours.
-    let numbers: Vec<f64> = cells
-        .iter()
-        .filter_map(|c| if let Cell::Number(Some(v)) = c { v.is_finite().then_some(*v) } else { None })
-        .collect();
-    let (lo, hi) = numbers.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(*v), b.max(*v)));
-    let mut counts: HashMap<&str, usize> = HashMap::new();
-    for c in cells {
-        if let Cell::Category(s) = c {
-            *counts.entry(s.as_str()).or_default() += 1;
-        }
-    }
-    let mut categories: Vec<(&str, usize)> = counts.into_iter().collect();
-    categories.sort_by(|a, b| b.1.cmp(&a.1).then(a.0.cmp(b.0)));
-    let color_of = |c: &Cell| match c {
-        Cell::Number(Some(v)) if v.is_finite() => ramp(if hi > lo { (v - lo) / (hi - lo) } else { 0.5 }),
-        Cell::Number(_) => MISSING,
-        Cell::Category(s) if s == "moving" || s.is_empty() => MISSING,
-        Cell::Category(s) => {
-            let rank =
-                categories.iter().filter(|(k, _)| *k != "moving").position(|(k, _)| *k == s.as_str()).unwrap_or(0);
-            CYCLE[rank % CYCLE.len()]
-        }
-    };
-
-    let (k1, a0, a1, n1) = axes[0].clone();
-    let step = |from: f64, to: f64, n: usize| if n > 1 { (to - from) / (n - 1) as f64 } else { 1.0 };
-    let d1 = step(a0, a1, n1);
-    if axes.len() == 2 {
-        let (k2, b0, b1, n2) = axes[1].clone();
-        let d2 = step(b0, b1, n2);
-        let (x0, x1) = (a0.min(a1) - 0.5 * d1.abs(), a0.max(a1) + 0.5 * d1.abs());
-        let (y0, y1) = (b0.min(b1) - 0.5 * d2.abs(), b0.max(b1) + 0.5 * d2.abs());
-        let mut chart = ChartBuilder::on(&main)
-            .margin(14)
-            .x_label_area_size(50)
-            .y_label_area_size(70)
-            .build_cartesian_2d(x0..x1, y0..y1)
-            .map_err(|e| err(&e))?;
-        chart
-            .configure_mesh()
-            .disable_mesh()
-            .x_desc(k1.as_str())
-            .y_desc(k2.as_str())
-            .label_style((FONT_FAMILY, 16))
-            .axis_desc_style((FONT_FAMILY, 18))
-            .draw()
-            .map_err(|e| err(&e))?;
-        chart
-            .draw_series(cells.iter().enumerate().map(|(i, c)| {
-                let (i1, i2) = (i % n1, i / n1);
-                let (x, y) = (a0 + d1 * i1 as f64, b0 + d2 * i2 as f64);
-                Rectangle::new([(x - 0.5 * d1, y - 0.5 * d2), (x + 0.5 * d1, y + 0.5 * d2)], color_of(c).filled())
-            }))
-            .map_err(|e| err(&e))?;
-    } else {
-        let ys: Vec<f64> = cells
+impl<'a> Colours<'a> {
+    fn new(cells: &'a [Cell]) -> Self {
+        let (lo, hi) = cells
             .iter()
-            .map(|c| match c {
-                Cell::Number(v) => v.unwrap_or(f64::NAN),
-                Cell::Category(s) => {
-                    categories.iter().position(|(k, _)| *k == s.as_str()).map_or(f64::NAN, |p| p as f64)
-                }
-            })
-            .collect();
-        let finite: Vec<f64> = ys.iter().copied().filter(|v| v.is_finite()).collect();
-        let (ylo, yhi) = finite.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(*v), b.max(*v)));
-        let (ylo, yhi) = if ylo.is_finite() {
-            (ylo - 0.05 * (yhi - ylo).max(1e-9), yhi + 0.05 * (yhi - ylo).max(1e-9))
-        } else {
-            (-1.0, 1.0)
-        };
-        let mut chart = ChartBuilder::on(&main)
-            .margin(14)
-            .x_label_area_size(50)
-            .y_label_area_size(70)
-            .build_cartesian_2d(a0.min(a1)..a0.max(a1).max(a0.min(a1) + 1e-9), ylo..yhi)
-            .map_err(|e| err(&e))?;
-        chart
-            .configure_mesh()
-            .x_desc(k1.as_str())
-            .y_desc(value_label)
-            .label_style((FONT_FAMILY, 16))
-            .axis_desc_style((FONT_FAMILY, 18))
-            .draw()
-            .map_err(|e| err(&e))?;
-        chart
-            .draw_series(
-                ys.iter()
-                    .zip(cells)
-                    .enumerate()
-                    .filter(|(_, (y, _))| y.is_finite())
-                    .map(|(i, (y, c))| Circle::new((a0 + d1 * i as f64, *y), 3, color_of(c).filled())),
-            )
-            .map_err(|e| err(&e))?;
+            .filter_map(|c| if let Cell::Number(Some(v)) = c { v.is_finite().then_some(*v) } else { None })
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
+        let mut counts: HashMap<&str, usize> = HashMap::new();
+        for c in cells {
+            if let Cell::Category(s) = c {
+                *counts.entry(s.as_str()).or_default() += 1;
+            }
+        }
+        let mut categories: Vec<(&str, usize)> = counts.into_iter().collect();
+        categories.sort_by(|a, b| b.1.cmp(&a.1).then(a.0.cmp(b.0)));
+        Self { lo, hi, categories }
     }
 
-    // Legend or colour bar.
-    if categories.is_empty() {
+    fn of(&self, c: &Cell) -> RGBColor {
+        let (lo, hi) = (self.lo, self.hi);
+        match c {
+            Cell::Number(Some(v)) if v.is_finite() => ramp(if hi > lo { (v - lo) / (hi - lo) } else { 0.5 }),
+            Cell::Number(_) => MISSING,
+            Cell::Category(s) if s == "moving" || s.is_empty() => MISSING,
+            Cell::Category(s) => {
+                let rank = self
+                    .categories
+                    .iter()
+                    .filter(|(k, _)| *k != "moving")
+                    .position(|(k, _)| *k == s.as_str())
+                    .unwrap_or(0);
+                CYCLE[rank % CYCLE.len()]
+            }
+        }
+    }
+
+    /// The category's position in the legend, as a number for a 1-D plot.
+    fn rank(&self, s: &str) -> f64 {
+        self.categories.iter().position(|(k, _)| *k == s).map_or(f64::NAN, |p| p as f64)
+    }
+}
+
+type Area<'a> = DrawingArea<BitMapBackend<'a>, Shift>;
+type DrawResult = Result<(), String>;
+
+fn text_err(e: impl std::fmt::Display) -> String {
+    e.to_string()
+}
+
+/// One axis of the grid: key, first and last value, count.
+type GridAxis = (String, f64, f64, usize);
+
+fn grid_step(&(_, from, to, n): &GridAxis) -> f64 {
+    if n > 1 { (to - from) / (n - 1) as f64 } else { 1.0 }
+}
+
+/// A 2-D grid: one filled rectangle per cell.
+fn draw_grid(area: &Area, axes: &[GridAxis], cells: &[Cell], colours: &Colours) -> DrawResult {
+    let ((k1, a0, a1, n1), (k2, b0, b1, _)) = (&axes[0], &axes[1]);
+    let (d1, d2) = (grid_step(&axes[0]), grid_step(&axes[1]));
+    let (x0, x1) = (a0.min(*a1) - 0.5 * d1.abs(), a0.max(*a1) + 0.5 * d1.abs());
+    let (y0, y1) = (b0.min(*b1) - 0.5 * d2.abs(), b0.max(*b1) + 0.5 * d2.abs());
+    let mut chart = ChartBuilder::on(area)
+        .margin(14)
+        .x_label_area_size(50)
+        .y_label_area_size(70)
+        .build_cartesian_2d(x0..x1, y0..y1)
+        .map_err(text_err)?;
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .x_desc(k1.as_str())
+        .y_desc(k2.as_str())
+        .label_style((FONT_FAMILY, 16))
+        .axis_desc_style((FONT_FAMILY, 18))
+        .draw()
+        .map_err(text_err)?;
+    chart
+        .draw_series(cells.iter().enumerate().map(|(i, c)| {
+            let (i1, i2) = (i % n1, i / n1);
+            let (x, y) = (a0 + d1 * i1 as f64, b0 + d2 * i2 as f64);
+            Rectangle::new([(x - 0.5 * d1, y - 0.5 * d2), (x + 0.5 * d1, y + 0.5 * d2)], colours.of(c).filled())
+        }))
+        .map_err(text_err)?;
+    Ok(())
+}
+
+/// A 1-D grid: the value (or the category's rank) against the axis, as dots.
+fn draw_line(area: &Area, axis: &GridAxis, cells: &[Cell], colours: &Colours, value_label: &str) -> DrawResult {
+    let (k1, a0, a1, _) = axis;
+    let d1 = grid_step(axis);
+    let ys: Vec<f64> = cells
+        .iter()
+        .map(|c| match c {
+            Cell::Number(v) => v.unwrap_or(f64::NAN),
+            Cell::Category(s) => colours.rank(s),
+        })
+        .collect();
+    let (ylo, yhi) = ys
+        .iter()
+        .filter(|v| v.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(*v), b.max(*v)));
+    let (ylo, yhi) = if ylo.is_finite() {
+        (ylo - 0.05 * (yhi - ylo).max(1e-9), yhi + 0.05 * (yhi - ylo).max(1e-9))
+    } else {
+        (-1.0, 1.0)
+    };
+    let mut chart = ChartBuilder::on(area)
+        .margin(14)
+        .x_label_area_size(50)
+        .y_label_area_size(70)
+        .build_cartesian_2d(a0.min(*a1)..a0.max(*a1).max(a0.min(*a1) + 1e-9), ylo..yhi)
+        .map_err(text_err)?;
+    chart
+        .configure_mesh()
+        .x_desc(k1.as_str())
+        .y_desc(value_label)
+        .label_style((FONT_FAMILY, 16))
+        .axis_desc_style((FONT_FAMILY, 18))
+        .draw()
+        .map_err(text_err)?;
+    let dots = ys
+        .iter()
+        .zip(cells)
+        .enumerate()
+        .filter(|(_, (y, _))| y.is_finite())
+        .map(|(i, (y, c))| Circle::new((a0 + d1 * i as f64, *y), 3, colours.of(c).filled()));
+    chart.draw_series(dots).map_err(text_err)?;
+    Ok(())
+}
+
+/// The colour bar (numbers) or the legend (categories, with their counts).
+fn draw_key(side: &Area, colours: &Colours, value_label: &str) -> DrawResult {
+    if colours.categories.is_empty() {
         let bar = side.margin(60, 60, 10, 40);
-        let (w, h) = bar.dim_in_pixel();
+        let (_, h) = bar.dim_in_pixel();
         for py in 0..h {
             let f = 1.0 - py as f64 / h.max(1) as f64;
-            bar.draw(&Rectangle::new([(0, py as i32), (24, py as i32 + 1)], ramp(f).filled())).map_err(|e| err(&e))?;
+            bar.draw(&Rectangle::new([(0, py as i32), (24, py as i32 + 1)], ramp(f).filled())).map_err(text_err)?;
         }
-        let _ = w;
-        let style = (FONT_FAMILY, 15).into_font();
-        bar.draw_text(&format!("{hi:.3e}"), &style.color(&BLACK), (30, 0)).map_err(|e| err(&e))?;
-        bar.draw_text(&format!("{lo:.3e}"), &style.color(&BLACK), (30, h as i32 - 16)).map_err(|e| err(&e))?;
-        bar.draw_text(value_label, &style.color(&BLACK), (30, h as i32 / 2)).map_err(|e| err(&e))?;
+        let style = (FONT_FAMILY, 15).into_font().color(&BLACK);
+        bar.draw_text(&format!("{:.3e}", colours.hi), &style, (30, 0)).map_err(text_err)?;
+        bar.draw_text(&format!("{:.3e}", colours.lo), &style, (30, h as i32 - 16)).map_err(text_err)?;
+        bar.draw_text(value_label, &style, (30, h as i32 / 2)).map_err(text_err)?;
     } else {
-        let style = (FONT_FAMILY, 13).into_font();
-        for (k, (label, count)) in categories.iter().take(24).enumerate() {
+        let style = (FONT_FAMILY, 13).into_font().color(&BLACK);
+        for (k, (label, count)) in colours.categories.iter().take(24).enumerate() {
             let y = 60 + 30 * k as i32;
-            let color = color_of(&Cell::Category(label.to_string()));
-            side.draw(&Rectangle::new([(6, y), (22, y + 16)], color.filled())).map_err(|e| err(&e))?;
-            side.draw_text(&format!("{label} ({count})"), &style.color(&BLACK), (28, y)).map_err(|e| err(&e))?;
+            let color = colours.of(&Cell::Category(label.to_string()));
+            side.draw(&Rectangle::new([(6, y), (22, y + 16)], color.filled())).map_err(text_err)?;
+            side.draw_text(&format!("{label} ({count})"), &style, (28, y)).map_err(text_err)?;
         }
     }
-    root.present().map_err(|e| err(&e))?;
     Ok(())
+}
+
+/// Draws `cells` (index = i1 + n1·i2) over the axes `(key, from, to, n)` into a PNG. Cells are
+/// axis-aligned rectangles, so the bitmap backend draws them exactly (no antialiasing needed).
+pub fn draw(path: &Path, title: &str, axes: &[GridAxis], cells: &[Cell], value_label: &str) -> Result<()> {
+    register_font();
+    let name = path.file_name().map_or_else(|| path.display().to_string(), |n| n.to_string_lossy().into_owned());
+    let mut rgb = vec![0u8; (SIZE.0 * SIZE.1 * 3) as usize];
+    let draw_all = |rgb: &mut [u8]| -> DrawResult {
+        let root = BitMapBackend::with_buffer(rgb, SIZE).into_drawing_area();
+        root.fill(&WHITE).map_err(text_err)?;
+        let root = root.titled(title, (FONT_FAMILY, 22)).map_err(text_err)?;
+        let (main, side) = root.split_horizontally(900);
+        let colours = Colours::new(cells);
+        if axes.len() == 2 {
+            draw_grid(&main, axes, cells, &colours)?;
+        } else {
+            draw_line(&main, &axes[0], cells, &colours, value_label)?;
+        }
+        draw_key(&side, &colours, value_label)?;
+        root.present().map_err(text_err)
+    };
+    draw_all(&mut rgb).map_err(|e| anyhow!("{name}: cannot draw: {e}"))?;
+    let png = encode_png(&rgb, SIZE).with_context(|| format!("{name}: cannot encode"))?;
+    std::fs::write(path, png).with_context(|| format!("{name}: cannot write"))
+}
+
+/// RGB pixels as PNG bytes.
+fn encode_png(rgb: &[u8], (w, h): (u32, u32)) -> Result<Vec<u8>> {
+    use resvg::tiny_skia::{IntSize, Pixmap};
+    let rgba: Vec<u8> = rgb.chunks_exact(3).flat_map(|p| [p[0], p[1], p[2], 255]).collect();
+    let size = IntSize::from_wh(w, h).ok_or_else(|| anyhow!("empty picture"))?;
+    let pixmap = Pixmap::from_vec(rgba, size).ok_or_else(|| anyhow!("picture size mismatch"))?;
+    Ok(pixmap.encode_png()?)
 }

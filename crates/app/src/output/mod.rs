@@ -5,4 +5,5 @@ pub mod heatmap;
 pub mod plots;
 pub mod staging;
 pub mod summary;
+pub mod ticks;
 pub mod trajectory;

@@ -4,14 +4,15 @@
 use std::path::Path;
 use std::sync::Once;
 
-use anyhow::{Result, anyhow};
+use anyhow::{Context, Result, anyhow};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::FontStyle;
 use rotpend_core::simulate::Sample;
 
-/// DejaVu Sans (see `assets/fonts/DejaVu-LICENSE.txt`).
-pub const FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
+use super::ticks::TickFormat;
+
+pub use rotpend_render::text::FONT;
 pub(crate) const FONT_FAMILY: &str = "sans-serif";
 /// Most points kept per series: plots of long runs are decimated, the CSV never is.
 pub const MAX_PLOT_POINTS: u64 = 6000;
@@ -167,22 +168,43 @@ pub fn energy(dir: &Path, title: &str, data: &PlotData) -> Result<()> {
     draw_both(dir, "energy", title, &panels)
 }
 
-/// Writes `stem.png` and `stem.svg` in `dir`: the panels stacked under one title.
+/// Writes `stem.svg` and `stem.png` in `dir`: the panels stacked under one title, drawn once as
+/// SVG and rasterized, antialiased, by resvg with the bundled font.
 pub fn draw_both(dir: &Path, stem: &str, title: &str, panels: &[Panel]) -> Result<()> {
     register_font();
-    let png = dir.join(format!("{stem}.png"));
+    let mut svg = String::new();
     {
-        let root = BitMapBackend::new(&png, SIZE).into_drawing_area();
-        draw(&root, title, panels).map_err(|e| anyhow!("{}: cannot draw: {e}", png.display()))?;
-        root.present().map_err(|e| anyhow!("{}: cannot write: {e}", png.display()))?;
+        let root = SVGBackend::with_string(&mut svg, SIZE).into_drawing_area();
+        draw(&root, title, panels).map_err(|e| anyhow!("{stem}.svg: cannot draw: {e}"))?;
+        root.present().map_err(|e| anyhow!("{stem}.svg: cannot draw: {e}"))?;
     }
-    let svg = dir.join(format!("{stem}.svg"));
-    {
-        let root = SVGBackend::new(&svg, SIZE).into_drawing_area();
-        draw(&root, title, panels).map_err(|e| anyhow!("{}: cannot draw: {e}", svg.display()))?;
-        root.present().map_err(|e| anyhow!("{}: cannot write: {e}", svg.display()))?;
-    }
-    Ok(())
+    std::fs::write(dir.join(format!("{stem}.svg")), &svg).with_context(|| format!("{stem}.svg: cannot write"))?;
+    let png = rasterize(&svg).with_context(|| format!("{stem}.png: cannot draw"))?;
+    std::fs::write(dir.join(format!("{stem}.png")), png).with_context(|| format!("{stem}.png: cannot write"))
+}
+
+/// The SVG text as PNG bytes, at its own size, on white.
+fn rasterize(svg: &str) -> Result<Vec<u8>> {
+    use resvg::{tiny_skia, usvg};
+    static OPTIONS: std::sync::OnceLock<usvg::Options<'static>> = std::sync::OnceLock::new();
+    let options = OPTIONS.get_or_init(|| {
+        let mut fonts = usvg::fontdb::Database::new();
+        fonts.load_font_data(FONT.to_vec());
+        let family = fonts.faces().next().and_then(|face| face.families.first()).map(|(name, _)| name.clone());
+        let mut options = usvg::Options::default();
+        if let Some(family) = family {
+            fonts.set_sans_serif_family(family.clone());
+            options.font_family = family;
+        }
+        options.fontdb = std::sync::Arc::new(fonts);
+        options
+    });
+    let tree = usvg::Tree::from_str(svg, options)?;
+    let size = tree.size().to_int_size();
+    let mut pixmap = tiny_skia::Pixmap::new(size.width(), size.height()).ok_or_else(|| anyhow!("empty picture"))?;
+    pixmap.fill(tiny_skia::Color::WHITE);
+    resvg::render(&tree, tiny_skia::Transform::default(), &mut pixmap.as_mut());
+    Ok(pixmap.encode_png()?)
 }
 
 /// Range of one coordinate of a panel's data with a 5 % margin (and a minimum width, so a flat
@@ -217,15 +239,24 @@ fn draw<DB: DrawingBackend>(
         } else {
             range(panel, |p| p.0)
         };
+        let (x_ticks, y_ticks) = (TickFormat::for_range(x0, x1), TickFormat::for_range(y0, y1));
+        let (x_desc, y_desc) = (
+            format!("{}{}", panel.x_label, x_ticks.title_suffix()),
+            format!("{}{}", panel.y_label, y_ticks.title_suffix()),
+        );
         let mut chart = ChartBuilder::on(area)
             .margin(12)
+            // Room for the last x tick label, centred on the right edge.
+            .margin_right(36)
             .x_label_area_size(45)
-            .y_label_area_size(80)
+            .y_label_area_size(96)
             .build_cartesian_2d(x0..x1, y0..y1)?;
         chart
             .configure_mesh()
-            .x_desc(panel.x_label.as_str())
-            .y_desc(panel.y_label.as_str())
+            .x_desc(x_desc)
+            .y_desc(y_desc)
+            .x_label_formatter(&|v| x_ticks.label(*v))
+            .y_label_formatter(&|v| y_ticks.label(*v))
             .label_style((FONT_FAMILY, 16))
             .axis_desc_style((FONT_FAMILY, 18))
             .light_line_style(RGBColor(235, 235, 235))

@@ -1,15 +1,16 @@
 //! `summary.json`: the resolved scenario, the integrator, the statistics and the diagnostics.
 
-use rotpend_core::analysis::equilibria::{nearest, settled_on};
+use rotpend_core::analysis::end_state::{Motion, classify_end};
+use rotpend_core::analysis::equilibria::EquilibriumKind;
 use rotpend_core::analysis::linear_stability::EquilibriumStart;
 use rotpend_core::model::{Energies, Model, State};
 use rotpend_core::ode::Method;
 use rotpend_core::simulate::{RunReport, Sample};
 use serde::{Deserialize, Serialize};
 
-use crate::render::video::AnimationInfo;
-use crate::scenario::Scenario;
-use crate::scenario::file::ScenarioFile;
+use rotpend_render::video::AnimationInfo;
+use rotpend_scenario::Scenario;
+use rotpend_scenario::file::ScenarioFile;
 
 /// The whole summary.
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -35,6 +36,10 @@ pub struct Summary {
     /// The animation written, if any.
     #[serde(default)]
     pub animation: Option<AnimationInfo>,
+    /// Warnings about the run's accuracy (empty when there are none): a run that ended but whose
+    /// numbers should not be trusted at the tolerance it used.
+    #[serde(default)]
+    pub warnings: Vec<String>,
     pub wall_time_secs: f64,
 }
 
@@ -51,6 +56,23 @@ pub struct Integrator {
     pub atol: Option<f64>,
     /// RK4 step, s.
     pub dt: Option<f64>,
+}
+
+impl Integrator {
+    /// `rtol 1e-10, atol 1e-10` or `step 0.001 s`: the settings that apply, for people.
+    pub fn settings(&self) -> String {
+        let mut parts = Vec::new();
+        if let Some(r) = self.rtol {
+            parts.push(format!("rtol {r:e}"));
+        }
+        if let Some(a) = self.atol {
+            parts.push(format!("atol {a:e}"));
+        }
+        if let Some(dt) = self.dt {
+            parts.push(format!("step {dt} s"));
+        }
+        parts.join(", ")
+    }
 }
 
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -97,17 +119,12 @@ impl From<&Sample> for SampleSummary {
     }
 }
 
-/// Largest distance (rad) and rate (rad/s) at which a run still counts as settling onto an
-/// equilibrium rather than moving freely.
-pub const SETTLING_DISTANCE: f64 = 0.05;
-pub const SETTLING_RATE: f64 = 0.05;
-
 /// The equilibrium a run ends on or near.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct FinalEquilibrium {
-    /// `true`: at rest on it (rates < 1e-4 rad/s, within 1e-4 rad); `false`: still settling
-    /// onto it (within 0.05 rad and 0.05 rad/s).
-    pub at_rest: bool,
+    /// `at-rest` on it or `settling` onto it, by the core's end-state classifier
+    /// (`rotpend_core::analysis::end_state`, whose thresholds are named and documented there).
+    pub motion: Motion,
     /// Distance of the final angles from it, rad.
     pub distance: f64,
     /// Largest final rate, rad/s.
@@ -117,7 +134,7 @@ pub struct FinalEquilibrium {
     /// θ₂*, rad, in (−π, π].
     pub theta2: f64,
     /// `stable`, `saddle`, `maximum` or `degenerate`.
-    pub kind: String,
+    pub kind: EquilibriumKind,
     /// Whole turns between the final angles and (θ₁*, θ₂*).
     pub turns: [i64; 2],
 }
@@ -152,18 +169,68 @@ impl EquilibriumSummary {
     }
 }
 
+impl FinalEquilibrium {
+    /// Whether the run is at rest on it (rather than settling onto it).
+    pub fn at_rest(&self) -> bool {
+        self.motion == Motion::AtRest
+    }
+}
+
 fn final_equilibrium(model: &Model, s: &State) -> Option<FinalEquilibrium> {
-    let max_rate = s.theta1_dot.abs().max(s.theta2_dot.abs());
-    let (eq, turns, distance) = nearest(model, s)?;
-    (distance <= SETTLING_DISTANCE && max_rate <= SETTLING_RATE).then(|| FinalEquilibrium {
-        at_rest: settled_on(model, s).is_some(),
-        distance,
-        max_rate,
-        theta1: eq.theta1,
-        theta2: eq.theta2,
-        kind: eq.kind.name().into(),
-        turns,
+    let end = classify_end(model, s);
+    let near = end.near?;
+    Some(FinalEquilibrium {
+        motion: end.motion,
+        distance: near.distance,
+        max_rate: end.max_rate,
+        theta1: near.equilibrium.theta1,
+        theta2: near.equilibrium.theta2,
+        kind: near.equilibrium.kind,
+        turns: near.turns,
     })
+}
+
+/// How many times the tolerance (relative to the run's energy scale) the energy balance may
+/// miss before a run is warned about. The report's presets stay below 25× at 1e-10; errors grow
+/// with the number of steps, so a much longer run may need a tighter tolerance.
+pub const RESIDUAL_WARN_FACTOR: f64 = 100.0;
+/// For the fixed-step RK4, which has no tolerance: the largest relative residual without a warning.
+pub const RK4_RESIDUAL_WARN: f64 = 1e-6;
+
+/// The run's energy scale, J: the largest |E|, |h| or work that occurred.
+fn energy_scale(report: &RunReport) -> f64 {
+    let [e0, e1] = report.energy_range;
+    let [h0, h1] = report.jacobi_range;
+    [e0, e1, h0, h1, report.last.motor_work, report.last.dissipated_work]
+        .iter()
+        .fold(f64::MIN_POSITIVE, |m, v| m.max(v.abs()))
+}
+
+/// A warning when the energy balance E − E(0) = W_motor − W_diss closes much worse than the
+/// tolerance promises, naming the setting to tighten.
+pub fn accuracy_warning(scenario: &Scenario, report: &RunReport) -> Option<String> {
+    let scale = energy_scale(report);
+    let relative = report.energy_balance_residual / scale;
+    let residual = format!(
+        "the energy balance closes only to {:.1e} J, {relative:.1e} of the run's energy scale ({scale:.2e} J)",
+        report.energy_balance_residual
+    );
+    let solver = &scenario.spec.solver;
+    match solver.method {
+        Method::Rk4 { dt } => (relative > RK4_RESIDUAL_WARN).then(|| {
+            format!("{residual}: the RK4 step is too coarse; make simulate.dt smaller than {dt} s (--dt)")
+        }),
+        _ => (relative > RESIDUAL_WARN_FACTOR * solver.rtol).then(|| {
+            format!(
+                "{residual}, {:.0}× the tolerance: tighten simulate.rtol and simulate.atol (now {:e} and {:e}; e.g. --rtol {:e} --atol {:e})",
+                relative / solver.rtol,
+                solver.rtol,
+                solver.atol,
+                (solver.rtol * 1e-2).max(1e-15),
+                (solver.atol * 1e-2).max(1e-15)
+            )
+        }),
+    }
 }
 
 impl Summary {
@@ -199,6 +266,7 @@ impl Summary {
             final_equilibrium: final_equilibrium(model, &report.last.state),
             equilibrium_start: equilibrium.map(EquilibriumSummary::new),
             animation,
+            warnings: accuracy_warning(scenario, report).into_iter().collect(),
             wall_time_secs,
         }
     }

@@ -6,7 +6,7 @@ use rotpend_core::analysis::equilibria::{EquilibriumKind, classify, refine};
 use rotpend_core::model::ModelParams;
 
 use super::RunRecord;
-use crate::scenario::{self, Preset, Source};
+use rotpend_scenario::{self as scenario, Preset, Source};
 
 /// Does a claim hold?
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -140,15 +140,18 @@ fn damped_runs_settle(runs: &[RunRecord]) -> Claim {
         if let Some(r) = preset_run(runs, n) {
             match &r.summary.final_equilibrium {
                 Some(eq) => {
-                    results.push(eq.kind == "stable");
-                    let how = if eq.at_rest {
+                    results.push(eq.kind == EquilibriumKind::Stable);
+                    let how = if eq.at_rest() {
                         "at rest".to_string()
                     } else {
                         format!("settling ({:.0e} rad away, rates {:.0e} rad/s)", eq.distance, eq.max_rate)
                     };
                     evidence.push(format!(
                         "scenario {n}: {how} at t = {} s on the {} equilibrium ({:.6}, {:.6}) rad",
-                        r.scenario.spec.t_end, eq.kind, eq.theta1, eq.theta2
+                        r.scenario.spec.t_end,
+                        eq.kind.name(),
+                        eq.theta1,
+                        eq.theta2
                     ));
                 }
                 None => {
@@ -178,7 +181,12 @@ fn tilted_equilibria(runs: &[RunRecord]) -> Claim {
             if let Some(eq) = &r.summary.final_equilibrium {
                 let tilted = eq.theta1.abs() > 1e-3 && eq.theta2.abs() > 1e-3;
                 results.push(tilted);
-                evidence.push(format!("scenario {n}: ends at ({:.6}, {:.6}) rad, {}", eq.theta1, eq.theta2, eq.kind));
+                evidence.push(format!(
+                    "scenario {n}: ends at ({:.6}, {:.6}) rad, {}",
+                    eq.theta1,
+                    eq.theta2,
+                    eq.kind.name()
+                ));
             } else {
                 results.push(false);
                 evidence.push(format!("scenario {n}: not at rest at t = {} s", r.scenario.spec.t_end));

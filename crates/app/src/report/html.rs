@@ -70,12 +70,16 @@ fn damping_text(d: &Damping) -> String {
 fn ending(r: &RunRecord) -> String {
     let f = &r.summary.r#final;
     match &r.summary.final_equilibrium {
-        Some(eq) if eq.at_rest => {
-            format!("at rest on the {} equilibrium ({:.4}, {:.4}) rad", eq.kind, eq.theta1, eq.theta2)
+        Some(eq) if eq.at_rest() => {
+            format!("at rest on the {} equilibrium ({:.4}, {:.4}) rad", eq.kind.name(), eq.theta1, eq.theta2)
         }
         Some(eq) => format!(
             "settling onto the {} equilibrium ({:.4}, {:.4}) rad ({:.0e} rad away, {:.0e} rad/s)",
-            eq.kind, eq.theta1, eq.theta2, eq.distance, eq.max_rate
+            eq.kind.name(),
+            eq.theta1,
+            eq.theta2,
+            eq.distance,
+            eq.max_rate
         ),
         None => format!(
             "moving: θ = ({:.3}, {:.3}) rad, θ̇ = ({:.3}, {:.3}) rad/s",
@@ -215,10 +219,9 @@ fn run_section(h: &mut String, r: &RunRecord, page_dir: &Path) {
         (
             "integrator",
             format!(
-                "{} (rtol {:?}, atol {:?}), {} steps, {} rejected, {} evaluations",
+                "{} ({}), {} steps, {} rejected, {} evaluations",
                 sum.integrator.method,
-                sum.integrator.rtol,
-                sum.integrator.atol,
+                sum.integrator.settings(),
                 sum.statistics.steps,
                 sum.statistics.rejected_steps,
                 sum.statistics.rhs_evaluations

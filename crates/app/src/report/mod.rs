@@ -10,7 +10,7 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, Result, anyhow, bail};
 
 use crate::output::summary::Summary;
-use crate::scenario::{self, Scenario};
+use rotpend_scenario::{self as scenario, Scenario};
 
 /// One run folder, read back.
 #[derive(Debug, Clone)]

@@ -1,0 +1,134 @@
+//! What a sweep records for each grid point, and how each metric is computed.
+
+use std::ops::ControlFlow;
+
+use anyhow::{Result, anyhow};
+use rotpend_core::analysis::end_state::classify_end;
+use rotpend_core::analysis::lyapunov::{LyapunovOptions, spectrum};
+use rotpend_core::model::{Model, State};
+use rotpend_core::ode::events::{EventFn, first_crossing};
+use rotpend_core::ode::{SolveError, Solver};
+use rotpend_scenario::Scenario;
+use serde::{Deserialize, Serialize};
+
+/// Time tolerance of a located flip, s.
+const FLIP_TIME_TOLERANCE: f64 = 1e-10;
+
+/// A sweep's metric.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Metric {
+    /// Which equilibrium the run ends on (basins of attraction; mirror images and 2π windings
+    /// told apart), or "moving".
+    FinalState,
+    /// First time a link passes over the top, s (empty if never).
+    FlipTime,
+    /// Largest Lyapunov exponent over the run, 1/s.
+    Lyapunov,
+    /// max |h − h(0)| over the run's steps, J.
+    JacobiDrift,
+}
+
+impl Metric {
+    /// The name on the command line and in `sweep.json`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Metric::FinalState => "final-state",
+            Metric::FlipTime => "flip-time",
+            Metric::Lyapunov => "lyapunov",
+            Metric::JacobiDrift => "jacobi-drift",
+        }
+    }
+
+    /// The CSV columns it writes.
+    pub fn columns(self) -> &'static [&'static str] {
+        match self {
+            Metric::FinalState => &[
+                "final_theta1",
+                "final_theta2",
+                "final_theta1_dot",
+                "final_theta2_dot",
+                "eq_theta1",
+                "eq_theta2",
+                "kind",
+                "turns1",
+                "turns2",
+                "motion",
+                "outcome",
+            ],
+            Metric::FlipTime => &["flip_time"],
+            Metric::Lyapunov => &["lambda_max"],
+            Metric::JacobiDrift => &["jacobi_drift"],
+        }
+    }
+
+    /// The column the heat map shows (the last).
+    pub fn value_column(self) -> &'static str {
+        self.columns().last().copied().unwrap_or("value")
+    }
+
+    /// Whether the heat map shows categories (labels) rather than numbers.
+    pub fn is_categorical(self) -> bool {
+        self == Metric::FinalState
+    }
+
+    /// Runs the scenario and formats its columns (comma-separated, empty where there is none).
+    pub fn evaluate(self, s: &Scenario) -> Result<String> {
+        let model = s.params.validate().map_err(|e| anyhow!("model.{e}"))?;
+        let t_end = s.spec.t_end;
+        Ok(match self {
+            Metric::FinalState => {
+                let mut solver = Solver::new(model, 0.0, s.initial.to_array(), t_end, s.spec.solver)?;
+                final_state(&model, &State::from_array(&solver.advance_to(t_end)?))
+            }
+            Metric::FlipTime => flip_time(model, s)?.map_or(String::new(), |t| t.to_string()),
+            Metric::Lyapunov => {
+                let opts = LyapunovOptions { t_end, renormalize_every: 0.5_f64.min(t_end), solver: s.spec.solver };
+                let r =
+                    spectrum::<_, 4, 20>(model, s.initial.to_array(), &opts, |_| ControlFlow::Continue(()), |_, _| {})?;
+                r.exponents[0].to_string()
+            }
+            Metric::JacobiDrift => {
+                let h0 = model.energies(&s.initial).jacobi;
+                let mut solver = Solver::new(model, 0.0, s.initial.to_array(), t_end, s.spec.solver)?;
+                let mut drift: f64 = 0.0;
+                while solver.t() < t_end {
+                    solver.step()?;
+                    drift = drift.max((model.energies(&State::from_array(solver.y())).jacobi - h0).abs());
+                }
+                drift.to_string()
+            }
+        })
+    }
+}
+
+/// The final-state columns: the state, then the equilibrium it is at rest on or settling onto
+/// (the core's end-state classifier), or empty columns and `moving`.
+fn final_state(model: &Model, f: &State) -> String {
+    let end = classify_end(model, f);
+    let state = format!("{},{},{},{}", f.theta1, f.theta2, f.theta1_dot, f.theta2_dot);
+    match end.near {
+        Some(near) => {
+            let eq = near.equilibrium;
+            let [n1, n2] = near.turns;
+            let kind = eq.kind.name();
+            format!(
+                "{state},{},{},{kind},{n1},{n2},{},{kind}({:+.6};{:+.6})[{n1};{n2}]",
+                eq.theta1,
+                eq.theta2,
+                end.motion.name(),
+                eq.theta1,
+                eq.theta2
+            )
+        }
+        None => format!("{state},,,,,,{},moving", end.motion.name()),
+    }
+}
+
+/// First time a link passes over the top (θᵢ crosses an odd multiple of π, where cos(θᵢ/2)
+/// changes sign), located by the core's event locator; `None` if neither does before `t_end`.
+fn flip_time(model: Model, s: &Scenario) -> Result<Option<f64>, SolveError> {
+    let mut solver = Solver::new(model, 0.0, s.initial.to_array(), s.spec.t_end, s.spec.solver)?;
+    let over_the_top: [EventFn<4>; 2] = [&|y| (y[0] / 2.0).cos(), &|y| (y[1] / 2.0).cos()];
+    Ok(first_crossing(&mut solver, &over_the_top, FLIP_TIME_TOLERANCE)?.map(|c| c.t))
+}
