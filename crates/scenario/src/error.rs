@@ -4,6 +4,8 @@ use std::fmt;
 
 use thiserror::Error;
 
+use crate::expr::escape_controls;
+
 /// A scenario that cannot be read or resolved. Displayed as one line,
 /// `origin: key: reason (got value)`; an I/O error behind it is its [`std::error::Error::source`].
 #[derive(Debug)]
@@ -59,9 +61,10 @@ pub struct KeyError {
 }
 
 impl KeyError {
-    /// An error about `key` with no single offending number.
+    /// An error about `key` with no single offending number. Control characters in either
+    /// are escaped, so the message stays on one line whatever the input held.
     pub fn new(key: impl Into<String>, reason: impl Into<String>) -> Self {
-        Self { key: key.into(), value: None, reason: reason.into() }
+        Self { key: escape_controls(&key.into()), value: None, reason: escape_controls(&reason.into()) }
     }
 
     /// The same error under a longer path: `prefix.key`.

@@ -17,10 +17,20 @@ pub const MAX_DEPTH: usize = 100;
 /// Longest piece of an expression quoted in an error, characters.
 pub const QUOTE_CHARS: usize = 40;
 
-/// `text`, shortened to [`QUOTE_CHARS`] characters with `…` when longer, for error messages.
+/// `text` with control characters (newlines, NULs, …) escaped, so that it stays on one line.
+pub fn escape_controls(text: &str) -> String {
+    if !text.chars().any(char::is_control) {
+        return text.to_string();
+    }
+    text.chars().flat_map(|c| if c.is_control() { c.escape_default().collect::<Vec<_>>() } else { vec![c] }).collect()
+}
+
+/// `text`, shortened to [`QUOTE_CHARS`] characters with `…` when longer and with control
+/// characters escaped (`\n`, `\0`), for one-line error messages.
 pub fn quote(text: &str) -> String {
     let mut chars = text.chars();
     let head: String = chars.by_ref().take(QUOTE_CHARS).collect();
+    let head = escape_controls(&head);
     if chars.next().is_some() { format!("{head}…") } else { head }
 }
 
@@ -282,6 +292,15 @@ mod tests {
         assert!(evaluate(&nested(100_000)).unwrap_err().contains("nested deeper"));
         assert!(evaluate(&format!("{}1", "-".repeat(5_000))).unwrap_err().contains("nested deeper"));
         assert!(evaluate(&format!("{}1", "-(".repeat(2_000))).unwrap_err().contains("nested deeper"));
+    }
+
+    #[test]
+    fn errors_stay_on_one_line_whatever_the_text_holds() {
+        // Fuzz finding (expression target, first second): a newline in the text reached the
+        // message through the quote.
+        let err = evaluate("π\0\0\0\0\0\0\0\ngs").unwrap_err();
+        assert!(!err.contains('\n') && !err.contains('\0'), "{err:?}");
+        assert!(err.contains("\\n"), "the newline is shown escaped: {err}");
     }
 
     #[test]

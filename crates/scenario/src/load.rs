@@ -3,6 +3,7 @@
 use std::path::Path;
 
 use crate::error::{KeyError, Problem, ScenarioError};
+use crate::expr::{escape_controls, quote};
 use crate::file::ScenarioFile;
 use crate::presets::Preset;
 use crate::{Scenario, keys, resolve};
@@ -51,7 +52,8 @@ pub fn load(source: &Source, overrides: &[(String, String)]) -> Result<Scenario,
     };
     let mut table: toml::Table = text.parse().map_err(|e: toml::de::Error| fail(toml_problem(&text, &e)))?;
     for (key, value) in overrides {
-        apply_override(&mut table, key, value).map_err(|e| ScenarioError::key(format!("--set {key}={value}"), e))?;
+        apply_override(&mut table, key, value)
+            .map_err(|e| ScenarioError::key(format!("--set {}={}", quote(key), quote(value)), e))?;
     }
     keys::check(&table, "").map_err(|e| fail(e.into()))?;
     let file: ScenarioFile = serde_path_to_error::deserialize(toml::Value::Table(table))
@@ -61,7 +63,7 @@ pub fn load(source: &Source, overrides: &[(String, String)]) -> Result<Scenario,
 
 /// Where a TOML syntax error is, and what it says.
 fn toml_problem(text: &str, e: &toml::de::Error) -> Problem {
-    let message = e.message().trim().replace('\n', " ");
+    let message = escape_controls(&e.message().trim().replace('\n', " "));
     let (line, column) = e.span().map_or((1, 1), |span| {
         let before = &text[..span.start.min(text.len())];
         (before.matches('\n').count() + 1, before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1)
