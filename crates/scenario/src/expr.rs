@@ -28,10 +28,19 @@ pub fn escape_controls(text: &str) -> String {
 /// `text`, shortened to [`QUOTE_CHARS`] characters with `…` when longer and with control
 /// characters escaped (`\n`, `\0`), for one-line error messages.
 pub fn quote(text: &str) -> String {
-    let mut chars = text.chars();
-    let head: String = chars.by_ref().take(QUOTE_CHARS).collect();
-    let head = escape_controls(&head);
-    if chars.next().is_some() { format!("{head}…") } else { head }
+    let mut head = String::new();
+    let mut shown = 0;
+    for (i, c) in text.char_indices() {
+        // The quote's length counts the escapes, so control characters cannot lengthen it.
+        let piece = escape_controls(&text[i..i + c.len_utf8()]);
+        shown += piece.chars().count();
+        if shown > QUOTE_CHARS {
+            head.push('…');
+            break;
+        }
+        head.push_str(&piece);
+    }
+    head
 }
 
 /// π as an unevaluated sum hi + lo (hi = f64 π, lo = the rounding error).
@@ -301,6 +310,9 @@ mod tests {
         let err = evaluate("π\0\0\0\0\0\0\0\ngs").unwrap_err();
         assert!(!err.contains('\n') && !err.contains('\0'), "{err:?}");
         assert!(err.contains("\\n"), "the newline is shown escaped: {err}");
+        // Second finding: escapes lengthened the quote sixfold (`\u{4}` for each U+0004).
+        let err = evaluate(&format!("pi{}", "\u{4}".repeat(100))).unwrap_err();
+        assert!(err.chars().count() < 120, "{err}");
     }
 
     #[test]
