@@ -1,0 +1,88 @@
+"""Sweeps equal `rotpend sweep`'s CSV; shards merge back, also when Dask runs them."""
+
+import csv
+
+import numpy as np
+import pytest
+
+import rotpend
+
+
+def cli_sweep(cli, tmp_path, args, out):
+    cli(["sweep", *args, "--out", out, "--quiet"], tmp_path)
+    with open(tmp_path / out / "sweep.csv", newline="") as f:
+        return list(csv.DictReader(f))
+
+
+@pytest.mark.parametrize(
+    "metric,t_end,column",
+    [("final-state", "8", "outcome"), ("flip-time", "5", "flip_time"), ("lyapunov", "5", "lambda_max"), ("jacobi-drift", "2", "jacobi_drift")],
+)
+def test_sweep_equals_the_cli_csv(metric, t_end, column, cli, tmp_path):
+    rows = cli_sweep(
+        cli,
+        tmp_path,
+        ["--preset", "4", "--grid", "initial.theta1=-pi:pi:9", "--grid", "initial.theta2=-2:2:7", "--metric", metric, "--t-end", t_end],
+        "cli",
+    )
+    grid = {"initial.theta1": rotpend.grid(-np.pi, np.pi, 9), "initial.theta2": rotpend.grid(-2, 2, 7)}
+    got = rotpend.sweep(rotpend.Scenario.preset(4), grid=grid, metric=metric, t_end=float(t_end))
+    assert got.shape == (9, 7)
+    for r in rows:
+        i = int(r["index"])
+        i1, i2 = i % 9, i // 9
+        assert float(r["initial.theta1"]) == grid["initial.theta1"][i1]
+        assert float(r["initial.theta2"]) == grid["initial.theta2"][i2]
+        value = got[i1, i2]
+        if metric == "final-state":
+            assert value == r[column]
+        elif r[column] == "":
+            assert np.isnan(value)
+        else:
+            assert value == float(r[column]), (i, value, r[column])
+
+
+def test_shards_merge_into_the_whole_and_threads_do_not_matter():
+    sc = rotpend.Scenario.preset(4)
+    grid = {"initial.theta1": np.linspace(-3, 3, 11), "initial.theta2": np.linspace(-2, 2, 5)}
+    whole = rotpend.sweep(sc, grid=grid, metric="final-state", t_end=6, threads=2)
+    assert np.array_equal(whole, rotpend.sweep(sc, grid=grid, metric="final-state", t_end=6, threads=1))
+    parts = [rotpend.sweep(sc, grid=grid, metric="final-state", t_end=6, shard=(k, 3)) for k in (3, 1, 2)]
+    assert np.array_equal(rotpend.merge(parts), whole)
+    with pytest.raises(rotpend.ScenarioError, match="missing"):
+        rotpend.merge(parts[:2])
+    with pytest.raises(rotpend.ScenarioError, match="twice"):
+        rotpend.merge([parts[0], parts[0], parts[1]])
+    other = rotpend.sweep(sc, grid=grid, metric="flip-time", t_end=6, shard=(1, 3))
+    with pytest.raises(rotpend.ScenarioError, match="different sweeps"):
+        rotpend.merge([parts[1], other, parts[2]])
+
+
+def test_bad_sweeps_say_why():
+    sc = rotpend.Scenario.preset(3)
+    with pytest.raises(rotpend.ScenarioError, match="did you mean"):
+        rotpend.sweep(sc, grid={"model.pole_rat": [1, 2]}, metric="lyapunov")
+    with pytest.raises(rotpend.ScenarioError, match="is not a number"):
+        rotpend.sweep(sc, grid={"model.damping.kind": [1, 2]}, metric="lyapunov")
+    with pytest.raises(rotpend.ScenarioError, match="unknown metric"):
+        rotpend.sweep(sc, grid={"model.pole_rate": [1, 2]}, metric="energy")
+    with pytest.raises(rotpend.ScenarioError, match="model.link1.m"):
+        rotpend.sweep(sc, grid={"model.link1.m": [-1, 1]}, metric="lyapunov")
+    with pytest.raises(rotpend.ScenarioError, match="shard"):
+        rotpend.sweep(sc, grid={"model.pole_rate": [1, 2]}, metric="lyapunov", shard=(3, 2))
+
+
+def test_dask_runs_the_shards_and_merge_equals_one_process():
+    distributed = pytest.importorskip("distributed")
+    sc = rotpend.Scenario.preset(4)
+    grid = {"initial.theta1": np.linspace(-3, 3, 9), "initial.theta2": np.linspace(-2, 2, 6)}
+    whole = rotpend.sweep(sc, grid=grid, metric="final-state", t_end=6)
+    n = 4
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
+        with distributed.Client(cluster) as client:
+            futures = client.map(
+                lambda k: rotpend.sweep(rotpend.Scenario.preset(4), grid=grid, metric="final-state", t_end=6, shard=(k, n), threads=1),
+                range(1, n + 1),
+            )
+            parts = client.gather(futures)
+    assert np.array_equal(rotpend.merge(parts), whole)
