@@ -4,6 +4,27 @@ use super::{ExtendedState, ModelParams, State};
 use crate::ode::OdeSystem;
 use crate::trig::sin_cos2;
 
+/// The arithmetic the equations of motion need: `f64`, and the dual numbers of the exact
+/// Jacobian.
+pub(crate) trait Scalar:
+    Copy
+    + std::ops::Add<Output = Self>
+    + std::ops::Sub<Output = Self>
+    + std::ops::Mul<Output = Self>
+    + std::ops::Div<Output = Self>
+    + std::ops::Neg<Output = Self>
+{
+    /// A constant (a parameter of the model).
+    fn constant(x: f64) -> Self;
+}
+
+impl Scalar for f64 {
+    #[inline(always)]
+    fn constant(x: f64) -> Self {
+        x
+    }
+}
+
 /// Sines and cosines of both angles, computed once per evaluation.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Trig {
@@ -111,15 +132,32 @@ impl Model {
 
     #[inline(always)]
     pub(crate) fn accelerations_with(&self, trig: &Trig, s: &State) -> [f64; 2] {
-        let Self { i1, i2, b, g1, g2, a1, a2, omega2, .. } = *self;
         let Trig { s1, c1, s2, c2 } = *trig;
+        self.acceleration_formula([s1, c1, s2, c2], s.theta1_dot, s.theta2_dot)
+    }
+
+    /// PHYSICS §4 solved for `[θ̈1, θ̈2]`, from `[sin θ1, cos θ1, sin θ2, cos θ2]` and the rates,
+    /// in any number type: `f64` for the right-hand side, dual numbers for the exact Jacobian
+    /// (`model/jacobian.rs`). One formula for both.
+    #[inline(always)]
+    pub(crate) fn acceleration_formula<T: Scalar>(
+        &self,
+        [s1, c1, s2, c2]: [T; 4],
+        theta1_dot: T,
+        theta2_dot: T,
+    ) -> [T; 2] {
+        let k = T::constant;
+        let (i1, i2, b, g1, g2) = (k(self.i1), k(self.i2), k(self.b), k(self.g1), k(self.g2));
+        let (a1, a2, omega2) = (k(self.a1), k(self.a2), k(self.omega2));
+        let d = self.d.map(|row| row.map(k));
         let cos_d = c1 * c2 + s1 * s2;
         let sin_d = s1 * c2 - c1 * s2;
-        let [q1, q2] = self.friction_forces(s.theta1_dot, s.theta2_dot);
-        let r1 = -b * sin_d * s.theta2_dot * s.theta2_dot - g1 * s1 + omega2 * ((i1 - a1) * s1 * c1 + b * c1 * s2) + q1;
-        let r2 = b * sin_d * s.theta1_dot * s.theta1_dot - g2 * s2 + omega2 * ((i2 - a2) * s2 * c2 + b * s1 * c2) + q2;
+        let q1 = -(d[0][0] * theta1_dot + d[0][1] * theta2_dot);
+        let q2 = -(d[1][0] * theta1_dot + d[1][1] * theta2_dot);
+        let r1 = -b * sin_d * theta2_dot * theta2_dot - g1 * s1 + omega2 * ((i1 - a1) * s1 * c1 + b * c1 * s2) + q1;
+        let r2 = b * sin_d * theta1_dot * theta1_dot - g2 * s2 + omega2 * ((i2 - a2) * s2 * c2 + b * s1 * c2) + q2;
         let m12 = b * cos_d;
-        let inv_det = 1.0 / (i1 * i2 - m12 * m12);
+        let inv_det = k(1.0) / (i1 * i2 - m12 * m12);
         [(i2 * r1 - m12 * r2) * inv_det, (i1 * r2 - m12 * r1) * inv_det]
     }
 

@@ -1,30 +1,218 @@
-//! The Jacobian of the pendulum's right-hand side, for the variational equations.
+//! The exact Jacobian of the pendulum's right-hand side, for the variational equations:
+//! forward-mode dual numbers with four directions carried through the same acceleration formula
+//! as the right-hand side ([`Model::accelerations`]), so it is exact to rounding.
 
+use std::ops::{Add, Div, Mul, Neg, Sub};
+
+use super::dynamics::Scalar;
 use super::{Model, State};
 use crate::ode::Jacobian;
 
-/// Relative step of the central differences (error ~1e-10 relative: ample for Lyapunov
-/// exponents, which are long-time averages).
-const STEP: f64 = 1e-6;
+/// `v + Σ d[k] ε_k` with `ε_j ε_k = 0`: a value and its derivatives along the four state
+/// directions (θ1, θ2, θ̇1, θ̇2).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Dual4 {
+    v: f64,
+    d: [f64; 4],
+}
+
+impl Dual4 {
+    /// A value whose derivative along direction `k` is `slope` (and 0 along the others).
+    fn along(v: f64, k: usize, slope: f64) -> Self {
+        let mut d = [0.0; 4];
+        d[k] = slope;
+        Self { v, d }
+    }
+
+    /// The state variable of direction `k`.
+    fn var(v: f64, k: usize) -> Self {
+        Self::along(v, k, 1.0)
+    }
+}
+
+impl Scalar for Dual4 {
+    #[inline(always)]
+    fn constant(x: f64) -> Self {
+        Self { v: x, d: [0.0; 4] }
+    }
+}
+
+impl Add for Dual4 {
+    type Output = Self;
+    #[inline(always)]
+    fn add(self, o: Self) -> Self {
+        Self { v: self.v + o.v, d: std::array::from_fn(|k| self.d[k] + o.d[k]) }
+    }
+}
+
+impl Sub for Dual4 {
+    type Output = Self;
+    #[inline(always)]
+    fn sub(self, o: Self) -> Self {
+        Self { v: self.v - o.v, d: std::array::from_fn(|k| self.d[k] - o.d[k]) }
+    }
+}
+
+impl Mul for Dual4 {
+    type Output = Self;
+    /// The product rule: `(u v)' = u' v + u v'`.
+    #[allow(clippy::suspicious_arithmetic_impl)]
+    #[inline(always)]
+    fn mul(self, o: Self) -> Self {
+        Self { v: self.v * o.v, d: std::array::from_fn(|k| self.d[k] * o.v + self.v * o.d[k]) }
+    }
+}
+
+impl Div for Dual4 {
+    type Output = Self;
+    /// The quotient rule: `(u / v)' = (u' − (u / v) v') / v`.
+    #[allow(clippy::suspicious_arithmetic_impl)]
+    #[inline(always)]
+    fn div(self, o: Self) -> Self {
+        let inv = 1.0 / o.v;
+        let q = self.v * inv;
+        Self { v: q, d: std::array::from_fn(|k| (self.d[k] - q * o.d[k]) * inv) }
+    }
+}
+
+impl Neg for Dual4 {
+    type Output = Self;
+    #[inline(always)]
+    fn neg(self) -> Self {
+        Self { v: -self.v, d: self.d.map(|x| -x) }
+    }
+}
+
+impl Model {
+    /// `[θ̈1, θ̈2]` and their exact partial derivatives `∂θ̈ᵢ/∂(θ1, θ2, θ̇1, θ̇2)`.
+    pub fn acceleration_jacobian(&self, s: &State) -> ([f64; 2], [[f64; 4]; 2]) {
+        let (s1, c1) = s.theta1.sin_cos();
+        let (s2, c2) = s.theta2.sin_cos();
+        // d sin θ = cos θ dθ, d cos θ = −sin θ dθ, along θ1 (direction 0) and θ2 (direction 1).
+        let trig =
+            [Dual4::along(s1, 0, c1), Dual4::along(c1, 0, -s1), Dual4::along(s2, 1, c2), Dual4::along(c2, 1, -s2)];
+        let [a1, a2] = self.acceleration_formula(trig, Dual4::var(s.theta1_dot, 2), Dual4::var(s.theta2_dot, 3));
+        ([a1.v, a2.v], [a1.d, a2.d])
+    }
+}
 
 impl Jacobian<4> for Model {
-    /// `∂f/∂y` for `y = [θ1, θ2, θ̇1, θ̇2]`: the rate rows are exact, the acceleration rows
-    /// central differences of [`Model::accelerations`].
+    /// `∂f/∂y` for `y = [θ1, θ2, θ̇1, θ̇2]`, exact (forward-mode dual numbers).
     fn jacobian(&self, _t: f64, y: &[f64; 4]) -> [[f64; 4]; 4] {
-        let mut j = [[0.0; 4]; 4];
-        j[0][2] = 1.0;
-        j[1][3] = 1.0;
+        let (_, [row1, row2]) = self.acceleration_jacobian(&State::from_array(y));
+        [[0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 1.0], row1, row2]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::analysis::equilibria::find_all;
+    use crate::analysis::linear_stability::Linearization;
+    use crate::model::{Damping, Link, ModelParams};
+
+    /// Central differences with step 1e-6 are accurate to about 1e-9 here (rounding ~1e-10,
+    /// truncation ~1e-12 × third derivatives); the exact Jacobian must agree to this.
+    const FD_AGREEMENT: f64 = 1e-7;
+    /// The Jacobian at an equilibrium against the linearization (both exact): rounding only.
+    const LINEARIZATION_AGREEMENT: f64 = 1e-9;
+
+    fn fd_jacobian(m: &Model, y: &[f64; 4]) -> [[f64; 4]; 2] {
+        let mut out = [[0.0; 4]; 2];
         for k in 0..4 {
-            let h = STEP * y[k].abs().max(1.0);
-            let (mut plus, mut minus) = (*y, *y);
-            plus[k] += h;
-            minus[k] -= h;
-            let ap = self.accelerations(&State::from_array(&plus));
-            let am = self.accelerations(&State::from_array(&minus));
-            let width = plus[k] - minus[k];
-            j[2][k] = (ap[0] - am[0]) / width;
-            j[3][k] = (ap[1] - am[1]) / width;
+            let h = 1e-6 * y[k].abs().max(1.0);
+            let (mut p, mut q) = (*y, *y);
+            p[k] += h;
+            q[k] -= h;
+            let (ap, aq) = (m.accelerations(&State::from_array(&p)), m.accelerations(&State::from_array(&q)));
+            for i in 0..2 {
+                out[i][k] = (ap[i] - aq[i]) / (p[k] - q[k]);
+            }
         }
-        j
+        out
+    }
+
+    fn models() -> Vec<Model> {
+        let rod = |m: f64, l: f64, axial: f64| Link { axial, ..Link::uniform_rod(m, l) };
+        [
+            ModelParams::default(),
+            ModelParams {
+                pole_rate: std::f64::consts::PI,
+                damping: Damping::Absolute { c1: 2.0, c2: 1.0, c12: 0.5 },
+                ..ModelParams::default()
+            },
+            ModelParams {
+                pole_rate: 7.3,
+                link1: rod(0.7, 1.3, 0.01),
+                link2: rod(1.9, 0.6, 0.003),
+                damping: Damping::Matrix([[1.0, 0.3], [0.3, 0.5]]),
+                ..ModelParams::default()
+            },
+        ]
+        .iter()
+        .map(|p| p.validate().unwrap_or_else(|e| panic!("{e}")))
+        .collect()
+    }
+
+    #[test]
+    fn the_exact_jacobian_matches_central_differences() {
+        for m in models() {
+            for k in 0..40 {
+                let x = k as f64;
+                let y =
+                    [(1.7 * x).sin() * 3.0, (2.3 * x + 1.0).cos() * 3.0, (0.9 * x).cos() * 4.0, (1.3 * x).sin() * 5.0];
+                let (acc, exact) = m.acceleration_jacobian(&State::from_array(&y));
+                let rhs = m.accelerations(&State::from_array(&y));
+                // The values agree to rounding (std's sin/cos here, fdlibm's in the right-hand side).
+                assert!(
+                    (acc[0] - rhs[0]).abs() < 1e-12 * rhs[0].abs().max(1.0)
+                        && (acc[1] - rhs[1]).abs() < 1e-12 * rhs[1].abs().max(1.0)
+                );
+                let fd = fd_jacobian(&m, &y);
+                for i in 0..2 {
+                    for j in 0..4 {
+                        let scale = exact[i][j].abs().max(1.0);
+                        assert!(
+                            (exact[i][j] - fd[i][j]).abs() < FD_AGREEMENT * scale,
+                            "∂θ̈{}/∂y{j} at {y:?}: {} vs {}",
+                            i + 1,
+                            exact[i][j],
+                            fd[i][j]
+                        );
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn at_an_equilibrium_the_jacobian_is_the_linearization() {
+        // ∂θ̈/∂θ = −M⁻¹K and ∂θ̈/∂θ̇ = −M⁻¹D there, from the closed-form Hessian of U.
+        for m in models() {
+            for eq in find_all(&m) {
+                let lin = Linearization::at(&m, eq.theta1, eq.theta2);
+                let [[m11, m12], [_, m22]] = lin.mass;
+                let det = m11 * m22 - m12 * m12;
+                let inv = [[m22 / det, -m12 / det], [-m12 / det, m11 / det]];
+                let minus_inv_times =
+                    |a: [[f64; 2]; 2], i: usize, j: usize| -(inv[i][0] * a[0][j] + inv[i][1] * a[1][j]);
+                let (_, jac) =
+                    m.acceleration_jacobian(&State { theta1: eq.theta1, theta2: eq.theta2, ..State::default() });
+                for i in 0..2 {
+                    for j in 0..2 {
+                        let (k_part, d_part) =
+                            (minus_inv_times(lin.stiffness, i, j), minus_inv_times(lin.damping, i, j));
+                        assert!(
+                            (jac[i][j] - k_part).abs() < LINEARIZATION_AGREEMENT * k_part.abs().max(1.0),
+                            "{eq:?} K {i}{j}"
+                        );
+                        assert!(
+                            (jac[i][2 + j] - d_part).abs() < LINEARIZATION_AGREEMENT * d_part.abs().max(1.0),
+                            "{eq:?} D {i}{j}"
+                        );
+                    }
+                }
+            }
+        }
     }
 }
