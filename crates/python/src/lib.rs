@@ -1,6 +1,6 @@
 //! The native half of the `rotpend` Python package (`rotpend._rotpend`): scenarios, simulation,
 //! analysis and sweeps on the Rust engine, numpy arrays at the boundary. Long calls run with the
-//! interpreter released and answer Ctrl-C within about [`interrupt::CHECK_EVERY`].
+//! interpreter released and answer Ctrl-C within about 100 ms (`interrupt.rs`).
 //!
 //! The Python layer (`python/rotpend/__init__.py`) wraps these in the documented API.
 

@@ -4,7 +4,7 @@ use super::{DenseSegment, OdeSystem, SolveError, Solver};
 
 /// Points per step at which [`first_crossing`] samples the event functions on the dense output,
 /// so that a function crossing zero twice within one long step is still seen.
-const SUBDIVISIONS: usize = 4;
+pub const SUBDIVISIONS: usize = 4;
 
 /// An event function of the state: an event happens where it changes sign.
 pub type EventFn<'a, const N: usize> = &'a dyn Fn(&[f64; N]) -> f64;
