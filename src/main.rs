@@ -40,6 +40,11 @@ fn main() -> ExitCode {
         _ => rotpend_app::run(cli),
     };
     match result {
+        // Ctrl-C removed the output being written, so the run failed on it: not an error to show.
+        Err(_) if rotpend_app::output::staging::was_interrupted() => {
+            rotpend_app::output::staging::wait_for_cleanup();
+            ExitCode::from(rotpend_app::output::staging::INTERRUPTED_EXIT_CODE as u8)
+        }
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             // One line: the error and its causes, joined by ": ".

@@ -153,3 +153,53 @@ fn a_full_disk_is_a_sentence_and_leaves_nothing() {
         }
     }
 }
+
+#[test]
+fn merge_refuses_a_corrupt_sweep_description_with_one_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    for k in ["1", "2"] {
+        let o = rotpend(
+            d,
+            &[
+                "sweep",
+                "--preset",
+                "3",
+                "--grid",
+                "model.pole_rate=0:1:4",
+                "--metric",
+                "jacobi-drift",
+                "--t-end",
+                "0.1",
+                "--shard",
+                &format!("{k}/2"),
+                "--out",
+                &format!("s{k}"),
+            ],
+        );
+        assert!(o.status.success(), "{}", stderr(&o));
+    }
+    let meta = d.join("s1/sweep.json");
+    let good = std::fs::read_to_string(&meta).unwrap();
+    // Each once crashed or misled `merge` (review): K = 0, an empty grid, a huge N, a row index
+    // beyond the grid.
+    let edits: [(&str, &str, &str); 3] = [
+        ("\"shard\": [\n    1,\n    2\n  ]", "\"shard\": [\n    0,\n    2\n  ]", "shard 0/2"),
+        ("\"shard\": [\n    1,\n    2\n  ]", "\"shard\": [\n    1,\n    99999999999\n  ]", "is not a part"),
+        ("\"n\": 4", "\"n\": 0", "at least 1"),
+    ];
+    for (from, to, needle) in edits {
+        assert!(good.contains(from), "{good}");
+        std::fs::write(&meta, good.replace(from, to)).unwrap();
+        let before = entries(d);
+        let o = rotpend(d, &["merge", "s1", "s2", "--out", "m"]);
+        assert_one_line_error(d, &o, &before, needle);
+    }
+    std::fs::write(&meta, good).unwrap();
+    let csv = d.join("s2/sweep.csv");
+    let text = std::fs::read_to_string(&csv).unwrap();
+    std::fs::write(&csv, text.replacen("\n1,", "\n7,", 1)).unwrap();
+    let before = entries(d);
+    let o = rotpend(d, &["merge", "s1", "s2", "--out", "m"]);
+    assert_one_line_error(d, &o, &before, "malformed row");
+}

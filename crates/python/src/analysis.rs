@@ -75,7 +75,7 @@ pub fn bifurcation<'py>(
 }
 
 /// The four Lyapunov exponents over `t_end` s (QR every `every` s): a dict with `exponents`
-/// (1/s, largest first), `sum`, `mean_minus_trace` (what the sum must equal), `t_end`, and
+/// (1/s, largest first), `sum`, `mean_minus_trace` (what the sum tends to), `t_end`, and
 /// `history` (`t` and the running estimates, an array of shape (intervals, 4)).
 #[pyfunction]
 #[pyo3(signature = (scenario, t_end=1000.0, every=0.5))]

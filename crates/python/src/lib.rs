@@ -1,6 +1,7 @@
 //! The native half of the `rotpend` Python package (`rotpend._rotpend`): scenarios, simulation,
 //! analysis and sweeps on the Rust engine, numpy arrays at the boundary. Long calls run with the
-//! interpreter released and answer Ctrl-C within about 100 ms (`interrupt.rs`).
+//! interpreter released; `simulate`, `sweep` and `lyapunov` answer Ctrl-C within about 100 ms
+//! (`interrupt.rs`), the others (`save`, `animate`, `equilibria`, `bifurcation`) when they end.
 //!
 //! The Python layer (`python/rotpend/__init__.py`) wraps these in the documented API.
 

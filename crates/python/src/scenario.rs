@@ -124,8 +124,10 @@ impl Scenario {
             PRESETS.iter().find(|p| p.name() == name || p.number.to_string() == name)
         };
         let preset = preset.ok_or_else(|| {
+            let which = which.str().map_or_else(|_| "?".into(), |s| s.to_string());
             crate::errors::ScenarioError::new_err(format!(
-                "preset: no preset {which}; the report's scenarios are numbered 1 to 10 (names report-01 … report-10)"
+                "preset: no preset {}; the report's scenarios are numbered 1 to 10 (names report-01 … report-10)",
+                rotpend_scenario::expr::quote(&which)
             ))
         })?;
         Self::load(Origin::Preset(preset), Vec::new())
@@ -135,7 +137,14 @@ impl Scenario {
     #[staticmethod]
     fn from_toml(path_or_text: &str) -> PyResult<Self> {
         let path = Path::new(path_or_text);
-        let origin = if !path_or_text.contains('\n') && path.is_file() {
+        let looks_like_a_path = !path_or_text.contains(['\n', '=', '[']);
+        if looks_like_a_path && !path.is_file() {
+            return Err(crate::errors::ScenarioError::new_err(format!(
+                "{}: cannot read the scenario file: no such file (give a path or TOML text)",
+                rotpend_scenario::expr::quote(path_or_text)
+            )));
+        }
+        let origin = if looks_like_a_path {
             let text = std::fs::read_to_string(path)
                 .map_err(|e| bad_input(anyhow::anyhow!("{}: cannot read the scenario file: {e}", path.display())))?;
             let name = path.file_stem().map_or("scenario".into(), |s| s.to_string_lossy().into_owned());
@@ -213,6 +222,12 @@ impl Scenario {
     #[getter]
     fn name(&self) -> String {
         self.resolved.name.clone()
+    }
+
+    /// Pickling (Dask, multiprocessing): rebuilt from its TOML text, name included.
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<(Bound<'py, PyAny>, (String,))> {
+        let rebuild = py.get_type::<Scenario>().getattr("from_toml")?;
+        Ok((rebuild, (self.to_toml()?,)))
     }
 
     fn __repr__(&self) -> String {

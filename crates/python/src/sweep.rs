@@ -245,6 +245,14 @@ pub fn merge<'py>(py: Python<'py>, parts: Vec<Bound<'py, SweepPart>>) -> PyResul
         if !p.same_sweep(first) {
             return Err(ScenarioError::new_err("merge: the parts belong to different sweeps"));
         }
+        let shard_ok = match (p.shard, first.shard) {
+            (Some((k, n)), Some((_, n0))) => n == n0 && 1 <= k && k <= n,
+            (None, None) => true,
+            _ => false,
+        };
+        if !shard_ok || p.indices.len() != p.values.len() || p.indices.iter().any(|i| *i as usize >= total) {
+            return Err(ScenarioError::new_err(format!("merge: part {:?} is not a shard of this sweep", p.shard)));
+        }
         if seen.contains(&p.shard) {
             return Err(ScenarioError::new_err(format!("merge: part {:?} given twice", p.shard)));
         }

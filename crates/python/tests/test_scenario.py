@@ -38,6 +38,16 @@ def test_every_key_round_trips(number, tmp_path):
                 assert changed.get(key) == value * 0.5 + 0.25, key
 
 
+def test_scenarios_pickle_and_a_missing_file_says_so(tmp_path):
+    import pickle
+
+    sc = rotpend.Scenario.preset(4).with_({"model.pole_rate": "2*pi"})
+    back = pickle.loads(pickle.dumps(sc))
+    assert back == sc and back.name == "report-04"
+    with pytest.raises(rotpend.ScenarioError, match="no such file"):
+        rotpend.Scenario.from_toml(str(tmp_path / "scenaro.toml"))
+
+
 def test_keyword_and_nested_construction():
     a = rotpend.Scenario(**{"model.pole_rate": "pi", "initial.theta1": "60 deg"})
     b = rotpend.Scenario(model={"pole_rate": math.pi}, initial={"theta1": "pi/3"})

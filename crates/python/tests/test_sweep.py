@@ -53,6 +53,9 @@ def test_shards_merge_into_the_whole_and_threads_do_not_matter():
         rotpend.merge(parts[:2])
     with pytest.raises(rotpend.ScenarioError, match="twice"):
         rotpend.merge([parts[0], parts[0], parts[1]])
+    with pytest.raises(rotpend.ScenarioError, match="not a shard"):
+        rotpend.merge([whole_part := rotpend.sweep(sc, grid=grid, metric="final-state", t_end=6, shard=(1, 1)), parts[1]])
+    assert whole_part.shard == (1, 1)
     other = rotpend.sweep(sc, grid=grid, metric="flip-time", t_end=6, shard=(1, 3))
     with pytest.raises(rotpend.ScenarioError, match="different sweeps"):
         rotpend.merge([parts[1], other, parts[2]])
@@ -81,7 +84,7 @@ def test_dask_runs_the_shards_and_merge_equals_one_process():
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
         with distributed.Client(cluster) as client:
             futures = client.map(
-                lambda k: rotpend.sweep(rotpend.Scenario.preset(4), grid=grid, metric="final-state", t_end=6, shard=(k, n), threads=1),
+                lambda k: rotpend.sweep(sc, grid=grid, metric="final-state", t_end=6, shard=(k, n), threads=1),
                 range(1, n + 1),
             )
             parts = client.gather(futures)

@@ -57,7 +57,7 @@ pub fn load(source: &Source, overrides: &[(String, String)]) -> Result<Scenario,
     }
     keys::check(&table, "").map_err(|e| fail(e.into()))?;
     let file: ScenarioFile = serde_path_to_error::deserialize(toml::Value::Table(table))
-        .map_err(|e| fail(KeyError::new(e.path().to_string(), e.inner().message()).into()))?;
+        .map_err(|e| fail(KeyError::new(quote(&e.path().to_string()), library_message(e.inner().message())).into()))?;
     resolve(file, &default_name).map_err(|e| fail(e.into()))
 }
 
@@ -92,4 +92,14 @@ pub fn apply_override(table: &mut toml::Table, key: &str, raw: &str) -> Result<(
     }
     node.insert(leaf.to_string(), value);
     Ok(())
+}
+
+/// Longest library message kept in an error, characters: serde quotes the whole offending value.
+const MAX_MESSAGE: usize = 200;
+
+/// A library's message, shortened to [`MAX_MESSAGE`] characters with `…`.
+fn library_message(message: &str) -> String {
+    let mut chars = message.chars();
+    let head: String = chars.by_ref().take(MAX_MESSAGE).collect();
+    if chars.next().is_some() { format!("{head}…") } else { head }
 }

@@ -112,7 +112,7 @@ pub fn resolve(file: ScenarioFile, default_name: &str) -> Result<Scenario, KeyEr
     if name.is_empty() || name == "." || name == ".." || name.contains(['/', '\\']) {
         return Err(KeyError::new(
             "name",
-            format!("must be a plain file name without path separators (got \"{name}\")"),
+            format!("must be a plain file name without path separators (got \"{}\")", crate::expr::quote(&name)),
         ));
     }
     let m = &file.model;

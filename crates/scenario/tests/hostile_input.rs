@@ -49,6 +49,7 @@ fn scenario_text() -> impl Strategy<Value = String> {
         Just("true".to_string()),
         Just("[[1, 2], [3, 4]]".to_string()),
         Just("\"matrix\"".to_string()),
+        (1usize..20_000).prop_map(|n| format!("\"{}\"", "x".repeat(n))),
         (1usize..300).prop_map(|n| format!("{}1{}", "[".repeat(n), "]".repeat(n))),
     ];
     proptest::collection::vec((key, value), 0..12).prop_map(|lines| {
@@ -64,8 +65,13 @@ fn scenario_text() -> impl Strategy<Value = String> {
     })
 }
 
+/// Longest message a reader may give: errors quote their input briefly (the longest, an
+/// unknown key with no near match, lists all 29 keys: about 700 characters).
+const MAX_MESSAGE: usize = 1000;
+
 fn one_line(e: &impl std::fmt::Display) -> bool {
-    !e.to_string().contains('\n')
+    let text = e.to_string();
+    !text.contains('\n') && text.chars().count() < MAX_MESSAGE
 }
 
 proptest! {
@@ -108,6 +114,16 @@ proptest! {
             prop_assert!(one_line(&e), "{e}");
         }
         prop_assert!(start.elapsed() < TIME_LIMIT);
+    }
+}
+
+#[test]
+fn long_values_of_words_are_quoted_briefly() {
+    // Review finding: serde's message quoted a whole 1 MB value of a word key.
+    let big = "x".repeat(1 << 20);
+    for key in ["simulate.integrator", "model.damping.kind", "simulate.max_steps"] {
+        let e = load(&Source::Preset(&PRESETS[2]), &[(key.into(), format!("\"{big}\""))]).unwrap_err();
+        assert!(one_line(&e), "{key}: {} characters", e.to_string().len());
     }
 }
 

@@ -11,9 +11,9 @@ use rotpend_scenario::{self as scenario, Preset, Scenario, Source};
 pub fn parse_set(set: &[String]) -> Result<Vec<(String, String)>> {
     set.iter()
         .map(|pair| {
-            let (k, v) = pair
-                .split_once('=')
-                .ok_or_else(|| anyhow!("--set {pair}: expected KEY=VALUE, e.g. --set model.pole_rate=2*pi"))?;
+            let (k, v) = pair.split_once('=').ok_or_else(|| {
+                anyhow!("--set {}: expected KEY=VALUE, e.g. --set model.pole_rate=2*pi", scenario::expr::quote(pair))
+            })?;
             Ok((k.trim().to_string(), v.trim().to_string()))
         })
         .collect()

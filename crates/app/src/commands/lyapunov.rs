@@ -20,7 +20,7 @@ pub struct LyapunovJson {
     /// 1/s, largest first.
     pub exponents: [f64; 4],
     pub sum: f64,
-    /// Time average of −tr(M⁻¹D) along the orbit, 1/s: what the sum must equal.
+    /// Time average of −tr(M⁻¹D) along the orbit, 1/s: what the sum tends to as t_end grows.
     pub mean_minus_trace: f64,
     pub t_end: f64,
 }

@@ -27,13 +27,7 @@ pub struct RunOutcome {
 
 /// The overrides given by flags: `--set` pairs first, then the dedicated flags.
 fn overrides(args: &RunArgs) -> Result<Vec<(String, String)>> {
-    let mut out = Vec::new();
-    for pair in &args.set {
-        let (k, v) = pair
-            .split_once('=')
-            .ok_or_else(|| anyhow!("--set {pair}: expected KEY=VALUE, e.g. --set model.pole_rate=2*pi"))?;
-        out.push((k.trim().to_string(), v.trim().to_string()));
-    }
+    let mut out = super::common::parse_set(&args.set)?;
     let flags = [
         ("simulate.t_end", &args.t_end),
         ("simulate.dt_out", &args.dt_out),

@@ -2,12 +2,14 @@
 //!
 //! Each run writes into a hidden staging folder `.NAME.partial-PID-N` beside its target and renames
 //! it into place when complete. Dropping it uncommitted removes it; so does Ctrl-C or SIGTERM once
-//! [`remove_on_interrupt`] is installed; and a staging folder left by a process that no longer
-//! exists (killed with SIGKILL, a power cut) is removed by the next run that writes beside it.
+//! [`remove_on_interrupt`] is installed; and a staging folder left by a process of this host that
+//! no longer exists (killed with SIGKILL, a power cut) is removed by the next run on this host
+//! that writes beside it. The host's name is part of the folder's, so runs on other machines
+//! sharing the folder (Slurm array jobs on a network file system) are never touched.
 
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 
 use anyhow::{Context, Result};
 
@@ -47,8 +49,12 @@ impl StagedDir {
             .with_context(|| format!("--out {}: cannot create the output folder", target.display()))?;
         remove_stale(&parent);
         let name = target.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| "run".into());
-        let temp =
-            parent.join(format!(".{name}{PARTIAL}{}-{}", std::process::id(), COUNTER.fetch_add(1, Ordering::Relaxed)));
+        let temp = parent.join(format!(
+            ".{name}{PARTIAL}{}-{}-{}",
+            host(),
+            std::process::id(),
+            COUNTER.fetch_add(1, Ordering::Relaxed)
+        ));
         std::fs::create_dir(&temp)
             .with_context(|| format!("--out {}: cannot write the output folder", target.display()))?;
         live().push(temp.clone());
@@ -85,15 +91,25 @@ impl Drop for StagedDir {
     }
 }
 
-/// The process id in a staging folder's name (`.NAME.partial-PID-N`), if it is one.
-fn staging_pid(file_name: &str) -> Option<u32> {
-    let rest = &file_name[file_name.rfind(PARTIAL)? + PARTIAL.len()..];
-    let (pid, n) = rest.split_once('-')?;
-    n.parse::<u64>().ok()?;
+/// This host's name as staging folders carry it (letters, digits, `_` and `.` only), or `host`.
+fn host() -> String {
+    let name = std::fs::read_to_string("/proc/sys/kernel/hostname")
+        .or_else(|_| std::fs::read_to_string("/etc/hostname"))
+        .unwrap_or_default();
+    let name: String = name.trim().chars().filter(|c| c.is_ascii_alphanumeric() || *c == '_' || *c == '.').collect();
+    if name.is_empty() { "host".into() } else { name }
+}
+
+/// The host and process id in a staging folder's name (`.NAME.partial-HOST-PID-N`), if it is one.
+fn staging_owner(file_name: &str) -> Option<(&str, u32)> {
     if !file_name.starts_with('.') {
         return None;
     }
-    pid.parse().ok()
+    let rest = &file_name[file_name.rfind(PARTIAL)? + PARTIAL.len()..];
+    let mut parts = rest.rsplitn(3, '-');
+    let (n, pid, host) = (parts.next()?, parts.next()?, parts.next()?);
+    n.parse::<u64>().ok()?;
+    Some((host, pid.parse().ok()?))
 }
 
 /// Whether process `pid` is running. Only Linux can tell (through `/proc`); elsewhere every
@@ -106,12 +122,14 @@ fn is_running(pid: u32) -> bool {
     !proc.join("self").exists() || proc.join(pid.to_string()).exists()
 }
 
-/// Removes the staging folders in `dir` whose process is gone.
+/// Removes the staging folders in `dir` of this host's processes that are gone.
 fn remove_stale(dir: &Path) {
     let Ok(entries) = std::fs::read_dir(dir) else { return };
+    let here = host();
     for entry in entries.flatten() {
         let name = entry.file_name().to_string_lossy().into_owned();
-        if let Some(pid) = staging_pid(&name)
+        if let Some((host, pid)) = staging_owner(&name)
+            && host == here
             && !is_running(pid)
             && entry.path().is_dir()
         {
@@ -133,15 +151,36 @@ pub fn remove_all_live() {
     }
 }
 
+/// Set when Ctrl-C or SIGTERM arrived; then, once the staging folders are gone, `CLEANED`.
+static INTERRUPTED: AtomicBool = AtomicBool::new(false);
+static CLEANED: AtomicBool = AtomicBool::new(false);
+
 /// Installs a Ctrl-C / SIGTERM handler that removes the staging folders and exits with
 /// [`INTERRUPTED_EXIT_CODE`]. For the `rotpend` binary; a library user keeps its own handler.
 pub fn remove_on_interrupt() -> Result<()> {
     ctrlc::set_handler(|| {
+        INTERRUPTED.store(true, Ordering::SeqCst);
         remove_all_live();
+        CLEANED.store(true, Ordering::SeqCst);
         eprintln!("interrupted: no output written");
         std::process::exit(INTERRUPTED_EXIT_CODE);
     })
     .context("cannot install the Ctrl-C handler")
+}
+
+/// Whether an interrupt is being handled. A run whose staging folder the handler removed fails
+/// with an I/O error; the binary then calls this, and [`wait_for_cleanup`], instead of reporting
+/// that error.
+pub fn was_interrupted() -> bool {
+    INTERRUPTED.load(Ordering::SeqCst)
+}
+
+/// Waits (at most five seconds) until the interrupt handler has removed the staging folders.
+pub fn wait_for_cleanup() {
+    let start = std::time::Instant::now();
+    while !CLEANED.load(Ordering::SeqCst) && start.elapsed() < std::time::Duration::from_secs(5) {
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
 }
 
 #[cfg(test)]
@@ -150,11 +189,11 @@ mod tests {
 
     #[test]
     fn staging_names_are_recognised() {
-        assert_eq!(staging_pid(".report-03.partial-1234-0"), Some(1234));
-        assert_eq!(staging_pid(".a.partial-b.partial-77-12"), Some(77));
-        assert_eq!(staging_pid("report-03"), None);
-        assert_eq!(staging_pid(".x.partial-12"), None);
-        assert_eq!(staging_pid("x.partial-12-3"), None, "staging folders are hidden");
+        assert_eq!(staging_owner(".report-03.partial-node7-1234-0"), Some(("node7", 1234)));
+        assert_eq!(staging_owner(".a.partial-b.partial-h-77-12"), Some(("h", 77)));
+        assert_eq!(staging_owner("report-03"), None);
+        assert_eq!(staging_owner(".x.partial-12-3"), None, "no host");
+        assert_eq!(staging_owner("x.partial-h-12-3"), None, "staging folders are hidden");
     }
 
     #[test]
@@ -162,9 +201,11 @@ mod tests {
         let dir = std::env::temp_dir().join(format!("rotpend-stale-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&dir);
         // PIDs on Linux stay below 2²², so 999999999 is never a running process.
-        let dead = dir.join(".run.partial-999999999-0");
-        let mine = dir.join(format!(".run.partial-{}-999", std::process::id()));
-        for d in [&dead, &mine] {
+        let dead = dir.join(format!(".run.partial-{}-999999999-0", host()));
+        let mine = dir.join(format!(".run.partial-{}-{}-999", host(), std::process::id()));
+        // A dead process id of another machine sharing the folder: not ours to judge.
+        let elsewhere = dir.join(".run.partial-some.other.host-999999999-0");
+        for d in [&dead, &mine, &elsewhere] {
             std::fs::create_dir_all(d).unwrap_or_else(|e| panic!("{e}"));
         }
         let staged = StagedDir::create(&dir.join("run")).unwrap_or_else(|e| panic!("{e}"));
@@ -172,6 +213,7 @@ mod tests {
             assert!(!dead.exists(), "the dead process's folder is removed");
         }
         assert!(mine.exists(), "this process's folder stays");
+        assert!(elsewhere.exists(), "another host's folder stays");
         drop(staged);
         let _ = std::fs::remove_dir_all(&dir);
     }

@@ -29,7 +29,8 @@ pub struct Summary {
     pub energy_range: [f64; 2],
     /// [min, max] of h over the run, J.
     pub jacobi_range: [f64; 2],
-    /// The relative equilibrium the run has come to rest on at t_end, if any.
+    /// The relative equilibrium the run is at rest on or settling onto at t_end, if any
+    /// (`None`: still moving).
     pub final_equilibrium: Option<FinalEquilibrium>,
     /// Present when the run starts at rest on a relative equilibrium.
     pub equilibrium_start: Option<EquilibriumSummary>,

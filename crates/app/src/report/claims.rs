@@ -189,7 +189,7 @@ fn tilted_equilibria(runs: &[RunRecord]) -> Claim {
                 ));
             } else {
                 results.push(false);
-                evidence.push(format!("scenario {n}: not at rest at t = {} s", r.scenario.spec.t_end));
+                evidence.push(format!("scenario {n}: still moving at t = {} s", r.scenario.spec.t_end));
             }
         }
     }

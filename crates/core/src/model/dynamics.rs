@@ -113,7 +113,13 @@ impl Model {
     /// Generalized friction forces `Q = −D θ̇`, N·m.
     #[inline(always)]
     pub fn friction_forces(&self, theta1_dot: f64, theta2_dot: f64) -> [f64; 2] {
-        let d = &self.d;
+        self.friction_formula(theta1_dot, theta2_dot)
+    }
+
+    /// `Q = −D θ̇` in any number type (see [`Model::accelerations`]).
+    #[inline(always)]
+    pub(crate) fn friction_formula<T: Scalar>(&self, theta1_dot: T, theta2_dot: T) -> [T; 2] {
+        let d = self.d.map(|row| row.map(T::constant));
         [-(d[0][0] * theta1_dot + d[0][1] * theta2_dot), -(d[1][0] * theta1_dot + d[1][1] * theta2_dot)]
     }
 
@@ -149,11 +155,9 @@ impl Model {
         let k = T::constant;
         let (i1, i2, b, g1, g2) = (k(self.i1), k(self.i2), k(self.b), k(self.g1), k(self.g2));
         let (a1, a2, omega2) = (k(self.a1), k(self.a2), k(self.omega2));
-        let d = self.d.map(|row| row.map(k));
         let cos_d = c1 * c2 + s1 * s2;
         let sin_d = s1 * c2 - c1 * s2;
-        let q1 = -(d[0][0] * theta1_dot + d[0][1] * theta2_dot);
-        let q2 = -(d[1][0] * theta1_dot + d[1][1] * theta2_dot);
+        let [q1, q2] = self.friction_formula(theta1_dot, theta2_dot);
         let r1 = -b * sin_d * theta2_dot * theta2_dot - g1 * s1 + omega2 * ((i1 - a1) * s1 * c1 + b * c1 * s2) + q1;
         let r2 = b * sin_d * theta1_dot * theta1_dot - g2 * s2 + omega2 * ((i2 - a2) * s2 * c2 + b * s1 * c2) + q2;
         let m12 = b * cos_d;

@@ -9,8 +9,9 @@ arrays out. SI units and radians throughout.
 >>> run.theta1[:3]                                        # rad, one value per dt_out
 array([...])
 
-Long calls (``simulate``, ``sweep``, ``lyapunov``, …) release the GIL and stop on Ctrl-C
-(KeyboardInterrupt) within a second. Bad input raises :class:`ScenarioError` (a ``ValueError``)
+Long calls release the GIL; ``simulate``, ``sweep`` and ``lyapunov`` stop on Ctrl-C
+(KeyboardInterrupt) within a second (``save``, ``animate``, ``equilibria`` and ``bifurcation``
+raise it when they end). Bad input raises :class:`ScenarioError` (a ``ValueError``)
 with the command line's one-line message; a failed integration raises :class:`IntegrationError`.
 """
 
@@ -208,8 +209,9 @@ def bifurcation(scenario: Scenario, pole_rate: Tuple[float, float] = (0.0, 12.0)
 
 def lyapunov(scenario: Scenario, t_end: float = 1000.0, every: float = 0.5) -> dict:
     """The four Lyapunov exponents (1/s, largest first) over ``t_end`` s, re-orthonormalized every
-    ``every`` s: a dict with ``exponents``, ``sum``, ``mean_minus_trace`` (what the sum must
-    equal), ``t_end`` and ``history`` (``t`` and the running ``exponents``, shape (n, 4))."""
+    ``every`` s: a dict with ``exponents``, ``sum``, ``mean_minus_trace`` (what the sum tends to
+    as t_end grows; over a finite time they differ by (ln det M(0) − ln det M(T)) / T),
+    ``t_end`` and ``history`` (``t`` and the running ``exponents``, shape (n, 4))."""
     return _rotpend.lyapunov(scenario, float(t_end), float(every))
 
 

@@ -68,9 +68,12 @@ impl Grid {
         if axes.len() == 2 && axes[0].key == axes[1].key {
             bail!("--grid: the two axes must be different keys (both {})", axes[0].key);
         }
-        let total: u64 = axes.iter().map(|a| a.n as u64).product();
-        if total > MAX_POINTS {
-            bail!("--grid: {total} points is more than {MAX_POINTS}");
+        if let Some(a) = axes.iter().find(|a| a.n == 0 || !(a.from.is_finite() && a.to.is_finite())) {
+            bail!("--grid {}: N must be at least 1 and the ends finite (got {}:{}:{})", a.key, a.from, a.to, a.n);
+        }
+        let total = axes.iter().try_fold(1u64, |t, a| t.checked_mul(a.n as u64)).filter(|t| *t <= MAX_POINTS);
+        if total.is_none() {
+            bail!("--grid: more than {MAX_POINTS} points");
         }
         let keys = axes.iter().map(|a| keys::find_number(&a.key)).collect::<Result<_, _>>()?;
         Ok(Grid { axes, keys })
@@ -156,5 +159,8 @@ mod tests {
         assert!(err(Axis::parse("model.pole_rate=0:1")).contains("KEY=FROM:TO:N"));
         assert!(parse_shard("3/2").is_err() && parse_shard("0/2").is_err() && parse_shard("x").is_err());
         assert_eq!(parse_shard("2/5").ok(), Some((2, 5)));
+        // Regression (review): 2³² × 2³² points wrapped to 0 and passed the size check.
+        let huge = |k: &str| Axis { key: k.into(), from: 0.0, to: 1.0, n: 1 << 32 };
+        assert!(Grid::new(vec![huge("initial.theta1"), huge("initial.theta2")]).is_err());
     }
 }

@@ -4,6 +4,9 @@ use std::path::PathBuf;
 
 use anyhow::{Context, Result, anyhow, bail};
 
+use rotpend_scenario::expr::quote;
+
+use super::grid::Grid;
 use super::output::{SweepMeta, write_sweep};
 use crate::cli::MergeArgs;
 
@@ -12,6 +15,7 @@ fn read_shard(dir: &std::path::Path) -> Result<(SweepMeta, Vec<(u64, String)>)> 
     let text = std::fs::read_to_string(dir.join("sweep.json"))
         .with_context(|| format!("{}: not a sweep folder (no sweep.json)", dir.display()))?;
     let meta: SweepMeta = serde_json::from_str(&text).map_err(|e| anyhow!("{}: sweep.json: {e}", dir.display()))?;
+    check_meta(&meta).map_err(|e| anyhow!("{}: sweep.json: {e}", dir.display()))?;
     let csv =
         std::fs::read_to_string(dir.join("sweep.csv")).with_context(|| format!("{}: no sweep.csv", dir.display()))?;
     let mut rows = Vec::new();
@@ -20,10 +24,26 @@ fn read_shard(dir: &std::path::Path) -> Result<(SweepMeta, Vec<(u64, String)>)> 
             .split(',')
             .next()
             .and_then(|v| v.parse().ok())
-            .ok_or_else(|| anyhow!("{}: sweep.csv: malformed row \"{line}\"", dir.display()))?;
+            .filter(|i| *i < meta.points_total)
+            .ok_or_else(|| anyhow!("{}: sweep.csv: malformed row \"{}\"", dir.display(), quote(line)))?;
         rows.push((i, line.to_string()));
     }
     Ok((meta, rows))
+}
+
+/// A description that can have been written by `rotpend sweep`: a valid grid of
+/// `points_total` points and, for a shard, `1 ≤ K ≤ N ≤ points_total`.
+fn check_meta(meta: &SweepMeta) -> Result<()> {
+    let grid = Grid::new(meta.axes.clone())?;
+    if grid.total() != meta.points_total {
+        bail!("points_total {} does not match the grid's {}", meta.points_total, grid.total());
+    }
+    if let Some([k, n]) = meta.shard
+        && !(1 <= k && k <= n && n as u64 <= meta.points_total.max(1))
+    {
+        bail!("shard {k}/{n} is not a part of a {}-point sweep", meta.points_total);
+    }
+    Ok(())
 }
 
 /// Checks that `metas` are each of the N shards of one sweep, once.
@@ -60,6 +80,7 @@ pub fn merge(args: &MergeArgs) -> Result<()> {
     let first = &metas[0].1;
     rows.sort_by_key(|r| r.0);
     rows.dedup_by_key(|r| r.0);
+    // Indices are checked to lie below points_total, so as many distinct ones cover the grid.
     if rows.len() as u64 != first.points_total {
         bail!("the shards hold {} of {} grid points", rows.len(), first.points_total);
     }
