@@ -19,7 +19,7 @@ use rotpend_core::ode::{Jacobian, OdeSystem, SolverOptions};
 
 /// The model with the central-difference Jacobian rotpend used before its exact one: the peer
 /// of the exact Jacobian in the same run.
-#[derive(Clone, Copy)]
+#[derive(Clone)]
 struct FiniteDifferences(Model);
 
 impl OdeSystem<4> for FiniteDifferences {
@@ -118,7 +118,7 @@ fn main() {
     ]);
     println!("sweep_overhead_per_point: {:.2} us (target <= 3 us)", 1e6 * secs / (side * side) as f64);
     let model = ModelParams { pole_rate: std::f64::consts::PI, ..ModelParams::default() }.validate().unwrap();
-    let (exact, fd) = (spectrum_secs(model), spectrum_secs(FiniteDifferences(model)));
+    let (exact, fd) = (spectrum_secs(&model), spectrum_secs(FiniteDifferences(model.clone())));
     println!("lyapunov_1000s_exact_jacobian: {exact:.3} s");
     println!("lyapunov_1000s_central_differences: {fd:.3} s");
     println!("lyapunov_exact_over_central_differences: {:.2} x", exact / fd);

@@ -151,7 +151,7 @@ fn ensemble_64_starts_2s() -> f64 {
     (0..64)
         .map(|i| {
             let y0 = [-PI + 2.0 * PI * i as f64 / 64.0, 0.5, 0.0, 0.0];
-            Solver::new(model, 0.0, y0, 2.0, opts).unwrap().advance_to(2.0).unwrap()[0]
+            Solver::new(&model, 0.0, y0, 2.0, opts).unwrap().advance_to(2.0).unwrap()[0]
         })
         .sum()
 }

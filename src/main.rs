@@ -57,7 +57,7 @@ fn main() -> ExitCode {
 /// `rotpend view`: resolves the scenario (preset 3 when none is named) and opens the viewer.
 #[cfg(feature = "viewer")]
 fn view(args: &rotpend_app::cli::ViewArgs) -> anyhow::Result<()> {
-    let scenario = rotpend_app::commands::common::load_source(&args.scenario, Some(3), &[])?;
+    let scenario = rotpend_app::commands::common::load_source(&args.scenario, Some("3"), &[])?;
     let screenshots = match &args.screenshot {
         Some(dir) => Some(rotpend_viewer::ShotPlan::new(dir, &args.screenshot_at)?),
         None => None,

@@ -72,9 +72,10 @@ pub struct ScenarioSource {
     #[arg(value_name = "FILE", conflicts_with = "preset")]
     pub file: Option<PathBuf>,
 
-    /// One of the report's scenarios, 1 to 10.
-    #[arg(long, value_name = "N")]
-    pub preset: Option<u8>,
+    /// A preset: one of the report's scenarios, 1 to 10, or a named example (spin-up, motor,
+    /// free-pole, hub-offset; `rotpend presets` lists them).
+    #[arg(long, value_name = "N|NAME")]
+    pub preset: Option<String>,
 
     /// Override any scenario key by its dotted path (repeatable), e.g. --set model.pole_rate=2*pi.
     #[arg(long = "set", value_name = "KEY=VALUE", allow_hyphen_values = true)]
@@ -220,9 +221,10 @@ pub struct RunArgs {
     #[arg(value_name = "FILE", conflicts_with_all = ["preset", "all"])]
     pub file: Option<PathBuf>,
 
-    /// Run the report's scenario N (1 to 10, the report's §7.2 numbering). Output: out/report-NN.
-    #[arg(long, value_name = "N", conflicts_with = "all")]
-    pub preset: Option<u8>,
+    /// Run the report's scenario N (1 to 10, the report's §7.2 numbering; output out/report-NN) or
+    /// a named example (spin-up, motor, free-pole, hub-offset; output out/NAME).
+    #[arg(long, value_name = "N|NAME", conflicts_with = "all")]
+    pub preset: Option<String>,
 
     /// Run all ten presets into DIR/report-01 … DIR/report-10 (DIR defaults to out).
     #[arg(long)]
@@ -411,7 +413,8 @@ impl IntegratorArg {
 
 #[derive(Debug, Args)]
 pub struct PresetsArgs {
-    /// Print preset N as a scenario file (edit it, then `rotpend run FILE`).
-    #[arg(long, value_name = "N")]
-    pub toml: Option<u8>,
+    /// Print preset N (1 to 10) or a named example as a scenario file (edit it, then
+    /// `rotpend run FILE`).
+    #[arg(long, value_name = "N|NAME")]
+    pub toml: Option<String>,
 }

@@ -1,6 +1,7 @@
 //! # rotpend-core
 //!
-//! The physics of a double pendulum hanging from a vertical pole that spins at a constant rate Ω:
+//! The physics of a double pendulum hanging from a vertical pole that spins (at a constant rate Ω,
+//! along a profile Ω(t), or freely under a motor's torque), with its hinge on or off the axis:
 //! the model ([`model`]), the integrators ([`ode`]) and analysis ([`analysis`]). No files, no
 //! printing, no GUI: the `rotpend` application and viewer build on this crate.
 //!

@@ -3,8 +3,12 @@
 
 use thiserror::Error;
 
-use crate::model::{Energies, ExtendedState, Model, State, WithWork};
+use crate::model::{Energies, ExtendedState, Model, PoleDrive, State, WithPoleAndWork, WithWork};
 use crate::ode::{SolveError, Solver, SolverOptions, SolverStats};
+
+use self::pole_angle::AngleIntegral;
+
+mod pole_angle;
 
 /// Most output rows one run may produce (so a typo in `dt_out` cannot fill a disk).
 pub const MAX_SAMPLES: u64 = 100_000_000;
@@ -98,11 +102,18 @@ pub struct Sample {
     pub state: State,
     /// `[θ̈1, θ̈2]`, rad/s².
     pub accelerations: [f64; 2],
-    /// Energies, J.
+    /// Energies, J (with a free pole's ½ Ip Ω²).
     pub energies: Energies,
-    /// Motor torque holding Ω, N·m.
+    /// Pole angle φ(t) = ∫₀ᵗ Ω dt, rad.
+    pub pole_angle: f64,
+    /// Pole rate Ω(t), rad/s.
+    pub pole_rate: f64,
+    /// Angular momentum about the pole axis, `L_z = (Ip + Izz) Ω`, kg·m²/s.
+    pub angular_momentum: f64,
+    /// The drive's torque on the pole, N·m: what a prescribed drive needs, or a free pole's
+    /// torque law.
     pub motor_torque: f64,
-    /// Motor power, W.
+    /// Motor power `τ Ω`, W.
     pub motor_power: f64,
     /// Motor work since t = 0, J.
     pub motor_work: f64,
@@ -111,17 +122,64 @@ pub struct Sample {
 }
 
 impl Sample {
-    fn at(model: &Model, t: f64, x: &ExtendedState) -> Self {
+    /// The sample at time `t` with the pole at angle `pole_angle` turning at `pole_rate`.
+    fn at(model: &Model, t: f64, x: &ExtendedState, pole_angle: f64, pole_rate: f64) -> Self {
         let s = &x.state;
+        if model.has_constant_rate() {
+            // The report's rig, computed exactly as it always was.
+            return Self {
+                t,
+                state: *s,
+                accelerations: model.accelerations(s),
+                energies: model.energies(s),
+                pole_angle,
+                pole_rate,
+                angular_momentum: model.axial_angular_momentum(s),
+                motor_torque: model.motor_torque(s),
+                motor_power: model.motor_power(s),
+                motor_work: x.motor_work,
+                dissipated_work: x.dissipated_work,
+            };
+        }
+        let motor_torque = model.drive_torque(t, s, pole_rate);
         Self {
             t,
             state: *s,
-            accelerations: model.accelerations(s),
-            energies: model.energies(s),
-            motor_torque: model.motor_torque(s),
-            motor_power: model.motor_power(s),
+            accelerations: model.accelerations_at(s, pole_rate),
+            energies: model.energies_at(s, pole_rate),
+            pole_angle,
+            pole_rate,
+            angular_momentum: model.angular_momentum(s, pole_rate),
+            motor_torque,
+            motor_power: motor_torque * pole_rate,
             motor_work: x.motor_work,
             dissipated_work: x.dissipated_work,
+        }
+    }
+}
+
+/// Which quantities a run should conserve, by its drive and friction (PHYSICS §6, §10).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Conserved {
+    /// The Jacobi integral h: constant Ω and no friction.
+    pub jacobi: bool,
+    /// The energy E: no friction and no power into the pole (Ω = 0, or a free pole without
+    /// torque).
+    pub energy: bool,
+    /// L_z about the pole axis: a free pole without torque (the hinges' friction acts about
+    /// horizontal axes and cannot change it).
+    pub angular_momentum: bool,
+}
+
+impl Conserved {
+    /// What `model` conserves.
+    pub fn of(model: &Model) -> Self {
+        let frictionless = model.damping_matrix().iter().flatten().all(|&d| d == 0.0);
+        let torque_free = matches!(model.drive(), PoleDrive::Free { torque: crate::model::TorqueLaw::None, .. });
+        Self {
+            jacobi: model.has_constant_rate() && frictionless,
+            energy: frictionless && (torque_free || (model.has_constant_rate() && model.pole_rate() == 0.0)),
+            angular_momentum: torque_free,
         }
     }
 }
@@ -147,6 +205,12 @@ pub struct RunReport {
     pub energy_range: [f64; 2],
     /// Smallest and largest Jacobi integral h over the samples, J.
     pub jacobi_range: [f64; 2],
+    /// What this run should conserve.
+    pub conserved: Conserved,
+    /// `max |E(t) − E(0)|` over the samples, J.
+    pub max_energy_drift: f64,
+    /// `max |L_z(t) − L_z(0)|` over the samples, kg·m²/s.
+    pub max_angular_momentum_drift: f64,
 }
 
 /// Why a run stopped.
@@ -163,6 +227,50 @@ pub enum RunError<E> {
     Sink(E),
 }
 
+/// The integration behind a run: the four-state system with its work integrals for a prescribed
+/// drive, the six-state one (with φ and Ω) for a free pole.
+enum Integration<'m> {
+    /// The solver, φ(t), and the profile's corners still ahead (in order).
+    Prescribed(Box<Solver<WithWork, 6>>, AngleIntegral<'m>, Vec<f64>),
+    Free(Box<Solver<WithPoleAndWork, 8>>),
+}
+
+impl Integration<'_> {
+    /// `(state with works, φ, Ω)` at `t` (≥ the previous call's).
+    fn advance_to(&mut self, model: &Model, t: f64) -> Result<(ExtendedState, f64, f64), SolveError> {
+        match self {
+            Integration::Prescribed(solver, angle, corners) => {
+                // Stop exactly at each corner of the profile and restart there: stepping across a
+                // jump in Ω̇ would spoil the motor power's integral unseen by the error estimate.
+                while let Some(&corner) = corners.first()
+                    && corner <= t
+                {
+                    let t_end = solver.t_bound();
+                    solver.set_t_bound(corner);
+                    let y = solver.advance_to(corner)?;
+                    solver.restart(corner, y);
+                    solver.set_t_bound(t_end);
+                    corners.remove(0);
+                }
+                let x = ExtendedState::from_array(&solver.advance_to(t)?);
+                Ok((x, angle.at(t), model.prescribed_rate(t).0))
+            }
+            Integration::Free(solver) => {
+                let y = solver.advance_to(t)?;
+                let x = ExtendedState::from_array(&[y[0], y[1], y[2], y[3], y[6], y[7]]);
+                Ok((x, y[4], y[5]))
+            }
+        }
+    }
+
+    fn stats(&self) -> SolverStats {
+        match self {
+            Integration::Prescribed(solver, ..) => solver.stats(),
+            Integration::Free(solver) => solver.stats(),
+        }
+    }
+}
+
 /// Runs `model` from `start` at t = 0 to `spec.t_end`, handing every sample to `on_sample` as it
 /// is produced (so memory does not grow with the run's length).
 pub fn simulate<E>(
@@ -173,29 +281,54 @@ pub fn simulate<E>(
 ) -> Result<RunReport, RunError<E>> {
     spec.validate()?;
     let y0 = ExtendedState { state: start, motor_work: 0.0, dissipated_work: 0.0 };
-    let mut solver = Solver::new(WithWork(*model), 0.0, y0.to_array(), spec.t_end, spec.solver)?;
-    let initial = Sample::at(model, 0.0, &y0);
+    let omega0 = model.prescribed_rate(0.0).0;
+    let mut run = match model.drive() {
+        PoleDrive::Free { .. } => {
+            let [a, b, c, d] = start.to_array();
+            let y = [a, b, c, d, 0.0, omega0, 0.0, 0.0];
+            Integration::Free(Box::new(Solver::new(WithPoleAndWork(model.clone()), 0.0, y, spec.t_end, spec.solver)?))
+        }
+        drive => {
+            let profile = match drive {
+                PoleDrive::Profile(p) => Some(p),
+                _ => None,
+            };
+            let solver = Solver::new(WithWork(model.clone()), 0.0, y0.to_array(), spec.t_end, spec.solver)?;
+            let mut corners: Vec<f64> = profile.map_or_else(Vec::new, |p| p.corners());
+            corners.retain(|&c| c > 0.0 && c < spec.t_end);
+            corners.sort_by(f64::total_cmp);
+            Integration::Prescribed(Box::new(solver), AngleIntegral::new(model.pole_rate(), profile), corners)
+        }
+    };
+    let initial = Sample::at(model, 0.0, &y0, 0.0, omega0);
     let (mut drift, mut increase, mut residual) = (0.0f64, 0.0f64, 0.0f64);
+    let (mut energy_drift, mut momentum_drift) = (0.0f64, 0.0f64);
     let mut energy_range = [f64::INFINITY, f64::NEG_INFINITY];
     let mut jacobi_range = [f64::INFINITY, f64::NEG_INFINITY];
     let mut previous = initial;
     let count = spec.sample_count();
     for i in 0..count {
         let t = spec.sample_time(i);
-        let sample =
-            if i == 0 { initial } else { Sample::at(model, t, &ExtendedState::from_array(&solver.advance_to(t)?)) };
+        let sample = if i == 0 {
+            initial
+        } else {
+            let (x, angle, rate) = run.advance_to(model, t)?;
+            Sample::at(model, t, &x, angle, rate)
+        };
         let e = &sample.energies;
         drift = drift.max((e.jacobi - initial.energies.jacobi).abs());
         increase = increase.max(e.jacobi - previous.energies.jacobi);
         residual =
             residual.max((e.energy - initial.energies.energy - sample.motor_work + sample.dissipated_work).abs());
+        energy_drift = energy_drift.max((e.energy - initial.energies.energy).abs());
+        momentum_drift = momentum_drift.max((sample.angular_momentum - initial.angular_momentum).abs());
         energy_range = [energy_range[0].min(e.energy), energy_range[1].max(e.energy)];
         jacobi_range = [jacobi_range[0].min(e.jacobi), jacobi_range[1].max(e.jacobi)];
         on_sample(&sample).map_err(RunError::Sink)?;
         previous = sample;
     }
     Ok(RunReport {
-        stats: solver.stats(),
+        stats: run.stats(),
         samples: count,
         initial,
         last: previous,
@@ -204,5 +337,8 @@ pub fn simulate<E>(
         energy_balance_residual: residual,
         energy_range,
         jacobi_range,
+        conserved: Conserved::of(model),
+        max_energy_drift: energy_drift,
+        max_angular_momentum_drift: momentum_drift,
     })
 }

@@ -62,9 +62,9 @@ fn undamped_run_integrated_back_returns_to_its_start() {
     for pole_rate in [0.0, PI, 2.0 * PI] {
         let model = report_model(pole_rate, 0.0);
         let opts = SolverOptions { rtol: 1e-13, atol: 1e-13, ..Default::default() };
-        let mut fwd = Solver::new(model, 0.0, report_start().to_array(), 3.0, opts).unwrap();
+        let mut fwd = Solver::new(&model, 0.0, report_start().to_array(), 3.0, opts).unwrap();
         let end = State::from_array(&fwd.advance_to(3.0).unwrap()).reversed();
-        let mut back = Solver::new(model, 0.0, end.to_array(), 3.0, opts).unwrap();
+        let mut back = Solver::new(&model, 0.0, end.to_array(), 3.0, opts).unwrap();
         let again = State::from_array(&back.advance_to(3.0).unwrap()).reversed();
         let err =
             again.to_array().iter().zip(report_start().to_array()).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);

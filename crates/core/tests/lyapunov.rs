@@ -36,7 +36,7 @@ fn run_from(model: Model, start: State, t_end: f64) -> (([f64; 4], f64), f64) {
     };
     let (mut trace_sum, mut n) = (0.0, 0usize);
     let result = spectrum::<_, 4, 20>(
-        model,
+        &model,
         start.to_array(),
         &opts,
         |_| std::ops::ControlFlow::Continue(()),

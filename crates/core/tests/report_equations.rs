@@ -47,7 +47,14 @@ fn report_equations_are_the_model_with_doubled_rod_inertia() {
         let (c1, c2) = (rng.uniform(0.0, 3.0), rng.uniform(0.0, 3.0));
         let damping = Damping::Absolute { c1, c2, c12: rng.uniform(-1.0, 1.0) * 2.0 * (c1 * c2).sqrt() };
         let report_link = Link { j: m * l * l / 6.0, ..Link::uniform_rod(m, l) };
-        let params = ModelParams { link1: report_link, link2: report_link, g, pole_rate: omega, damping };
+        let params = ModelParams {
+            link1: report_link,
+            link2: report_link,
+            g,
+            pole_rate: omega,
+            damping,
+            ..ModelParams::default()
+        };
         let report_model = params.validate().unwrap();
         let default_model = ModelParams { link1: Link::uniform_rod(m, l), link2: Link::uniform_rod(m, l), ..params }
             .validate()

@@ -23,6 +23,7 @@ fn to_python<'py>(py: Python<'py>, value: &impl serde::Serialize) -> PyResult<Bo
 /// ([re, im] pairs, 1/s) and `natural_frequencies` (rad/s), as `rotpend equilibria --json`.
 #[pyfunction]
 pub fn equilibria<'py>(py: Python<'py>, scenario: &Scenario) -> PyResult<Bound<'py, PyAny>> {
+    rotpend_app::commands::common::require_constant_rate(&scenario.resolved, "equilibria").map_err(bad_input)?;
     let model = scenario.resolved.params.validate().map_err(|e| bad_input(anyhow::anyhow!("model.{e}")))?;
     let rows = interruptible(py, |_| eq_command::rows(&model))?;
     to_python(py, &rows)
@@ -30,7 +31,8 @@ pub fn equilibria<'py>(py: Python<'py>, scenario: &Scenario) -> PyResult<Bound<'
 
 /// Equilibrium branches against Ω from `pole_rate[0]` to `pole_rate[1]` rad/s in `steps` steps:
 /// a dict with `branches` (a list of dicts of arrays `pole_rate`, `theta1`, `theta2`, and a list
-/// `kind`) and `critical` (dicts `pole_rate`, `theta1`, `theta2`, `kind_below`, `kind_above`).
+/// `kind`) and `critical` (dicts `pole_rate`, `theta1`, `theta2`, `kind_below`, `kind_above`,
+/// `type`: `"pitchfork"` or `"fold"`).
 #[pyfunction]
 #[pyo3(signature = (scenario, pole_rate=(0.0, 12.0), steps=400))]
 pub fn bifurcation<'py>(
@@ -46,7 +48,8 @@ pub fn bifurcation<'py>(
     if steps == 0 || steps > 1_000_000 {
         return Err(bad_input(anyhow::anyhow!("steps: must be between 1 and 1000000 (got {steps})")));
     }
-    let params = scenario.resolved.params;
+    rotpend_app::commands::common::require_constant_rate(&scenario.resolved, "bifurcation").map_err(bad_input)?;
+    let params = scenario.resolved.params.clone();
     let bif = interruptible(py, |_| continue_branches(&params, from, to, steps))?
         .map_err(|e| bad_input(anyhow::anyhow!("model.{e}")))?;
     let branches = PyList::empty(py);
@@ -66,6 +69,7 @@ pub fn bifurcation<'py>(
         d.set_item("theta2", c.theta2)?;
         d.set_item("kind_below", c.kind_below.name())?;
         d.set_item("kind_above", c.kind_above.name())?;
+        d.set_item("type", c.kind.name())?;
         critical.append(d)?;
     }
     let out = PyDict::new(py);

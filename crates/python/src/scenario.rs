@@ -5,15 +5,20 @@ use std::path::Path;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use rotpend_scenario::keys::{self, KeyKind};
-use rotpend_scenario::{PRESETS, Preset, Source, load};
+use rotpend_scenario::{Source, load};
 
 use crate::errors::bad_input;
 
 /// Where a scenario's text came from, so that overrides can be applied to it again.
 #[derive(Debug, Clone)]
 enum Origin {
-    Preset(&'static Preset),
-    Text { label: String, text: String, name: String },
+    /// A report scenario or a named example.
+    Preset(Source<'static>),
+    Text {
+        label: String,
+        text: String,
+        name: String,
+    },
 }
 
 /// A scenario of the rotating double pendulum: a model, a start and how to simulate it.
@@ -37,7 +42,7 @@ impl PartialEq for Scenario {
 impl Scenario {
     fn load(origin: Origin, overrides: Vec<(String, String)>) -> PyResult<Self> {
         let resolved = match &origin {
-            Origin::Preset(p) => load(&Source::Preset(p), &overrides),
+            Origin::Preset(source) => load(source, &overrides),
             Origin::Text { label, text, name } => load(&Source::Text { label, text, name }, &overrides),
         }
         .map_err(bad_input)?;
@@ -114,23 +119,14 @@ impl Scenario {
         Self::load(origin, overrides)
     }
 
-    /// One of the report's ten scenarios, by number (1…10) or name (`"report-03"`).
+    /// One of the report's ten scenarios, by number (1…10) or name (`"report-03"`), or a
+    /// named example rig (`"spin-up"`, `"motor"`, `"free-pole"`, `"hub-offset"`).
     #[staticmethod]
     fn preset(which: &Bound<'_, PyAny>) -> PyResult<Self> {
-        let preset = if let Ok(n) = which.extract::<i64>() {
-            u8::try_from(n).ok().and_then(|n| Preset::get(n).ok())
-        } else {
-            let name: String = which.extract()?;
-            PRESETS.iter().find(|p| p.name() == name || p.number.to_string() == name)
-        };
-        let preset = preset.ok_or_else(|| {
-            let which = which.str().map_or_else(|_| "?".into(), |s| s.to_string());
-            crate::errors::ScenarioError::new_err(format!(
-                "preset: no preset {}; the report's scenarios are numbered 1 to 10 (names report-01 … report-10)",
-                rotpend_scenario::expr::quote(&which)
-            ))
-        })?;
-        Self::load(Origin::Preset(preset), Vec::new())
+        let name = if let Ok(n) = which.extract::<i64>() { n.to_string() } else { which.extract::<String>()? };
+        let source = Source::preset(&name)
+            .map_err(|e| crate::errors::ScenarioError::new_err(e.replacen("--preset: ", "preset: ", 1)))?;
+        Self::load(Origin::Preset(source), Vec::new())
     }
 
     /// A scenario file's path, or TOML text itself.

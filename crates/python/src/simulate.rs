@@ -46,8 +46,9 @@ fn collect(s: &rotpend_scenario::Scenario, cancel: Option<&Cancel>) -> Result<Co
     let model = s.params.validate().map_err(|e| Stop::Failed(bad_input(anyhow::anyhow!("model.{e}"))))?;
     let count = s.spec.sample_count() as usize;
     let mut values: Vec<Vec<f64>> = (0..COLUMNS.len()).map(|_| Vec::with_capacity(count)).collect();
+    let constant_rate = model.has_constant_rate();
     let report = run_simulation(&model, s.initial, &s.spec, |sample| {
-        for (column, v) in values.iter_mut().zip(row(sample)) {
+        for (column, v) in values.iter_mut().zip(row(sample, constant_rate)) {
             column.push(v);
         }
         if cancel.is_some_and(Cancel::requested) { Err(Interrupted) } else { Ok(()) }

@@ -21,9 +21,9 @@
 //! let model = ModelParams::default().validate().unwrap();
 //! let (azimuth, elevation) = ViewFrame::World.default_camera();
 //! let view = ViewSpec { frame: ViewFrame::World, azimuth, elevation, width: 160, height: 120 };
-//! let scene = Scene::new(model, view, "example");
+//! let scene = Scene::new(model.clone(), view, "example");
 //! let state = State { theta1: 0.5, ..State::default() };
-//! let list = scene.build(&FrameContent::new(state, Overlay { t: 0.0, jacobi: 0.0 }, &[]));
+//! let list = scene.build(&FrameContent::new(state, Overlay::constant_rate(&model, 0.0, &state), &[]));
 //! let mut pixmap = tiny_skia::Pixmap::new(160, 120).unwrap();
 //! SkiaPainter::new().paint(&mut pixmap, &list);
 //! ```

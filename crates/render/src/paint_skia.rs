@@ -208,12 +208,12 @@ impl SceneRenderer {
         }
     }
 
-    /// Landmark positions at time `t` in the frame the camera is fixed in.
-    pub fn view_positions(&self, t: f64, s: &State) -> Positions {
-        self.scene.view_positions(t, s)
+    /// Landmark positions with the pole at `pole_angle` (rad) in the frame the camera is fixed in.
+    pub fn view_positions(&self, pole_angle: f64, s: &State) -> Positions {
+        self.scene.view_positions(pole_angle, s)
     }
 
-    /// Draws the frame at time `t` in state `s`; `trail` holds earlier tip positions in the view
+    /// Draws the frame of `overlay` (its time and pole angle) in state `s`; `trail` holds earlier tip positions in the view
     /// frame, oldest first.
     pub fn render(&mut self, pixmap: &mut Pixmap, s: &State, overlay: Overlay, trail: &[Point3]) {
         let list = self.scene.build(&FrameContent::new(*s, overlay, trail));
@@ -247,16 +247,16 @@ mod tests {
         let m = model(std::f64::consts::PI);
         let s = State { theta1: 0.9, theta2: -0.4, theta1_dot: 0.0, theta2_dot: 0.0 };
         let t = 0.37;
-        let mut scene = SceneRenderer::new(m, spec(ViewFrame::World, 15.0), "test");
+        let mut scene = SceneRenderer::new(m.clone(), spec(ViewFrame::World, 15.0), "test");
         let mut p = scene.new_pixmap();
-        scene.render(&mut p, &s, Overlay { t, jacobi: 0.0 }, &[]);
+        scene.render(&mut p, &s, Overlay::constant_rate(&m, t, &s), &[]);
         // The tip from the core's kinematics, projected by the renderer's camera.
         let tip = scene.camera().project(m.positions(t, &s).tip);
         let [r, g, b] = pixel(&p, tip.x, tip.y);
         assert!(r > 120 && g < 90 && b < 90, "tip pixel is the bob's red: {:?}", [r, g, b]);
         // Another state moves the bob away from that pixel.
         let other = State { theta1: -0.9, ..s };
-        scene.render(&mut p, &other, Overlay { t, jacobi: 0.0 }, &[]);
+        scene.render(&mut p, &other, Overlay::constant_rate(&m, t, &other), &[]);
         let [r2, g2, b2] = pixel(&p, tip.x, tip.y);
         assert!(!(r2 > 120 && g2 < 90 && b2 < 90), "the bob has moved: {:?}", [r2, g2, b2]);
     }
@@ -267,20 +267,20 @@ mod tests {
         let s = State { theta1: 1.1, theta2: -0.7, theta1_dot: 0.0, theta2_dot: 0.0 };
         // The pole view's default azimuth 0 puts the camera on the pole's x axis, the swing
         // plane's normal; at elevation 0 the plane is exactly perpendicular to the view axis.
-        let pole = SceneRenderer::new(m, ViewSpec { azimuth: 0.0, ..spec(ViewFrame::Pole, 0.0) }, "test");
-        let world = SceneRenderer::new(m, spec(ViewFrame::World, 0.0), "test");
+        let pole = SceneRenderer::new(m.clone(), ViewSpec { azimuth: 0.0, ..spec(ViewFrame::Pole, 0.0) }, "test");
+        let world = SceneRenderer::new(m.clone(), spec(ViewFrame::World, 0.0), "test");
         let mut world_depths_differ = false;
         for k in 0..20 {
             let t = 0.173 * k as f64;
             // Pole view: every point of the swing plane at the same depth (plane ⟂ view axis),
             // and the picture of a state does not change with time.
-            let x = pole.view_positions(t, &s);
+            let x = pole.view_positions(2.0 * t, &s);
             let d = [x.hinge1, x.hinge2, x.tip].map(|p| pole.camera().project(p));
             assert!((d[0].depth - d[1].depth).abs() < 1e-9 && (d[0].depth - d[2].depth).abs() < 1e-9);
             let x0 = pole.view_positions(0.0, &s);
             let d0 = pole.camera().project(x0.tip);
             assert!((d0.x - d[2].x).abs() < 1e-9 && (d0.y - d[2].y).abs() < 1e-9);
-            let w = world.view_positions(t, &s);
+            let w = world.view_positions(2.0 * t, &s);
             let dw = [w.hinge1, w.tip].map(|p| world.camera().project(p));
             world_depths_differ |= (dw[0].depth - dw[1].depth).abs() > 0.1;
         }
@@ -292,16 +292,16 @@ mod tests {
         let m = model(2.0);
         let view = spec(ViewFrame::World, 15.0);
         let s = State { theta1: 0.4, theta2: 1.2, ..State::default() };
-        let mut warm = SceneRenderer::new(m, view, "test");
+        let mut warm = SceneRenderer::new(m.clone(), view, "test");
         let mut p = warm.new_pixmap();
         // The second frame keeps the backdrop's pixels, the third starts from them.
         for t in [0.0, 0.1] {
-            warm.render(&mut p, &State::default(), Overlay { t, jacobi: 0.0 }, &[]);
+            warm.render(&mut p, &State::default(), Overlay::constant_rate(&m, t, &State::default()), &[]);
         }
-        warm.render(&mut p, &s, Overlay { t: 0.3, jacobi: 1.0 }, &[]);
-        let mut cold = SceneRenderer::new(m, view, "test");
+        warm.render(&mut p, &s, Overlay::constant_rate(&m, 0.3, &s), &[]);
+        let mut cold = SceneRenderer::new(m.clone(), view, "test");
         let mut q = cold.new_pixmap();
-        cold.render(&mut q, &s, Overlay { t: 0.3, jacobi: 1.0 }, &[]);
+        cold.render(&mut q, &s, Overlay::constant_rate(&m, 0.3, &s), &[]);
         assert!(p.data() == q.data());
     }
 }

@@ -80,18 +80,17 @@ const GRID_CELLS: usize = 12;
 /// Alpha bands of the trail (one stroke each).
 const TRAIL_BANDS: usize = 8;
 
-/// Landmark positions at time `t` in the frame a camera is fixed in: the world (the pole turned
-/// by Ω t) or the pole's own frame.
-pub fn view_positions(model: &Model, frame: ViewFrame, t: f64, s: &State) -> Positions {
+/// Landmark positions with the pole at angle `pole_angle` (φ, rad) in the frame a camera is
+/// fixed in: the world (the pole turned by φ) or the pole's own frame.
+pub fn view_positions(model: &Model, frame: ViewFrame, pole_angle: f64, s: &State) -> Positions {
     match frame {
-        ViewFrame::World => model.positions(t, s),
+        ViewFrame::World => model.positions_at_pole_angle(pole_angle, s),
         ViewFrame::Pole => model.positions_at_pole_angle(0.0, s),
     }
 }
 
-/// Angle of the pole (its marker) and of the floor in a view frame at time `t`, rad.
-pub fn view_angles(model: &Model, frame: ViewFrame, t: f64) -> (f64, f64) {
-    let phi = model.pole_rate() * t;
+/// Angle of the pole (its marker) and of the floor in a view frame with the pole at `phi`, rad.
+pub fn view_angles(frame: ViewFrame, phi: f64) -> (f64, f64) {
     match frame {
         ViewFrame::World => (phi, 0.0),
         ViewFrame::Pole => (0.0, -phi),
@@ -169,13 +168,30 @@ impl Geometry {
     }
 }
 
-/// What a frame shows besides the geometry.
+/// What a frame shows besides the links' state: time, the pole's angle and rate, and the
+/// Jacobi integral when it is defined (a constant Ω).
 #[derive(Debug, Clone, Copy)]
 pub struct Overlay {
     /// Simulation time, s.
     pub t: f64,
-    /// Jacobi integral, J.
-    pub jacobi: f64,
+    /// The pole's angle φ, rad (Ω t for a constant rate).
+    pub pole_angle: f64,
+    /// The pole's rate Ω, rad/s.
+    pub pole_rate: f64,
+    /// Jacobi integral, J; `None` when Ω varies.
+    pub jacobi: Option<f64>,
+}
+
+impl Overlay {
+    /// The overlay of `model` at time `t` in state `s` with a constant rate: φ = Ω t, h shown.
+    pub fn constant_rate(model: &Model, t: f64, s: &State) -> Self {
+        Self {
+            t,
+            pole_angle: model.pole_rate() * t,
+            pole_rate: model.pole_rate(),
+            jacobi: Some(model.energies(s).jacobi),
+        }
+    }
 }
 
 /// Everything one frame shows.
@@ -224,10 +240,10 @@ impl Scene {
     /// corner.
     pub fn new(model: Model, view: ViewSpec, title: &str) -> Self {
         Self {
-            model,
-            view,
             camera: camera_for(&model, &view, 1.0),
             geometry: Geometry::of(&model),
+            model,
+            view,
             title: title.to_string(),
             font_px: (view.width.min(view.height) as f32 / 36.0).clamp(9.0, 28.0),
         }
@@ -249,9 +265,9 @@ impl Scene {
         &self.view
     }
 
-    /// Landmark positions at time `t` in the frame the camera is fixed in.
-    pub fn view_positions(&self, t: f64, s: &State) -> Positions {
-        view_positions(&self.model, self.view.frame, t, s)
+    /// Landmark positions with the pole at `pole_angle` (rad) in the frame the camera is fixed in.
+    pub fn view_positions(&self, pole_angle: f64, s: &State) -> Positions {
+        view_positions(&self.model, self.view.frame, pole_angle, s)
     }
 
     fn project(&self, p: Point3) -> Pt {
@@ -261,16 +277,16 @@ impl Scene {
 
     /// The frame's primitives in paint order.
     pub fn build(&self, content: &FrameContent) -> DisplayList {
-        let t = content.overlay.t;
-        let (pole_angle, floor_angle) = view_angles(&self.model, self.view.frame, t);
+        let phi = content.overlay.pole_angle;
+        let (pole_angle, floor_angle) = view_angles(self.view.frame, phi);
         let mut out = Vec::with_capacity(32);
         self.backdrop(&mut out, floor_angle);
         let backdrop_len = out.len();
-        let pos = self.view_positions(t, &content.state);
+        let pos = self.view_positions(phi, &content.state);
         self.shadows(&mut out, &pos);
         self.trail(&mut out, content.trail);
         if let Some(ghost) = content.ghost {
-            self.ghost(&mut out, &self.view_positions(t, &ghost));
+            self.ghost(&mut out, &self.view_positions(phi, &ghost));
         }
         for solid in self.sorted_solids(&pos, pole_angle) {
             out.extend(self.solid(solid));
@@ -389,7 +405,14 @@ impl Scene {
             Solid::Rod { a, b, .. } => 0.5 * (self.camera.project(*a).depth + self.camera.project(*b).depth),
             Solid::Ball { at, .. } => self.camera.project(*at).depth - 1e-9,
         };
-        let mut sorted: Vec<(f64, Solid)> = solids.iter().map(|s| (depth(s), *s)).collect();
+        // The hub arm from the axis to hinge 1, when the hinge sits off the axis.
+        let arm = (self.model.params().hub_offset != 0.0).then_some(Solid::Rod {
+            a: Point3 { x: 0.0, y: 0.0, z: pos.hinge1.z },
+            b: pos.hinge1,
+            radius: 0.6 * g.pole_radius,
+            color: POLE,
+        });
+        let mut sorted: Vec<(f64, Solid)> = solids.iter().chain(arm.iter()).map(|s| (depth(s), *s)).collect();
         sorted.sort_by(|x, y| y.0.total_cmp(&x.0));
         sorted
     }
@@ -459,11 +482,11 @@ impl Scene {
         let (o, s) = (content.overlay, content.state);
         let mut lines = vec![
             format!("t = {:.2} s", o.t),
-            format!("Ω = {:.4} rad/s", self.model.pole_rate()),
+            format!("Ω = {:.4} rad/s", o.pole_rate),
             format!("θ₁ = {:+.1}°", s.theta1.to_degrees()),
             format!("θ₂ = {:+.1}°", s.theta2.to_degrees()),
-            format!("h = {:.6} J", o.jacobi),
         ];
+        lines.extend(o.jacobi.map(|h| format!("h = {h:.6} J")));
         lines.extend(content.note.map(str::to_string));
         out.push(Primitive::Text(TextBlock {
             corner: Corner::TopLeft,
@@ -501,12 +524,12 @@ mod tests {
     fn solids_are_listed_far_to_near() {
         let m = model(2.0);
         for frame in [ViewFrame::World, ViewFrame::Pole] {
-            let scene = Scene::new(m, spec(frame), "test");
+            let scene = Scene::new(m.clone(), spec(frame), "test");
             for k in 0..40 {
                 let t = 0.11 * k as f64;
                 let s = State { theta1: 0.3 * k as f64, theta2: -0.7 * k as f64, ..State::default() };
-                let (pole_angle, _) = view_angles(&m, frame, t);
-                let solids = scene.sorted_solids(&scene.view_positions(t, &s), pole_angle);
+                let (pole_angle, _) = view_angles(frame, 2.0 * t);
+                let solids = scene.sorted_solids(&scene.view_positions(2.0 * t, &s), pole_angle);
                 assert_eq!(solids.len(), 8);
                 assert!(solids.windows(2).all(|w| w[0].0 >= w[1].0), "{frame:?} at t = {t}: not far to near");
             }
@@ -516,29 +539,28 @@ mod tests {
     #[test]
     fn the_list_is_backdrop_then_solids_then_overlay() {
         let m = model(2.0);
-        let scene = Scene::new(m, spec(ViewFrame::World), "test");
+        let scene = Scene::new(m.clone(), spec(ViewFrame::World), "test");
         let s = State { theta1: 0.8, theta2: 0.3, ..State::default() };
-        let trail: Vec<Point3> = (0..50).map(|k| scene.view_positions(0.01 * k as f64, &s).tip).collect();
+        let trail: Vec<Point3> = (0..50).map(|k| scene.view_positions(2.0 * 0.01 * k as f64, &s).tip).collect();
         let content = FrameContent {
             ghost: Some(s),
             note: Some("paused"),
-            ..FrameContent::new(s, Overlay { t: 0.5, jacobi: 0.0 }, &trail)
+            ..FrameContent::new(s, Overlay::constant_rate(&m, 0.5, &s), &trail)
         };
         let list = scene.build(&content);
         // Sky, floor, grid.
         assert_eq!(list.backdrop_len, 3);
         assert!(matches!(list.backdrop()[2], Primitive::Segments { .. }));
         // The same state gives the same backdrop in the world view (so a painter may keep it).
-        let later = scene.build(&FrameContent::new(State { theta1: -1.0, ..s }, Overlay { t: 0.9, jacobi: 0.0 }, &[]));
+        let later =
+            scene.build(&FrameContent::new(State { theta1: -1.0, ..s }, Overlay::constant_rate(&m, 0.9, &s), &[]));
         assert_eq!(list.backdrop(), later.backdrop());
         // The nearest solid is the last shape before the two text blocks.
         let n = list.primitives.len();
         assert!(matches!(&list.primitives[n - 2], Primitive::Text(b) if b.lines.last().unwrap() == "paused"));
         assert!(matches!(list.primitives[n - 1], Primitive::Text(_)));
-        let (_, nearest) = *scene
-            .sorted_solids(&scene.view_positions(0.5, &s), view_angles(&m, ViewFrame::World, 0.5).0)
-            .last()
-            .unwrap();
+        let (_, nearest) =
+            *scene.sorted_solids(&scene.view_positions(1.0, &s), view_angles(ViewFrame::World, 1.0).0).last().unwrap();
         assert_eq!(Some(list.primitives[n - 3].clone()), scene.solid((0.0, nearest)));
     }
 }

@@ -8,7 +8,7 @@ use std::path::Path;
 use std::process::{Child, Command, Stdio};
 
 use anyhow::{Context, Result, anyhow, bail};
-use rotpend_core::model::{Model, Point3, State};
+use rotpend_core::model::{Model, Point3, State, WithPole};
 use rotpend_core::ode::Solver;
 use serde::{Deserialize, Serialize};
 
@@ -135,11 +135,62 @@ pub struct AnimationInfo {
     pub height: u32,
 }
 
-/// The states an animation needs: every trail sample, with frames every `substeps` samples.
+/// One instant of an animation: the time, the links' state and the pole's angle and rate.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Pose {
+    /// s.
+    pub t: f64,
+    /// The links.
+    pub state: State,
+    /// φ, rad.
+    pub pole_angle: f64,
+    /// Ω, rad/s.
+    pub pole_rate: f64,
+}
+
+impl Pose {
+    /// The pose at time `t` of a model turning at its constant rate.
+    pub fn constant_rate(model: &Model, t: f64, state: State) -> Self {
+        Self { t, state, pole_angle: model.pole_rate() * t, pole_rate: model.pole_rate() }
+    }
+}
+
+/// The poses an animation needs: every trail sample, with frames every `substeps` samples.
 struct Samples {
-    times: Vec<f64>,
-    states: Vec<State>,
+    poses: Vec<Pose>,
     substeps: usize,
+}
+
+/// The solver behind an animation: the links alone at a constant rate (as the report's rig has
+/// always been drawn), the links with the pole's angle and rate for any other drive.
+enum PoseSolver<'m> {
+    Constant(&'m Model, Box<Solver<&'m Model, 4>>),
+    Driven(Box<Solver<WithPole, 6>>),
+}
+
+impl<'m> PoseSolver<'m> {
+    fn new(model: &'m Model, scenario: &Scenario) -> Result<Self> {
+        let (start, t_end, options) = (&scenario.initial, scenario.spec.t_end, scenario.spec.solver);
+        Ok(if model.has_constant_rate() {
+            PoseSolver::Constant(model, Box::new(Solver::new(model, 0.0, start.to_array(), t_end, options)?))
+        } else {
+            let system = WithPole(model.clone());
+            let y0 = system.initial(start);
+            PoseSolver::Driven(Box::new(Solver::new(system, 0.0, y0, t_end, options)?))
+        })
+    }
+
+    fn pose_at(&mut self, t: f64) -> Result<Pose> {
+        Ok(match self {
+            PoseSolver::Constant(model, solver) => {
+                Pose::constant_rate(model, t, State::from_array(&solver.advance_to(t)?))
+            }
+            PoseSolver::Driven(solver) => {
+                let y = solver.advance_to(t)?;
+                Pose { t, state: WithPole::state(&y), pole_angle: y[4], pole_rate: y[5] }
+            }
+        })
+    }
 }
 
 fn sample(model: &Model, scenario: &Scenario, opts: &VideoOptions) -> Result<Samples> {
@@ -148,17 +199,14 @@ fn sample(model: &Model, scenario: &Scenario, opts: &VideoOptions) -> Result<Sam
     let substeps = (dt_frame / TRAIL_SPACING).ceil().max(1.0) as usize;
     let dt = dt_frame / substeps as f64;
     let count = (frames as usize - 1) * substeps + 1;
-    let mut solver = Solver::new(*model, 0.0, scenario.initial.to_array(), scenario.spec.t_end, scenario.spec.solver)?;
-    let mut times = Vec::with_capacity(count);
-    let mut states = Vec::with_capacity(count);
+    let mut solver = PoseSolver::new(model, scenario)?;
+    let mut poses = Vec::with_capacity(count);
     for j in 0..count {
         // Frame k sits exactly at k · speed / fps.
         let t = if j % substeps == 0 { (j / substeps) as f64 * dt_frame } else { j as f64 * dt };
-        let t = t.min(scenario.spec.t_end);
-        states.push(State::from_array(&solver.advance_to(t)?));
-        times.push(t);
+        poses.push(solver.pose_at(t.min(scenario.spec.t_end))?);
     }
-    Ok(Samples { times, states, substeps })
+    Ok(Samples { poses, substeps })
 }
 
 /// Renders the animation of `scenario` into `dir` (a staging folder); `progress` is told of
@@ -176,22 +224,18 @@ pub fn render(
     encode(model, &scenario.name, &samples, opts, gif.as_deref(), mp4.as_deref(), progress)
 }
 
-/// Writes a GIF of given frames (`(t, state)` at `opts.fps`, e.g. recorded by the viewer).
+/// Writes a GIF of given frames (poses at `opts.fps`, e.g. recorded by the viewer).
 pub fn write_gif(
     model: &Model,
     title: &str,
-    frames: &[(f64, State)],
+    frames: &[Pose],
     opts: &VideoOptions,
     path: &Path,
 ) -> Result<AnimationInfo> {
     if frames.is_empty() {
         bail!("{}: nothing recorded", path.display());
     }
-    let samples = Samples {
-        times: frames.iter().map(|f| f.0).collect(),
-        states: frames.iter().map(|f| f.1).collect(),
-        substeps: 1,
-    };
+    let samples = Samples { poses: frames.to_vec(), substeps: 1 };
     encode(model, title, &samples, opts, Some(path), None, &|_| {})
 }
 
@@ -210,24 +254,25 @@ impl<'a> Frames<'a> {
     fn new(model: &Model, title: &str, samples: &'a Samples, opts: &VideoOptions) -> Self {
         let (azimuth, elevation) = opts.camera();
         let view = ViewSpec { frame: opts.view, azimuth, elevation, width: opts.width, height: opts.height };
-        let renderer = SceneRenderer::new(*model, view, title);
-        let tips = samples.times.iter().zip(&samples.states).map(|(t, s)| renderer.view_positions(*t, s).tip).collect();
-        let n = samples.times.len();
-        let sample_dt = if n > 1 { (samples.times[n - 1] - samples.times[0]) / (n - 1) as f64 } else { 1.0 };
+        let renderer = SceneRenderer::new(model.clone(), view, title);
+        let tips = samples.poses.iter().map(|p| renderer.view_positions(p.pole_angle, &p.state).tip).collect();
+        let n = samples.poses.len();
+        let sample_dt = if n > 1 { (samples.poses[n - 1].t - samples.poses[0].t) / (n - 1) as f64 } else { 1.0 };
         let trail_samples = (opts.trail_secs / sample_dt.max(1e-12)).round() as usize;
-        Self { model: *model, samples, renderer, tips, trail_samples }
+        Self { model: model.clone(), samples, renderer, tips, trail_samples }
     }
 
     fn count(&self) -> u64 {
-        ((self.samples.times.len() - 1) / self.samples.substeps + 1) as u64
+        ((self.samples.poses.len() - 1) / self.samples.substeps + 1) as u64
     }
 
     /// Draws frame `k` into `pixmap`.
     fn draw(&mut self, pixmap: &mut tiny_skia::Pixmap, k: u64) {
         let j = k as usize * self.samples.substeps;
-        let s = &self.samples.states[j];
-        let overlay = Overlay { t: self.samples.times[j], jacobi: self.model.energies(s).jacobi };
-        self.renderer.render(pixmap, s, overlay, &self.tips[j.saturating_sub(self.trail_samples)..=j]);
+        let p = &self.samples.poses[j];
+        let jacobi = self.model.has_constant_rate().then(|| self.model.energies(&p.state).jacobi);
+        let overlay = Overlay { t: p.t, pole_angle: p.pole_angle, pole_rate: p.pole_rate, jacobi };
+        self.renderer.render(pixmap, &p.state, overlay, &self.tips[j.saturating_sub(self.trail_samples)..=j]);
     }
 
     /// One palette for the whole animation, from frames spread over it.
@@ -445,11 +490,11 @@ mod tests {
     fn recorded_frames_become_a_gif_with_one_frame_each() {
         let s = load(&Source::Preset(Preset::get(4).unwrap()), &[]).unwrap();
         let model = s.params.validate().unwrap();
-        let mut solver = Solver::new(model, 0.0, s.initial.to_array(), 10.0, s.spec.solver).unwrap();
-        let frames: Vec<(f64, State)> = (0..12)
+        let mut solver = Solver::new(&model, 0.0, s.initial.to_array(), 10.0, s.spec.solver).unwrap();
+        let frames: Vec<Pose> = (0..12)
             .map(|k| {
                 let t = k as f64 / 30.0;
-                (t, State::from_array(&solver.advance_to(t).unwrap()))
+                Pose::constant_rate(&model, t, State::from_array(&solver.advance_to(t).unwrap()))
             })
             .collect();
         let dir = std::env::temp_dir().join(format!("rotpend-write-gif-{}", std::process::id()));

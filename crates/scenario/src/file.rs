@@ -64,9 +64,15 @@ pub struct ModelSection {
     /// m/s².
     #[serde(skip_serializing_if = "Option::is_none")]
     pub g: Option<Num>,
-    /// Ω, rad/s.
+    /// Ω, rad/s: shorthand for `[model.pole] kind = "constant"`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub pole_rate: Option<Num>,
+    /// m: hinge 1's distance from the pole axis.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub hub_offset: Option<Num>,
+    /// How the pole turns (PHYSICS §10).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pole: Option<PoleSection>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub link1: Option<LinkSection>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -94,6 +100,235 @@ pub struct LinkSection {
     /// kg·m² (default 0).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub axial: Option<Num>,
+}
+
+/// The pole's motion, as `model.pole.kind` names it.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum PoleKind {
+    /// Ω = `rate`.
+    #[default]
+    Constant,
+    /// From `from` to `to` between `start` and `end`.
+    Ramp,
+    /// `mean + amplitude·sin(2π·frequency·t + phase)`.
+    Harmonic,
+    /// `rate` as an expression in t.
+    Expression,
+    /// A free pole of inertia `inertia` under `[model.pole.torque]`.
+    Free,
+}
+
+impl PoleKind {
+    /// The name in files and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            PoleKind::Constant => "constant",
+            PoleKind::Ramp => "ramp",
+            PoleKind::Harmonic => "harmonic",
+            PoleKind::Expression => "expression",
+            PoleKind::Free => "free",
+        }
+    }
+}
+
+/// A free pole's torque law, as `model.pole.torque.kind` names it.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum TorqueKind {
+    /// No torque.
+    #[default]
+    None,
+    /// `torque`.
+    Constant,
+    /// `gain·(target − Ω)`.
+    SpeedControl,
+    /// `stall_torque·(1 − Ω/free_speed)`.
+    DcMotor,
+}
+
+impl TorqueKind {
+    /// The name in files and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            TorqueKind::None => "none",
+            TorqueKind::Constant => "constant",
+            TorqueKind::SpeedControl => "speed_control",
+            TorqueKind::DcMotor => "dc_motor",
+        }
+    }
+}
+
+/// `[model.pole]`. Its `rate` is a number (a constant or a free pole's initial rate) or, for
+/// `kind = "expression"`, text in `t`; the two are kept apart here.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(from = "PoleTable", into = "PoleTable")]
+pub struct PoleSection {
+    pub kind: Option<PoleKind>,
+    /// rad/s, when `rate` is a number (a set number wins over a text one).
+    pub rate: Option<Num>,
+    /// `rate` when it is text that is not a constant (an expression in t).
+    pub rate_expression: Option<String>,
+    pub from: Option<Num>,
+    pub to: Option<Num>,
+    pub start: Option<Num>,
+    pub end: Option<Num>,
+    pub shape: Option<rotpend_core::model::RampShape>,
+    pub mean: Option<Num>,
+    pub amplitude: Option<Num>,
+    pub frequency: Option<Num>,
+    pub phase: Option<Num>,
+    pub inertia: Option<Num>,
+    pub torque: Option<TorqueSection>,
+}
+
+/// `rate` as written: a number (or constant expression) or text in t.
+#[derive(Debug, Clone, PartialEq)]
+enum RateValue {
+    Number(Num),
+    Text(String),
+}
+
+impl Serialize for RateValue {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        match self {
+            RateValue::Number(n) => n.serialize(s),
+            RateValue::Text(t) => s.serialize_str(t),
+        }
+    }
+}
+
+impl<'de> Deserialize<'de> for RateValue {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct Visitor;
+        impl serde::de::Visitor<'_> for Visitor {
+            type Value = RateValue;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a number, or an expression such as \"2*pi\" or, in t, \"pi*min(t/5, 1)\"")
+            }
+            fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<RateValue, E> {
+                Ok(RateValue::Number(Num(v)))
+            }
+            fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<RateValue, E> {
+                Ok(RateValue::Number(Num(v as f64)))
+            }
+            fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<RateValue, E> {
+                Ok(RateValue::Number(Num(v as f64)))
+            }
+            fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<RateValue, E> {
+                // A constant expression is a number; anything else is checked as an expression in
+                // t when the scenario is resolved.
+                Ok(expr::evaluate(v).map_or_else(|_| RateValue::Text(v.to_string()), |x| RateValue::Number(Num(x))))
+            }
+        }
+        d.deserialize_any(Visitor)
+    }
+}
+
+/// `[model.pole]` as it is on disk.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct PoleTable {
+    #[serde(skip_serializing_if = "Option::is_none")]
+    kind: Option<PoleKind>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    rate: Option<RateValue>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    from: Option<Num>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    to: Option<Num>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    start: Option<Num>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    end: Option<Num>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    shape: Option<rotpend_core::model::RampShape>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    mean: Option<Num>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    amplitude: Option<Num>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    frequency: Option<Num>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    phase: Option<Num>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    inertia: Option<Num>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    torque: Option<TorqueSection>,
+}
+
+impl From<PoleTable> for PoleSection {
+    fn from(t: PoleTable) -> Self {
+        let (rate, rate_expression) = match t.rate {
+            Some(RateValue::Number(n)) => (Some(n), None),
+            Some(RateValue::Text(text)) => (None, Some(text)),
+            None => (None, None),
+        };
+        Self {
+            kind: t.kind,
+            rate,
+            rate_expression,
+            from: t.from,
+            to: t.to,
+            start: t.start,
+            end: t.end,
+            shape: t.shape,
+            mean: t.mean,
+            amplitude: t.amplitude,
+            frequency: t.frequency,
+            phase: t.phase,
+            inertia: t.inertia,
+            torque: t.torque,
+        }
+    }
+}
+
+impl From<PoleSection> for PoleTable {
+    fn from(s: PoleSection) -> Self {
+        let rate = match (s.rate, s.rate_expression) {
+            (Some(n), _) => Some(RateValue::Number(n)),
+            (None, Some(text)) => Some(RateValue::Text(text)),
+            (None, None) => None,
+        };
+        Self {
+            kind: s.kind,
+            rate,
+            from: s.from,
+            to: s.to,
+            start: s.start,
+            end: s.end,
+            shape: s.shape,
+            mean: s.mean,
+            amplitude: s.amplitude,
+            frequency: s.frequency,
+            phase: s.phase,
+            inertia: s.inertia,
+            torque: s.torque,
+        }
+    }
+}
+
+/// `[model.pole.torque]`.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TorqueSection {
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub kind: Option<TorqueKind>,
+    /// N·m.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub torque: Option<Num>,
+    /// N·m·s.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub gain: Option<Num>,
+    /// rad/s.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub target: Option<Num>,
+    /// N·m.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub stall_torque: Option<Num>,
+    /// rad/s.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub free_speed: Option<Num>,
 }
 
 /// The form of the viscous damping (PHYSICS §5), as `model.damping.kind` names it.

@@ -5,7 +5,7 @@
 //! TOML text and no parsing. A test checks that the list and the serde structs name the same keys.
 
 use crate::error::KeyError;
-use crate::file::{LinkSection, Num, ScenarioFile};
+use crate::file::{LinkSection, Num, PoleSection, ScenarioFile, TorqueSection};
 
 /// The place of a numeric key in a scenario file.
 type NumberSlot = fn(&mut ScenarioFile) -> &mut Option<Num>;
@@ -50,6 +50,14 @@ impl Key {
     }
 }
 
+fn pole(f: &mut ScenarioFile) -> &mut PoleSection {
+    f.model.pole.get_or_insert_with(Default::default)
+}
+
+fn torque(f: &mut ScenarioFile) -> &mut TorqueSection {
+    pole(f).torque.get_or_insert_with(Default::default)
+}
+
 fn link1(f: &mut ScenarioFile) -> &mut LinkSection {
     f.model.link1.get_or_insert_with(Default::default)
 }
@@ -66,7 +74,42 @@ const fn number(path: &'static str, doc: &'static str, slot: NumberSlot) -> Key 
 pub const KEYS: &[Key] = &[
     Key { path: "name", doc: "name of the run and of its output folder", kind: KeyKind::Text },
     number("model.g", "gravity, m/s²", |f| &mut f.model.g),
-    number("model.pole_rate", "Ω, the pole's spin, rad/s", |f| &mut f.model.pole_rate),
+    number("model.pole_rate", "Ω, the pole's spin, rad/s (shorthand for [model.pole] kind = \"constant\")", |f| {
+        &mut f.model.pole_rate
+    }),
+    number("model.hub_offset", "hinge 1's distance from the pole axis, m, on the side of positive θ", |f| {
+        &mut f.model.hub_offset
+    }),
+    Key { path: "model.pole.kind", doc: "constant | ramp | harmonic | expression | free", kind: KeyKind::Text },
+    number(
+        "model.pole.rate",
+        "constant: Ω, rad/s; free: Ω(0), rad/s; expression: Ω(t) as text in t, e.g. \"pi*min(t/5, 1)\"",
+        |f| &mut pole(f).rate,
+    ),
+    number("model.pole.from", "ramp: Ω before the ramp, rad/s", |f| &mut pole(f).from),
+    number("model.pole.to", "ramp: Ω after the ramp, rad/s", |f| &mut pole(f).to),
+    number("model.pole.start", "ramp: when it starts, s", |f| &mut pole(f).start),
+    number("model.pole.end", "ramp: when it ends, s (after start)", |f| &mut pole(f).end),
+    Key { path: "model.pole.shape", doc: "ramp: linear | smooth", kind: KeyKind::Text },
+    number("model.pole.mean", "harmonic: mean Ω, rad/s", |f| &mut pole(f).mean),
+    number("model.pole.amplitude", "harmonic: amplitude of Ω, rad/s", |f| &mut pole(f).amplitude),
+    number("model.pole.frequency", "harmonic: frequency, Hz", |f| &mut pole(f).frequency),
+    number("model.pole.phase", "harmonic: phase, rad", |f| &mut pole(f).phase),
+    number("model.pole.inertia", "free: inertia of the pole and hub about the axis, kg·m² (> 0)", |f| {
+        &mut pole(f).inertia
+    }),
+    Key {
+        path: "model.pole.torque.kind",
+        doc: "free pole's motor: none | constant | speed_control | dc_motor",
+        kind: KeyKind::Text,
+    },
+    number("model.pole.torque.torque", "constant: torque, N·m", |f| &mut torque(f).torque),
+    number("model.pole.torque.gain", "speed_control: gain, N·m·s", |f| &mut torque(f).gain),
+    number("model.pole.torque.target", "speed_control: target Ω, rad/s", |f| &mut torque(f).target),
+    number("model.pole.torque.stall_torque", "dc_motor: torque at Ω = 0, N·m", |f| &mut torque(f).stall_torque),
+    number("model.pole.torque.free_speed", "dc_motor: Ω where the torque vanishes, rad/s", |f| {
+        &mut torque(f).free_speed
+    }),
     number("model.link1.m", "link 1 mass, kg", |f| &mut link1(f).m),
     number("model.link1.l", "link 1 length, m", |f| &mut link1(f).l),
     number("model.link1.a", "link 1 hinge to centre of mass, m (default l/2)", |f| &mut link1(f).a),
@@ -109,6 +152,26 @@ pub const KEYS: &[Key] = &[
 
 fn damping(f: &mut ScenarioFile) -> &mut crate::file::DampingSection {
     f.model.damping.get_or_insert_with(Default::default)
+}
+
+/// `model.pole_rate` is shorthand for `[model.pole] kind = "constant"`: setting a key of one
+/// (by `--set` or a sweep) drops the other, so that the later, more specific setting wins.
+pub fn displace_shorthand(file: &mut ScenarioFile, path: &str) {
+    if path.starts_with("model.pole.") {
+        file.model.pole_rate = None;
+    } else if path == "model.pole_rate" {
+        file.model.pole = None;
+    }
+}
+
+/// The same for a TOML table, before it is read into a file.
+pub fn displace_shorthand_in(table: &mut toml::Table, path: &str) {
+    let Some(toml::Value::Table(model)) = table.get_mut("model") else { return };
+    if path.starts_with("model.pole.") {
+        model.remove("pole_rate");
+    } else if path == "model.pole_rate" {
+        model.remove("pole");
+    }
 }
 
 /// The key at `path`, or an unknown-key error with the nearest valid one.
@@ -168,8 +231,12 @@ pub fn unknown_key(path: &str) -> KeyError {
     match suggest(path) {
         Some(k) => KeyError::new(path, format!("unknown key; did you mean `{k}`?")),
         None => {
-            let all: Vec<&str> = KEYS.iter().map(|k| k.path).collect();
-            KeyError::new(path, format!("unknown key (valid keys: {})", all.join(", ")))
+            // The keys are too many for one line; their tables and the place to look are not.
+            let sections: Vec<&str> = tables();
+            KeyError::new(
+                path,
+                format!("unknown key (keys live in: name, {}; the README lists them all)", sections.join(", ")),
+            )
         }
     }
 }
@@ -207,7 +274,19 @@ mod tests {
 
     #[test]
     fn tables_are_the_prefixes_of_the_keys() {
-        assert_eq!(tables(), ["model", "model.link1", "model.link2", "model.damping", "initial", "simulate"]);
+        assert_eq!(
+            tables(),
+            [
+                "model",
+                "model.pole",
+                "model.pole.torque",
+                "model.link1",
+                "model.link2",
+                "model.damping",
+                "initial",
+                "simulate"
+            ]
+        );
         assert!(is_table("model.link1") && !is_table("model.link1.m") && !is_table("mod"));
     }
 

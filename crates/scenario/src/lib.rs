@@ -17,17 +17,20 @@
 //! ```
 
 mod error;
+pub mod examples;
 pub mod expr;
 pub mod file;
 pub mod keys;
 mod load;
 pub mod presets;
+pub mod rate_expr;
 mod resolve;
 
 use rotpend_core::model::{ModelParams, State};
 use rotpend_core::simulate::RunSpec;
 
 pub use error::{KeyError, Problem, ScenarioError};
+pub use examples::{EXAMPLES, Example};
 use file::{Num, ScenarioFile};
 pub use load::{Source, apply_override, load};
 pub use presets::{PRESETS, Preset};
@@ -74,6 +77,7 @@ impl Scenario {
     pub fn with_numbers(&self, values: &[(&keys::Key, f64)]) -> Result<Scenario, KeyError> {
         let mut file = self.source.clone();
         for (key, v) in values {
+            keys::displace_shorthand(&mut file, key.path);
             let slot = key.slot(&mut file).ok_or_else(|| KeyError::new(key.path, "is not a number"))?;
             *slot = Some(Num(*v));
         }

@@ -3,9 +3,10 @@
 use std::path::Path;
 
 use crate::error::{KeyError, Problem, ScenarioError};
+use crate::examples::{EXAMPLES, Example};
 use crate::expr::{escape_controls, quote};
 use crate::file::ScenarioFile;
-use crate::presets::Preset;
+use crate::presets::{PRESETS, Preset};
 use crate::{Scenario, keys, resolve};
 
 /// Where a scenario comes from.
@@ -24,6 +25,31 @@ pub enum Source<'a> {
     },
     /// One of the report's presets.
     Preset(&'static Preset),
+    /// A named example rig.
+    Example(&'static Example),
+}
+
+impl Source<'static> {
+    /// The preset `--preset` names: a report scenario by number (`3`) or name (`report-03`), or
+    /// an example by name (`spin-up`); the error lists them all.
+    pub fn preset(spec: &str) -> Result<Self, String> {
+        let spec = spec.trim();
+        if let Ok(n) = spec.parse::<u8>() {
+            return Preset::get(n).map(Source::Preset);
+        }
+        if let Some(p) = PRESETS.iter().find(|p| p.name() == spec) {
+            return Ok(Source::Preset(p));
+        }
+        if let Some(e) = Example::get(spec) {
+            return Ok(Source::Example(e));
+        }
+        let names: Vec<&str> = EXAMPLES.iter().map(|e| e.name).collect();
+        Err(format!(
+            "--preset: no preset \"{}\"; give 1 to 10 (the report's scenarios) or one of {}",
+            quote(spec),
+            names.join(", ")
+        ))
+    }
 }
 
 impl Source<'_> {
@@ -32,6 +58,7 @@ impl Source<'_> {
             Source::File(p) => p.display().to_string(),
             Source::Text { label, .. } => label.to_string(),
             Source::Preset(p) => format!("preset {}", p.number),
+            Source::Example(e) => format!("preset {}", e.name),
         }
     }
 }
@@ -49,6 +76,7 @@ pub fn load(source: &Source, overrides: &[(String, String)]) -> Result<Scenario,
         }
         Source::Text { text, name, .. } => (text.to_string(), name.to_string()),
         Source::Preset(p) => (p.to_toml(), p.name()),
+        Source::Example(e) => (e.toml.to_string(), e.name.to_string()),
     };
     let mut table: toml::Table = text.parse().map_err(|e: toml::de::Error| fail(toml_problem(&text, &e)))?;
     for (key, value) in overrides {
@@ -72,9 +100,11 @@ fn toml_problem(text: &str, e: &toml::de::Error) -> Problem {
 }
 
 /// Sets `key` (a dotted path to a known value) to `raw`, read as a TOML value when it is one
-/// (`0.5`, `true`, `[[1, 0], [0, 1]]`) and as a string otherwise (`2*pi`, `joint`).
+/// (`0.5`, `true`, `[[1, 0], [0, 1]]`) and as a string otherwise (`2*pi`, `joint`). Setting a
+/// key of `[model.pole]` drops a `model.pole_rate` shorthand, and the other way round.
 pub fn apply_override(table: &mut toml::Table, key: &str, raw: &str) -> Result<(), KeyError> {
     keys::find(key)?;
+    keys::displace_shorthand_in(table, key);
     let value = format!("v = {raw}")
         .parse::<toml::Table>()
         .ok()

@@ -1,16 +1,20 @@
 //! Resolving a parsed file: defaults filled in, every value validated into core types; and
 //! back, a resolved scenario written out with every value explicit.
 
-use rotpend_core::model::{Damping, Link, ModelParams, State};
+use rotpend_core::model::{Damping, Link, ModelParams, PoleDrive, RampShape, RateProfile, State, TorqueLaw};
 use rotpend_core::ode::{Method, SolverOptions};
 use rotpend_core::simulate::RunSpec;
 
 use crate::Scenario;
 use crate::error::KeyError;
 use crate::file::{
-    DampingKind, DampingSection, InitialSection, IntegratorKind, LinkSection, ModelSection, Num, ScenarioFile,
-    SimulateSection,
+    DampingKind, DampingSection, InitialSection, IntegratorKind, LinkSection, ModelSection, Num, PoleKind, PoleSection,
+    ScenarioFile, SimulateSection, TorqueKind, TorqueSection,
 };
+use crate::rate_expr::RateExpression;
+
+/// Points of `[0, t_end]` at which an expression's Ω(t) and Ω̇(t) are checked to be finite.
+const RATE_CHECKS: u32 = 1000;
 
 /// Default RK4 step when none is given, s.
 pub const DEFAULT_RK4_STEP: f64 = 1e-3;
@@ -57,6 +61,189 @@ fn resolve_damping(section: Option<&DampingSection>) -> Result<Damping, KeyError
             Damping::Matrix(m.map(|row| row.map(|n| n.0)))
         }
     })
+}
+
+/// `(pole_rate, drive)` from `model.pole_rate` or `[model.pole]` (not both).
+fn resolve_pole(m: &ModelSection) -> Result<(f64, PoleDrive), KeyError> {
+    let Some(p) = &m.pole else { return Ok((value(m.pole_rate, 0.0), PoleDrive::Constant)) };
+    if m.pole_rate.is_some() {
+        return Err(KeyError::new(
+            "model.pole_rate",
+            "give either model.pole_rate or [model.pole], not both (pole_rate is shorthand for kind = \"constant\")",
+        ));
+    }
+    let kind = p.kind.unwrap_or_default();
+    let key = |field: &str| format!("model.pole.{field}");
+    let unused = |field: &str, present: bool| -> Result<(), KeyError> {
+        if present {
+            return Err(KeyError::new(key(field), format!("not used by kind = \"{}\"", kind.name())));
+        }
+        Ok(())
+    };
+    let required = |field: &str, n: Option<Num>| {
+        n.map(|n| n.0).ok_or_else(|| KeyError::new(key(field), format!("required when kind = \"{}\"", kind.name())))
+    };
+    let uses = |fields: &[&str]| -> Result<(), KeyError> {
+        let all: [(&str, bool); 12] = [
+            ("rate", p.rate.is_some() || p.rate_expression.is_some()),
+            ("from", p.from.is_some()),
+            ("to", p.to.is_some()),
+            ("start", p.start.is_some()),
+            ("end", p.end.is_some()),
+            ("shape", p.shape.is_some()),
+            ("mean", p.mean.is_some()),
+            ("amplitude", p.amplitude.is_some()),
+            ("frequency", p.frequency.is_some()),
+            ("phase", p.phase.is_some()),
+            ("inertia", p.inertia.is_some()),
+            ("torque", p.torque.is_some()),
+        ];
+        for (field, present) in all {
+            if !fields.contains(&field) {
+                if field == "torque" && present {
+                    return Err(KeyError::new(
+                        "model.pole.torque",
+                        format!(
+                            "a torque law drives a free pole (kind = \"free\"); a {} pole's torque is whatever it takes",
+                            kind.name()
+                        ),
+                    ));
+                }
+                unused(field, present)?;
+            }
+        }
+        Ok(())
+    };
+    let numeric_rate = |p: &PoleSection| -> Result<Option<f64>, KeyError> {
+        match (&p.rate, &p.rate_expression) {
+            (Some(n), _) => Ok(Some(n.0)),
+            (None, Some(text)) => Err(KeyError::new(
+                "model.pole.rate",
+                match crate::expr::evaluate(text) {
+                    Err(why) => format!(
+                        "cannot evaluate \"{}\": {why} (an expression in t needs kind = \"expression\")",
+                        crate::expr::quote(text)
+                    ),
+                    Ok(_) => "must be a number".to_string(),
+                },
+            )),
+            (None, None) => Ok(None),
+        }
+    };
+    Ok(match kind {
+        PoleKind::Constant => {
+            uses(&["rate"])?;
+            (numeric_rate(p)?.unwrap_or(0.0), PoleDrive::Constant)
+        }
+        PoleKind::Ramp => {
+            uses(&["from", "to", "start", "end", "shape"])?;
+            let profile = RateProfile::Ramp {
+                from: value(p.from, 0.0),
+                to: required("to", p.to)?,
+                start: value(p.start, 0.0),
+                end: required("end", p.end)?,
+                shape: p.shape.unwrap_or(RampShape::Linear),
+            };
+            (profile.rate(0.0).0, PoleDrive::Profile(profile))
+        }
+        PoleKind::Harmonic => {
+            uses(&["mean", "amplitude", "frequency", "phase"])?;
+            let profile = RateProfile::Harmonic {
+                mean: value(p.mean, 0.0),
+                amplitude: value(p.amplitude, 0.0),
+                frequency: required("frequency", p.frequency)?,
+                phase: value(p.phase, 0.0),
+            };
+            (profile.rate(0.0).0, PoleDrive::Profile(profile))
+        }
+        PoleKind::Expression => {
+            uses(&["rate"])?;
+            let text = match (&p.rate, &p.rate_expression) {
+                (Some(n), _) => format!("{:?}", n.0),
+                (None, Some(text)) => text.clone(),
+                (None, None) => {
+                    return Err(KeyError::new(
+                        "model.pole.rate",
+                        "required when kind = \"expression\" (an expression in t, e.g. \"pi*min(t/5, 1)\")",
+                    ));
+                }
+            };
+            let compiled = RateExpression::parse(&text).map_err(|why| KeyError::new("model.pole.rate", why))?;
+            let profile = RateProfile::Function(compiled.into_function());
+            (profile.rate(0.0).0, PoleDrive::Profile(profile))
+        }
+        PoleKind::Free => {
+            uses(&["rate", "inertia", "torque"])?;
+            let inertia = required("inertia", p.inertia)?;
+            let torque = resolve_torque(p.torque.as_ref())?;
+            (numeric_rate(p)?.unwrap_or(0.0), PoleDrive::Free { inertia, torque })
+        }
+    })
+}
+
+fn resolve_torque(section: Option<&TorqueSection>) -> Result<TorqueLaw, KeyError> {
+    let s = section.cloned().unwrap_or_default();
+    let kind = s.kind.unwrap_or_default();
+    let key = |field: &str| format!("model.pole.torque.{field}");
+    let all = [
+        ("torque", s.torque),
+        ("gain", s.gain),
+        ("target", s.target),
+        ("stall_torque", s.stall_torque),
+        ("free_speed", s.free_speed),
+    ];
+    let uses = |fields: &[&str]| -> Result<(), KeyError> {
+        for (field, v) in all {
+            if v.is_some() && !fields.contains(&field) {
+                return Err(KeyError::new(key(field), format!("not used by torque kind = \"{}\"", kind.name())));
+            }
+        }
+        Ok(())
+    };
+    let required = |field: &str, n: Option<Num>| {
+        n.map(|n| n.0)
+            .ok_or_else(|| KeyError::new(key(field), format!("required when torque kind = \"{}\"", kind.name())))
+    };
+    Ok(match kind {
+        TorqueKind::None => {
+            uses(&[])?;
+            TorqueLaw::None
+        }
+        TorqueKind::Constant => {
+            uses(&["torque"])?;
+            TorqueLaw::Constant { torque: required("torque", s.torque)? }
+        }
+        TorqueKind::SpeedControl => {
+            uses(&["gain", "target"])?;
+            TorqueLaw::SpeedControl { gain: required("gain", s.gain)?, target: required("target", s.target)? }
+        }
+        TorqueKind::DcMotor => {
+            uses(&["stall_torque", "free_speed"])?;
+            TorqueLaw::DcMotor {
+                stall_torque: required("stall_torque", s.stall_torque)?,
+                free_speed: required("free_speed", s.free_speed)?,
+            }
+        }
+    })
+}
+
+/// An expression's Ω(t) must be finite over the whole run, not only at its start.
+fn check_rate_is_finite(drive: &PoleDrive, t_end: f64) -> Result<(), KeyError> {
+    let PoleDrive::Profile(RateProfile::Function(f)) = drive else { return Ok(()) };
+    for k in 0..=RATE_CHECKS {
+        let t = t_end * f64::from(k) / f64::from(RATE_CHECKS);
+        let (rate, slope) = f.0.rate(t);
+        if !(rate.is_finite() && slope.is_finite()) {
+            return Err(KeyError::new(
+                "model.pole.rate",
+                format!(
+                    "\"{}\" is not finite at t = {t} s (Ω = {rate}, Ω̇ = {slope})",
+                    crate::expr::quote(f.0.describe())
+                ),
+            ));
+        }
+    }
+    Ok(())
 }
 
 fn resolve_initial(i: &InitialSection) -> Result<State, KeyError> {
@@ -116,16 +303,20 @@ pub fn resolve(file: ScenarioFile, default_name: &str) -> Result<Scenario, KeyEr
         ));
     }
     let m = &file.model;
+    let (pole_rate, drive) = resolve_pole(m)?;
     let params = ModelParams {
         link1: resolve_link(m.link1.as_ref(), "link1")?,
         link2: resolve_link(m.link2.as_ref(), "link2")?,
         g: value(m.g, 9.81),
-        pole_rate: value(m.pole_rate, 0.0),
+        pole_rate,
+        drive,
+        hub_offset: value(m.hub_offset, 0.0),
         damping: resolve_damping(m.damping.as_ref())?,
     };
     params.validate().map_err(|e| KeyError::from(e).under("model"))?;
     let initial = resolve_initial(&file.initial)?;
     let spec = resolve_spec(&file.simulate)?;
+    check_rate_is_finite(&params.drive, spec.t_end)?;
     Ok(Scenario { name, params, initial, spec, source: file })
 }
 
@@ -136,6 +327,64 @@ fn link_section(l: &Link) -> LinkSection {
         a: Some(Num(l.a)),
         j: Some(Num(l.j)),
         axial: Some(Num(l.axial)),
+    }
+}
+
+fn pole_section(p: &ModelParams) -> Option<PoleSection> {
+    let n = |x: f64| Some(Num(x));
+    match &p.drive {
+        PoleDrive::Constant => None,
+        PoleDrive::Profile(RateProfile::Ramp { from, to, start, end, shape }) => Some(PoleSection {
+            kind: Some(PoleKind::Ramp),
+            from: n(*from),
+            to: n(*to),
+            start: n(*start),
+            end: n(*end),
+            shape: Some(*shape),
+            ..Default::default()
+        }),
+        PoleDrive::Profile(RateProfile::Harmonic { mean, amplitude, frequency, phase }) => Some(PoleSection {
+            kind: Some(PoleKind::Harmonic),
+            mean: n(*mean),
+            amplitude: n(*amplitude),
+            frequency: n(*frequency),
+            phase: n(*phase),
+            ..Default::default()
+        }),
+        PoleDrive::Profile(RateProfile::Function(f)) => Some(PoleSection {
+            kind: Some(PoleKind::Expression),
+            rate_expression: Some(f.0.describe().to_string()),
+            ..Default::default()
+        }),
+        PoleDrive::Free { inertia, torque } => Some(PoleSection {
+            kind: Some(PoleKind::Free),
+            rate: n(p.pole_rate),
+            inertia: n(*inertia),
+            torque: Some(torque_section(torque)),
+            ..Default::default()
+        }),
+    }
+}
+
+fn torque_section(t: &TorqueLaw) -> TorqueSection {
+    let n = |x: f64| Some(Num(x));
+    match *t {
+        TorqueLaw::None => TorqueSection { kind: Some(TorqueKind::None), ..Default::default() },
+        TorqueLaw::Constant { torque } => {
+            TorqueSection { kind: Some(TorqueKind::Constant), torque: n(torque), ..Default::default() }
+        }
+        TorqueLaw::SpeedControl { gain, target } => TorqueSection {
+            kind: Some(TorqueKind::SpeedControl),
+            gain: n(gain),
+            target: n(target),
+            ..Default::default()
+        },
+        TorqueLaw::DcMotor { stall_torque, free_speed } => TorqueSection {
+            kind: Some(TorqueKind::DcMotor),
+            stall_torque: n(stall_torque),
+            free_speed: n(free_speed),
+            ..Default::default()
+        },
     }
 }
 
@@ -176,7 +425,9 @@ impl Scenario {
             name: Some(self.name.clone()),
             model: ModelSection {
                 g: Some(Num(p.g)),
-                pole_rate: Some(Num(p.pole_rate)),
+                pole_rate: matches!(p.drive, PoleDrive::Constant).then_some(Num(p.pole_rate)),
+                hub_offset: (p.hub_offset != 0.0).then_some(Num(p.hub_offset)),
+                pole: pole_section(p),
                 link1: Some(link_section(&p.link1)),
                 link2: Some(link_section(&p.link2)),
                 damping: Some(damping_section(&p.damping)),

@@ -100,12 +100,19 @@ fn the_key_list_and_the_file_structs_name_the_same_keys() {
             KeyKind::Number(_) => "1.0",
             KeyKind::Count(_) => "7",
             KeyKind::Matrix => "[[1, 0], [0, 1]]",
+            KeyKind::Text if k.path == "model.pole.kind" => "free",
+            KeyKind::Text if k.path == "model.pole.torque.kind" => "dc_motor",
+            KeyKind::Text if k.path == "model.pole.shape" => "smooth",
             KeyKind::Text if k.path.ends_with("kind") => "joint",
             KeyKind::Text if k.path.ends_with("integrator") => "rk4",
             KeyKind::Text => "x",
         };
         rotpend_scenario::apply_override(&mut table, k.path, raw).unwrap();
     }
+    // `--set` of a `[model.pole]` key drops the `model.pole_rate` shorthand (the later setting
+    // wins), so the shorthand goes in by hand: the structs must still know both.
+    assert!(!table["model"].as_table().unwrap().contains_key("pole_rate"));
+    table["model"].as_table_mut().unwrap().insert("pole_rate".into(), toml::Value::Float(1.0));
     let file: ScenarioFile = toml::Value::Table(table).try_into().unwrap();
     // …and every field of the file is in the list.
     let mut paths = Vec::new();

@@ -7,6 +7,8 @@ use std::path::PathBuf;
 use rotpend_core::model::{ModelParams, State};
 use rotpend_render::scene::ViewFrame;
 
+use crate::drive::PoleChange;
+
 /// Simulated time of one [`Action::Step`], s.
 pub const STEP_SECS: f64 = 1.0 / 60.0;
 
@@ -23,14 +25,17 @@ pub enum Action {
     StartFrom(State),
     /// Simulated seconds per wall second.
     SetSpeed(f64),
-    /// Open preset N.
-    LoadPreset(u8),
+    /// Open a preset by the name `--preset` takes: a report scenario (`3`, `report-03`) or an
+    /// example (`motor`).
+    LoadPreset(String),
     /// Look from this frame, with its default camera.
     SetView(ViewFrame),
     /// Run a ghost this many rad away in θ₁, or none.
     SetGhost(Option<f64>),
     /// New model parameters, at once.
     SetParams(ModelParams),
+    /// A change to the pole's drive or the hub offset, at once, through the scenario's keys.
+    SetPole(PoleChange),
     /// Write the current setup as a scenario file.
     Save(PathBuf),
     /// Start recording frames for a GIF.

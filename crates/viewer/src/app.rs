@@ -3,12 +3,13 @@
 //! the status line and the recording; each panel owns only what it alone uses.
 
 use eframe::egui;
-use rotpend_core::model::State;
 use rotpend_render::scene::ViewFrame;
-use rotpend_scenario::{Preset, Scenario, Source};
+use rotpend_render::video::Pose;
+use rotpend_scenario::{Scenario, Source};
 
 use crate::action::{Action, STEP_SECS, Session};
 use crate::controls::Controls;
+use crate::drive;
 use crate::error::ViewerError;
 use crate::files;
 use crate::plots::Plots;
@@ -33,7 +34,7 @@ pub struct ViewerApp {
     /// A message for the status line.
     status: String,
     /// Frames recorded for a GIF, while recording.
-    recording: Option<Vec<(f64, State)>>,
+    recording: Option<Vec<Pose>>,
     controls: Controls,
     view: View3d,
     plots: Plots,
@@ -81,7 +82,7 @@ impl ViewerApp {
             self.status = format!("stopped: {e}");
         }
         if let Some(frames) = self.recording.as_mut() {
-            frames.push((self.sim.t(), self.sim.state()));
+            frames.push(self.sim.pose());
         }
     }
 
@@ -96,16 +97,15 @@ impl ViewerApp {
                 self.status = format!("start set to θ = ({:.4}, {:.4}) rad", s.theta1, s.theta2);
             }
             Action::SetSpeed(v) => self.speed = v,
-            Action::LoadPreset(n) => self.load_preset(n),
+            Action::LoadPreset(name) => self.load_preset(&name),
             Action::SetView(frame) => self.view.set_frame(frame),
             Action::SetGhost(Some(offset)) => self.sim.enable_ghost(offset),
             Action::SetGhost(None) => self.sim.disable_ghost(),
-            Action::SetParams(p) => {
-                self.status = match self.sim.set_params(p) {
-                    Ok(()) => format!("parameters changed at t = {:.2} s", self.sim.t()),
-                    Err(e) => format!("not applied: model.{e}"),
-                }
-            }
+            Action::SetParams(p) => self.set_params(p),
+            Action::SetPole(change) => match drive::apply(&self.base, self.sim.params(), &self.sim.pose(), &change) {
+                Ok(p) => self.set_params(p),
+                Err(e) => self.status = format!("not applied: {e}"),
+            },
             Action::Save(path) => self.status = files::save(&self.sim, &self.base, &path),
             Action::Record => {
                 self.recording = Some(Vec::new());
@@ -119,9 +119,31 @@ impl ViewerApp {
         }
     }
 
-    fn load_preset(&mut self, n: u8) {
-        let loaded = Preset::get(n).and_then(|p| {
-            let s = rotpend_scenario::load(&Source::Preset(p), &[]).map_err(|e| format!("{e:#}"))?;
+    fn set_params(&mut self, p: rotpend_core::model::ModelParams) {
+        self.status = match (self.sim.set_params(p), self.sim.equilibria_rate()) {
+            (Err(e), _) => format!("not applied: {e}"),
+            (Ok(()), None) => format!("parameters changed at t = {:.2} s", self.sim.t()),
+            // The phase portrait's markers follow Ω; say so once, where the drive is changed.
+            (Ok(()), Some(_)) => format!(
+                "parameters changed at t = {:.2} s; Ω varies, so the equilibria shown are those of the pole held at the current Ω",
+                self.sim.t()
+            ),
+        };
+    }
+
+    /// The simulation.
+    pub fn sim(&self) -> &LiveSim {
+        &self.sim
+    }
+
+    /// The status line.
+    pub fn status(&self) -> &str {
+        &self.status
+    }
+
+    fn load_preset(&mut self, name: &str) {
+        let loaded = Source::preset(name).and_then(|source| {
+            let s = rotpend_scenario::load(&source, &[]).map_err(|e| format!("{e:#}"))?;
             let sim = LiveSim::new(&s).map_err(|e| e.to_string())?;
             Ok((s, sim))
         });
@@ -131,7 +153,7 @@ impl ViewerApp {
                 self.controls = Controls::new(&s);
                 self.view.set_title(&s.name);
                 self.base = s;
-                self.status = format!("loaded preset {n}");
+                self.status = format!("loaded preset {name}");
             }
             Err(e) => self.status = e,
         }
@@ -174,5 +196,85 @@ impl eframe::App for ViewerApp {
             plan.frame(ui.ctx());
         }
         ui.ctx().request_repaint();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used)]
+    use super::*;
+    use crate::drive::{DEFAULT_RAMP_SECS, PoleChange};
+    use rotpend_core::model::PoleDrive;
+    use rotpend_scenario::file::{PoleKind, TorqueKind};
+    use rotpend_scenario::{Preset, load};
+
+    fn app(n: u8) -> ViewerApp {
+        ViewerApp::new(load(&Source::Preset(Preset::get(n).unwrap()), &[]).unwrap(), None).unwrap()
+    }
+
+    fn steps(app: &mut ViewerApp, n: usize) {
+        for _ in 0..n {
+            app.apply(Action::Step);
+        }
+    }
+
+    #[test]
+    fn a_drive_change_keeps_the_links_and_the_pole_continuous_and_changes_how_omega_moves() {
+        let mut app = app(3);
+        steps(&mut app, 60);
+        let (before, omega, phi) = (app.sim().state(), app.sim().pole_rate(), app.sim().pole_angle());
+        assert!(app.sim().model().has_constant_rate());
+        app.apply(Action::SetPole(PoleChange::Kind(PoleKind::Ramp)));
+        assert!(app.status().starts_with("parameters changed"), "{}", app.status());
+        assert_eq!((app.sim().state(), app.sim().pole_angle()), (before, phi));
+        assert_eq!(app.sim().pole_rate(), omega);
+        assert!(matches!(app.sim().params().drive, PoleDrive::Profile(_)));
+        // Halfway up the smooth ramp from Ω to 2Ω (2π when at rest).
+        let t0 = app.sim().t();
+        let target = if omega.abs() > 1e-6 { 2.0 * omega } else { std::f64::consts::TAU };
+        while app.sim().t() < t0 + 0.5 * DEFAULT_RAMP_SECS - 1e-9 {
+            app.apply(Action::Step);
+        }
+        let halfway = 0.5 * (omega + target);
+        assert!((app.sim().pole_rate() - halfway).abs() < 1e-3, "Ω = {} vs {halfway}", app.sim().pole_rate());
+        assert!(app.sim().pole_angle() > phi, "the pole keeps turning");
+
+        // A free pole keeps the current Ω, and a constant torque then spins it up.
+        steps(&mut app, 30);
+        let omega = app.sim().pole_rate();
+        app.apply(Action::SetPole(PoleChange::Kind(PoleKind::Free)));
+        assert_eq!(app.sim().pole_rate(), omega);
+        app.apply(Action::SetPole(PoleChange::Torque(TorqueKind::Constant)));
+        let before = app.sim().state();
+        app.apply(Action::SetPole(PoleChange::Number("model.pole.torque.torque", 50.0)));
+        assert_eq!(app.sim().state(), before);
+        steps(&mut app, 60);
+        assert!(app.sim().pole_rate() > omega + 1.0, "τ = 50 N·m spins the pole up: Ω = {}", app.sim().pole_rate());
+    }
+
+    #[test]
+    fn a_bad_drive_number_is_refused_in_the_status_line() {
+        let mut app = app(3);
+        app.apply(Action::SetPole(PoleChange::Kind(PoleKind::Free)));
+        let params = app.sim().params().clone();
+        steps(&mut app, 10);
+        app.apply(Action::SetPole(PoleChange::Number("model.pole.inertia", -1.0)));
+        assert!(app.status().starts_with("not applied: model.pole.inertia"), "{}", app.status());
+        assert_eq!(app.sim().params(), &params);
+        // The same for the offset's key on a ramp that ends before it starts.
+        app.apply(Action::SetPole(PoleChange::Kind(PoleKind::Ramp)));
+        app.apply(Action::SetPole(PoleChange::Number("model.pole.end", -5.0)));
+        assert!(app.status().contains("model.pole.end"), "{}", app.status());
+    }
+
+    #[test]
+    fn the_examples_open_by_name() {
+        let mut app = app(3);
+        app.apply(Action::LoadPreset("motor".into()));
+        assert_eq!(app.status(), "loaded preset motor");
+        assert!(app.sim().model().has_free_pole());
+        app.apply(Action::LoadPreset("no-such".into()));
+        assert!(app.status().contains("no preset"), "{}", app.status());
+        assert!(app.sim().model().has_free_pole(), "a failed load keeps the run");
     }
 }

@@ -1,5 +1,5 @@
-//! The left panel: playback, presets, the view, parameters, the start, equilibria, saving and
-//! recording. It reads the simulation and the session and returns what to change.
+//! The left panel: playback, presets, the view, the pole, parameters, the start, equilibria,
+//! saving and recording. It reads the simulation and the session and returns what to change.
 
 use std::ops::RangeInclusive;
 use std::path::PathBuf;
@@ -8,20 +8,19 @@ use eframe::egui;
 use rotpend_core::analysis::equilibria::Equilibrium;
 use rotpend_core::model::{Damping, Link, ModelParams, State};
 use rotpend_render::scene::ViewFrame;
-use rotpend_scenario::{PRESETS, Scenario};
+use rotpend_scenario::{EXAMPLES, PRESETS, Scenario};
 
 use crate::action::{Action, Session};
+use crate::pole_panel::PolePanel;
 use crate::simulation::{GHOST_OFFSET, LiveSim};
 
 /// Perturbation of a start placed on an equilibrium, rad.
 const EQUILIBRIUM_KICK: f64 = 1e-3;
-/// rad/s per rpm.
-const RPM: f64 = std::f64::consts::PI / 30.0;
 
 /// The panel's own values: the ones nothing else reads until an action carries them.
 pub struct Controls {
-    /// The preset shown in the chooser (0 for none).
-    preset: u8,
+    /// The preset shown in the chooser, by the name `--preset` takes ("" for none).
+    preset: String,
     /// Separation of a ghost switched on, rad.
     ghost_offset: f64,
     /// Index of the equilibrium chosen in the list.
@@ -30,18 +29,22 @@ pub struct Controls {
     save_path: String,
     /// Where the recording goes.
     gif_path: String,
+    /// The pole's section.
+    pole: PolePanel,
 }
 
 impl Controls {
     /// The panel for a window opened on `s`.
     pub fn new(s: &Scenario) -> Self {
-        let preset = PRESETS.iter().find(|p| p.name() == s.name).map_or(0, |p| p.number);
+        let report = PRESETS.iter().find(|p| p.name() == s.name).map(|p| p.number.to_string());
+        let example = EXAMPLES.iter().find(|e| e.name == s.name).map(|e| e.name.to_string());
         Self {
-            preset,
+            preset: report.or(example).unwrap_or_default(),
             ghost_offset: GHOST_OFFSET,
             chosen_equilibrium: 0,
             save_path: format!("out/{}-viewer.toml", s.name),
             gif_path: format!("out/{}-viewer.gif", s.name),
+            pole: PolePanel::default(),
         }
     }
 
@@ -54,6 +57,8 @@ impl Controls {
         ui.separator();
         self.view_ui(ui, sim, session, &mut actions);
         ui.separator();
+        self.pole.ui(ui, sim, &mut actions);
+        ui.separator();
         if let Some(p) = model_ui(ui, sim.params()) {
             actions.push(Action::SetParams(p));
         }
@@ -62,22 +67,30 @@ impl Controls {
             actions.push(Action::StartFrom(s));
         }
         ui.separator();
-        self.equilibria_ui(ui, sim.equilibria(), &mut actions);
+        self.equilibria_ui(ui, sim.equilibria(), sim.equilibria_rate(), &mut actions);
         ui.separator();
         self.files_ui(ui, session, &mut actions);
         actions
     }
 
     fn preset_ui(&mut self, ui: &mut egui::Ui, actions: &mut Vec<Action>) {
-        let shown = if self.preset == 0 { "custom".to_string() } else { format!("report-{:02}", self.preset) };
-        let before = self.preset;
+        let shown = match self.preset.parse::<u8>() {
+            Ok(n) => format!("report-{n:02}"),
+            Err(_) if self.preset.is_empty() => "custom".to_string(),
+            Err(_) => self.preset.clone(),
+        };
+        let before = self.preset.clone();
         egui::ComboBox::from_label("preset").selected_text(shown).show_ui(ui, |ui| {
             for p in &PRESETS {
-                ui.selectable_value(&mut self.preset, p.number, p.describe());
+                ui.selectable_value(&mut self.preset, p.number.to_string(), p.describe());
+            }
+            ui.separator();
+            for e in &EXAMPLES {
+                ui.selectable_value(&mut self.preset, e.name.to_string(), format!("{}: {}", e.name, e.summary));
             }
         });
-        if self.preset != before && self.preset != 0 {
-            actions.push(Action::LoadPreset(self.preset));
+        if self.preset != before && !self.preset.is_empty() {
+            actions.push(Action::LoadPreset(self.preset.clone()));
         }
     }
 
@@ -99,8 +112,19 @@ impl Controls {
         });
     }
 
-    fn equilibria_ui(&mut self, ui: &mut egui::Ui, eqs: &[Equilibrium], actions: &mut Vec<Action>) {
-        ui.label(format!("{} equilibria at these parameters", eqs.len()));
+    /// The equilibria: of these parameters, or with the pole held at `frozen_rate` (rad/s) when Ω
+    /// varies, where no relative equilibrium of the rig itself exists.
+    fn equilibria_ui(
+        &mut self,
+        ui: &mut egui::Ui,
+        eqs: &[Equilibrium],
+        frozen_rate: Option<f64>,
+        actions: &mut Vec<Action>,
+    ) {
+        match frozen_rate {
+            None => ui.label(format!("{} equilibria at these parameters", eqs.len())),
+            Some(w) => ui.label(format!("{} equilibria with the pole held at Ω = {w:.2} rad/s", eqs.len())),
+        };
         let chosen = self.chosen_equilibrium.min(eqs.len().saturating_sub(1));
         let describe = |e: &Equilibrium, digits: usize| {
             format!("({:.digits$}, {:.digits$}) {}", e.theta1, e.theta2, e.kind.name())
@@ -140,7 +164,11 @@ impl Controls {
 
 /// Time, energy, play/pause, step, restart and speed.
 fn playback_ui(ui: &mut egui::Ui, sim: &LiveSim, session: &Session, actions: &mut Vec<Action>) {
-    ui.label(format!("t = {:.2} s   h = {:.6} J", sim.t(), sim.energies().jacobi));
+    // h is conserved only at a constant Ω; when Ω varies, E is shown instead.
+    match sim.jacobi() {
+        Some(h) => ui.label(format!("t = {:.2} s   h = {h:.6} J", sim.t())),
+        None => ui.label(format!("t = {:.2} s   E = {:.6} J", sim.t(), sim.energies().energy)),
+    };
     ui.horizontal(|ui| {
         if ui.button(if session.playing { "pause" } else { "play" }).clicked() {
             actions.push(Action::Play(!session.playing));
@@ -159,7 +187,14 @@ fn playback_ui(ui: &mut egui::Ui, sim: &LiveSim, session: &Session, actions: &mu
 }
 
 /// A labelled number field; true when it changed.
-fn number(ui: &mut egui::Ui, label: &str, value: &mut f64, speed: f64, range: RangeInclusive<f64>, unit: &str) -> bool {
+pub(crate) fn number(
+    ui: &mut egui::Ui,
+    label: &str,
+    value: &mut f64,
+    speed: f64,
+    range: RangeInclusive<f64>,
+    unit: &str,
+) -> bool {
     ui.horizontal(|ui| {
         ui.label(label);
         ui.add(egui::DragValue::new(value).speed(speed).range(range).suffix(unit).max_decimals(6)).changed()
@@ -170,9 +205,7 @@ fn number(ui: &mut egui::Ui, label: &str, value: &mut f64, speed: f64, range: Ra
 /// The model's parameters, edited in a copy: the new parameters when any changed.
 fn model_ui(ui: &mut egui::Ui, params: &ModelParams) -> Option<ModelParams> {
     ui.label("model (changes apply at once)");
-    let mut p = *params;
-    ui.add(egui::Slider::new(&mut p.pole_rate, -15.0..=15.0).text("Ω rad/s"));
-    ui.label(format!("  = {:.2} rpm", p.pole_rate / RPM));
+    let mut p = params.clone();
     number(ui, "g", &mut p.g, 0.01, 0.0..=100.0, " m/s²");
     p.damping = damping_ui(ui, p.damping);
     link_ui(ui, "link 1", &mut p.link1);

@@ -3,8 +3,8 @@
 
 use std::path::Path;
 
-use rotpend_core::model::{Model, State};
-use rotpend_render::video::{self, VideoFormat, VideoOptions};
+use rotpend_core::model::Model;
+use rotpend_render::video::{self, Pose, VideoFormat, VideoOptions};
 use rotpend_scenario::Scenario;
 
 use crate::simulation::LiveSim;
@@ -23,7 +23,11 @@ fn make_parent(path: &Path) -> Result<(), String> {
 /// reset or parameter change.
 pub fn save(sim: &LiveSim, base: &Scenario, path: &Path) -> String {
     let name = path.file_stem().map_or("viewer".into(), |s| s.to_string_lossy().into_owned());
-    let text = match sim.to_scenario(&name, base).to_toml() {
+    let scenario = match sim.to_scenario(&name, base) {
+        Ok(s) => s,
+        Err(e) => return format!("not saved: {e}"),
+    };
+    let text = match scenario.to_toml() {
         Ok(t) => t,
         Err(e) => return format!("not saved: {e:#}"),
     };
@@ -45,16 +49,15 @@ pub struct Playback {
     pub view: rotpend_render::scene::ViewFrame,
 }
 
-/// Writes recorded `(t, state)` frames to `path` as a GIF at 30 fps, keeping the frames nearest
-/// to each 1/30 s of wall time.
-pub fn write_recording(model: &Model, title: &str, frames: &[(f64, State)], playback: Playback, path: &Path) -> String {
+/// Writes recorded frames (the pose at each) to `path` as a GIF at 30 fps, keeping the frames
+/// nearest to each 1/30 s of wall time.
+pub fn write_recording(model: &Model, title: &str, frames: &[Pose], playback: Playback, path: &Path) -> String {
     if frames.len() < 2 {
         return "nothing recorded".into();
     }
-    let span = frames[frames.len() - 1].0 - frames[0].0;
+    let span = frames[frames.len() - 1].t - frames[0].t;
     let wanted = ((span / playback.speed * RECORDING_FPS).floor() as usize).max(1) + 1;
-    let picked: Vec<(f64, State)> =
-        (0..wanted).map(|k| frames[(k * (frames.len() - 1)) / (wanted - 1).max(1)]).collect();
+    let picked: Vec<Pose> = (0..wanted).map(|k| frames[(k * (frames.len() - 1)) / (wanted - 1).max(1)]).collect();
     let opts = VideoOptions {
         format: VideoFormat::Gif,
         view: playback.view,
@@ -68,5 +71,33 @@ pub fn write_recording(model: &Model, title: &str, frames: &[(f64, State)], play
     match video::write_gif(model, title, &picked, &opts, path) {
         Ok(info) => format!("wrote {} ({} frames)", path.display(), info.frames),
         Err(e) => format!("not written: {e:#}"),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used)]
+    use super::*;
+    use rotpend_scenario::{Source, load};
+
+    #[test]
+    fn a_recording_of_a_turning_free_pole_writes_its_poses() {
+        let s = load(&Source::preset("motor").unwrap(), &[]).unwrap();
+        let mut sim = LiveSim::new(&s).unwrap();
+        let mut frames = vec![sim.pose()];
+        for _ in 0..20 {
+            sim.advance_by(1.0 / 30.0).unwrap();
+            frames.push(sim.pose());
+        }
+        assert!(frames.last().unwrap().pole_angle > 0.0, "the motor turns the pole");
+        let dir = std::env::temp_dir().join(format!("rotpend-viewer-gif-{}", std::process::id()));
+        let path = dir.join("motor.gif");
+        let playback = Playback { speed: 1.0, view: rotpend_render::scene::ViewFrame::World };
+        let status = write_recording(sim.model(), "motor", &frames, playback, &path);
+        let written = std::fs::metadata(&path).map(|m| m.len()).unwrap_or(0);
+        std::fs::remove_dir_all(&dir).unwrap();
+        assert!(status.starts_with("wrote") && status.contains("(21 frames)"), "{status}");
+        assert!(written > 1000, "{written} bytes");
+        assert_eq!(write_recording(sim.model(), "motor", &frames[..1], playback, &path), "nothing recorded");
     }
 }

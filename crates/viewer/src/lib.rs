@@ -6,6 +6,8 @@
 //!
 //! - [`simulation::LiveSim`]: the live simulation; it owns no GUI types and is tested without
 //!   a window.
+//! - [`drive`]: changes to the pole's drive and the hub offset, made through the scenario's
+//!   keys.
 //! - [`app::ViewerApp`]: the window. Its panels (controls, plots, the 3-D view) are structs with
 //!   a `ui` function that returns [`action::Action`]s; the window applies them.
 //!
@@ -21,10 +23,13 @@
 pub mod action;
 pub mod app;
 mod controls;
+pub mod drive;
 pub mod error;
 mod files;
+mod integrator;
 pub mod paint_egui;
 mod plots;
+mod pole_panel;
 mod shots;
 pub mod simulation;
 mod view3d;

@@ -187,11 +187,11 @@ mod tests {
         // The view and state of the animation's tip-pixel test, where nothing hides the bob.
         let model = ModelParams { pole_rate: std::f64::consts::PI, ..ModelParams::default() }.validate().unwrap();
         let view = ViewSpec { frame: ViewFrame::World, azimuth: 0.6, elevation: 0.26, width: 320, height: 320 };
-        let renderer = SceneRenderer::new(model, view, "test");
+        let renderer = SceneRenderer::new(model.clone(), view, "test");
         let scene = renderer.scene();
         let (s, t) = (State { theta1: 0.9, theta2: -0.4, ..State::default() }, 0.37);
-        let list = scene.build(&FrameContent::new(s, Overlay { t, jacobi: 0.0 }, &[]));
-        let tip = scene.camera().project(scene.view_positions(t, &s).tip);
+        let list = scene.build(&FrameContent::new(s, Overlay::constant_rate(&model, t, &s), &[]));
+        let tip = scene.camera().project(scene.view_positions(model.pole_rate() * t, &s).tip);
 
         // tiny-skia: the bob's red at the tip.
         let mut pixmap = renderer.new_pixmap();

@@ -1,4 +1,6 @@
-//! The right panel: linked live plots with a time cursor, parameter changes marked.
+//! The right panel: linked live plots with a time cursor, parameter changes marked: the angles,
+//! the rates, the energies, the pole (Ω, τ and L_z, shown for every drive: at a constant rate τ
+//! is the motor's torque that holds it), the ghost's distance when one runs, and a phase portrait.
 
 use eframe::egui::{self, Color32};
 use egui_plot::{Legend, Line, LineStyle, Plot, PlotPoints, Points, VLine};
@@ -41,7 +43,7 @@ fn wrap(x: f64) -> f64 {
 impl Plots {
     /// Draws the plots; they change nothing else, so no action comes back.
     pub fn ui(&mut self, ui: &mut egui::Ui, sim: &LiveSim) -> Vec<Action> {
-        let rows = if sim.has_ghost() { 5.0 } else { 4.0 };
+        let rows = if sim.has_ghost() { 6.0 } else { 5.0 };
         let height = ((ui.available_height() - 40.0) / rows).max(80.0);
         time_plots(ui, sim, height);
         ui.horizontal(|ui| {
@@ -102,7 +104,16 @@ fn time_plots(ui: &mut egui::Ui, sim: &LiveSim, height: f32) {
         p.line(Line::new("T", series(&|s| s.energies.kinetic)).color(C1));
         p.line(Line::new("V", series(&|s| s.energies.potential)).color(C2));
         p.line(Line::new("E", series(&|s| s.energies.energy)).color(C3));
-        p.line(Line::new("h", series(&|s| s.energies.jacobi)).color(C4).width(2.0));
+        // h is conserved only at a constant Ω; when Ω varies it means nothing.
+        if sim.model().has_constant_rate() {
+            p.line(Line::new("h", series(&|s| s.energies.jacobi)).color(C4).width(2.0));
+        }
+        marks(p);
+    });
+    time_plot("pole").y_axis_label("pole").show(ui, |p| {
+        p.line(Line::new("Ω (rad/s)", series(&|s| s.pole_rate)).color(C1));
+        p.line(Line::new("τ (N·m)", series(&|s| s.torque)).color(C2));
+        p.line(Line::new("L_z (kg·m²/s)", series(&|s| s.angular_momentum)).color(C3));
         marks(p);
     });
     if sim.has_ghost() {
@@ -149,7 +160,10 @@ fn phase_plot(ui: &mut egui::Ui, sim: &LiveSim, phase: Phase, height: f32) {
             sim.equilibria().iter().partition(|e| e.kind == EquilibriumKind::Stable);
         let stable: Vec<[f64; 2]> = stable.into_iter().map(at).collect();
         let unstable: Vec<[f64; 2]> = unstable.into_iter().map(at).collect();
-        p.points(Points::new("stable equilibria", stable).radius(5.0).filled(true).color(C3));
-        p.points(Points::new("unstable equilibria", unstable).radius(5.0).filled(false).color(C4));
+        // With a varying drive the markers are those of the pole held at the current Ω.
+        // (A fixed name, so that hiding them in the legend lasts while Ω moves.)
+        let of = if sim.equilibria_rate().is_some() { " at the current Ω" } else { "" };
+        p.points(Points::new(format!("stable equilibria{of}"), stable).radius(5.0).filled(true).color(C3));
+        p.points(Points::new(format!("unstable equilibria{of}"), unstable).radius(5.0).filled(false).color(C4));
     });
 }

@@ -1,19 +1,22 @@
 //! The live simulation behind the viewer. It owns no GUI types: the window only asks it to move
-//! to a time and reads states, energies and history from it.
+//! to a time and reads states, energies, the pole and history from it.
 //!
 //! The integrator steps on its own schedule (never shortened for frames); the state shown at a
 //! frame is read from the dense output at the frame's time, so a slow frame never makes the
-//! physics coarser.
+//! physics coarser. A constant pole rate integrates the links alone; any other drive integrates
+//! the links with the pole's angle φ and rate Ω (`WithPole`, in `integrator.rs`).
 
 use std::collections::VecDeque;
 
 use rotpend_core::analysis::end_state::{EndState, Motion, classify_end};
 use rotpend_core::analysis::equilibria::{Equilibrium, find_all};
-use rotpend_core::model::{Energies, Model, ModelParams, ParamError, State};
-use rotpend_core::ode::{SolveError, Solver, SolverOptions};
-use rotpend_scenario::Scenario;
+use rotpend_core::model::{Energies, Model, ModelParams, State};
+use rotpend_core::ode::{SolveError, SolverOptions};
+use rotpend_render::video::Pose;
+use rotpend_scenario::{KeyError, Scenario};
 
 use crate::error::ViewerError;
+use crate::integrator::LiveSolver;
 
 /// Interval of the plotted history, s of simulated time.
 pub const HISTORY_DT: f64 = 1.0 / 120.0;
@@ -21,6 +24,10 @@ pub const HISTORY_DT: f64 = 1.0 / 120.0;
 pub const HISTORY_SECS: f64 = 60.0;
 /// Default separation of the ghost pendulum, rad.
 pub const GHOST_OFFSET: f64 = 1e-9;
+/// Change of Ω, rad/s, after which the equilibria of a varying drive (those of the rig frozen at
+/// the current Ω) are found again: finer than the phase portrait shows, coarse enough that a
+/// ramp does not search every frame.
+pub const EQUILIBRIA_RATE_STEP: f64 = 0.02;
 
 /// One plotted sample.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -29,8 +36,17 @@ pub struct HistorySample {
     pub t: f64,
     /// The state.
     pub state: State,
-    /// J.
+    /// J, with the pole turning at `pole_rate`.
     pub energies: Energies,
+    /// φ, rad.
+    pub pole_angle: f64,
+    /// Ω, rad/s.
+    pub pole_rate: f64,
+    /// τ, the torque on the pole, N·m (PHYSICS §10: the motor's law on a free pole, what a
+    /// prescribed drive needs otherwise).
+    pub torque: f64,
+    /// L_z = (Ip + Izz) Ω, the angular momentum about the pole axis, kg·m²/s.
+    pub angular_momentum: f64,
     /// Distance of the ghost in state space, if a ghost runs.
     pub ghost_distance: Option<f64>,
 }
@@ -42,6 +58,10 @@ pub struct Segment {
     pub t0: f64,
     /// State at `t0`.
     pub start: State,
+    /// φ at `t0`, rad (a saved segment starts again at φ = 0).
+    pub pole_angle: f64,
+    /// Ω at `t0`, rad/s (a free pole's initial rate when saved).
+    pub pole_rate: f64,
 }
 
 /// The simulation.
@@ -49,18 +69,22 @@ pub struct LiveSim {
     params: ModelParams,
     model: Model,
     options: SolverOptions,
-    solver: Solver<Model, 4>,
-    ghost: Option<Solver<Model, 4>>,
-    t: f64,
-    state: State,
+    solver: LiveSolver,
+    ghost: Option<LiveSolver>,
+    /// The time, state and pole shown now.
+    pose: Pose,
     /// The state at t = 0 of this run: where a reset returns to.
     start: State,
-    ghost_state: Option<State>,
+    ghost_pose: Option<Pose>,
     segment: Segment,
     history: VecDeque<HistorySample>,
     next_sample: u64,
     changes: Vec<f64>,
     equilibria: Vec<Equilibrium>,
+    /// The constant-rate model the equilibria and the end state are of: the model itself, or for
+    /// a varying drive the rig frozen at Ω = `frozen_rate`.
+    frozen: Model,
+    frozen_rate: f64,
 }
 
 impl LiveSim {
@@ -68,36 +92,64 @@ impl LiveSim {
     pub fn new(scenario: &Scenario) -> Result<Self, ViewerError> {
         let model = scenario.params.validate()?;
         let options = scenario.spec.solver;
-        let solver = Solver::new(model, 0.0, scenario.initial.to_array(), f64::INFINITY, options)?;
+        let pose = LiveSolver::start_pose(&model, scenario.initial);
+        let solver = LiveSolver::new(&model, &pose, options)?;
         let mut sim = Self {
-            params: scenario.params,
+            params: scenario.params.clone(),
+            frozen: model.clone(),
+            frozen_rate: pose.pole_rate,
+            equilibria: Vec::new(),
             model,
             options,
             solver,
             ghost: None,
-            t: 0.0,
-            state: scenario.initial,
+            pose,
             start: scenario.initial,
-            ghost_state: None,
-            segment: Segment { t0: 0.0, start: scenario.initial },
+            ghost_pose: None,
+            segment: Segment { t0: 0.0, start: scenario.initial, pole_angle: 0.0, pole_rate: pose.pole_rate },
             history: VecDeque::new(),
             next_sample: 0,
             changes: Vec::new(),
-            equilibria: find_all(&model),
         };
-        sim.record(0.0, scenario.initial);
+        sim.refresh_equilibria(true);
+        sim.record(&pose);
         sim.next_sample = 1;
         Ok(sim)
     }
 
     /// Current time, s.
     pub fn t(&self) -> f64 {
-        self.t
+        self.pose.t
     }
 
     /// Current state.
     pub fn state(&self) -> State {
-        self.state
+        self.pose.state
+    }
+
+    /// The current time, state, pole angle φ and rate Ω.
+    pub fn pose(&self) -> Pose {
+        self.pose
+    }
+
+    /// φ, rad: the pole's angle now (Ω t for a constant rate never changed).
+    pub fn pole_angle(&self) -> f64 {
+        self.pose.pole_angle
+    }
+
+    /// Ω, rad/s: the pole's rate now.
+    pub fn pole_rate(&self) -> f64 {
+        self.pose.pole_rate
+    }
+
+    /// τ, N·m: the torque on the pole now (see [`HistorySample::torque`]).
+    pub fn torque(&self) -> f64 {
+        self.model.drive_torque(self.pose.t, &self.pose.state, self.pose.pole_rate)
+    }
+
+    /// L_z, kg·m²/s: the angular momentum about the pole axis now.
+    pub fn angular_momentum(&self) -> f64 {
+        self.model.angular_momentum(&self.pose.state, self.pose.pole_rate)
     }
 
     /// The state at t = 0 of this run, where [`LiveSim::restart`] returns to.
@@ -107,12 +159,13 @@ impl LiveSim {
 
     /// The ghost's state, if a ghost runs.
     pub fn ghost_state(&self) -> Option<State> {
-        self.ghost_state
+        self.ghost_pose.map(|p| p.state)
     }
 
-    /// How the pendulum stands now, by the core's end-state classifier.
+    /// How the pendulum stands now, by the core's end-state classifier (against the rig frozen
+    /// at the current Ω when Ω varies).
     pub fn end_state(&self) -> EndState {
-        classify_end(self.model(), &self.state())
+        classify_end(&self.frozen, &self.state())
     }
 
     /// How the pendulum stands now, for the status line: at rest on, settling onto, or moving
@@ -124,7 +177,11 @@ impl LiveSim {
             (motion, Some(n)) => {
                 let how = if motion == Motion::AtRest { "at rest on" } else { "settling onto" };
                 let eq = n.equilibrium;
-                format!("{how} the {} equilibrium ({:.4}, {:.4}) rad", eq.kind.name(), eq.theta1, eq.theta2)
+                let of = match self.equilibria_rate() {
+                    Some(w) => format!(" (of Ω frozen at {w:.3} rad/s)"),
+                    None => String::new(),
+                };
+                format!("{how} the {} equilibrium ({:.4}, {:.4}) rad{of}", eq.kind.name(), eq.theta1, eq.theta2)
             }
         }
     }
@@ -144,9 +201,14 @@ impl LiveSim {
         &self.options
     }
 
-    /// Energies of the current state.
+    /// Energies of the current state, with the pole turning at the current Ω.
     pub fn energies(&self) -> Energies {
-        self.model.energies(&self.state)
+        self.model.energies_at(&self.pose.state, self.pose.pole_rate)
+    }
+
+    /// The Jacobi integral now, J; `None` when Ω varies (it means nothing then).
+    pub fn jacobi(&self) -> Option<f64> {
+        self.model.has_constant_rate().then(|| self.energies().jacobi)
     }
 
     /// The plotted history, oldest first.
@@ -159,9 +221,16 @@ impl LiveSim {
         &self.changes
     }
 
-    /// Relative equilibria of the current parameters.
+    /// Relative equilibria: of the current parameters at a constant rate, of the rig frozen at
+    /// [`LiveSim::equilibria_rate`] when Ω varies.
     pub fn equilibria(&self) -> &[Equilibrium] {
         &self.equilibria
+    }
+
+    /// The Ω, rad/s, the equilibria are those of when the drive is not constant (they are found
+    /// again once Ω has moved by [`EQUILIBRIA_RATE_STEP`]); `None` for a constant rate.
+    pub fn equilibria_rate(&self) -> Option<f64> {
+        (!self.model.has_constant_rate()).then_some(self.frozen_rate)
     }
 
     /// The current segment.
@@ -169,23 +238,40 @@ impl LiveSim {
         self.segment
     }
 
+    /// Finds the equilibria again: for a constant rate when `force`d (new parameters), for a
+    /// varying drive also when Ω has moved by [`EQUILIBRIA_RATE_STEP`] since.
+    fn refresh_equilibria(&mut self, force: bool) {
+        let omega = self.pose.pole_rate;
+        if self.model.has_constant_rate() {
+            if force {
+                self.frozen = self.model.clone();
+                self.frozen_rate = omega;
+                self.equilibria = find_all(&self.frozen);
+            }
+        } else if force || (omega - self.frozen_rate).abs() >= EQUILIBRIA_RATE_STEP {
+            self.frozen = self.model.frozen_at(omega);
+            self.frozen_rate = omega;
+            self.equilibria = find_all(&self.frozen);
+        }
+    }
+
     /// Moves the shown time forward by `dt` (s of simulated time).
     pub fn advance_by(&mut self, dt: f64) -> Result<(), SolveError> {
         if !(dt > 0.0) {
             return Ok(());
         }
-        let target = self.t + dt;
+        let target = self.pose.t + dt;
         while self.solver.t() < target {
             // Samples left in the current step, before it is replaced by the next.
             self.sample_through(self.solver.t())?;
             self.solver.step()?;
         }
         self.sample_through(target)?;
-        self.state = State::from_array(&self.solver.interpolate(target)?);
+        self.pose = self.solver.interpolate(target)?;
         if let Some(g) = self.ghost.as_mut() {
-            self.ghost_state = Some(State::from_array(&g.advance_to(target)?));
+            self.ghost_pose = Some(g.advance_to(target)?);
         }
-        self.t = target;
+        self.refresh_equilibria(false);
         Ok(())
     }
 
@@ -201,39 +287,52 @@ impl LiveSim {
                 }
                 return Ok(());
             }
-            let s = State::from_array(&self.solver.interpolate(ts)?);
-            self.record(ts, s);
+            let pose = self.solver.interpolate(ts)?;
+            self.record(&pose);
             self.next_sample += 1;
         }
     }
 
-    fn record(&mut self, t: f64, s: State) {
+    fn record(&mut self, p: &Pose) {
         let ghost_distance = self.ghost.as_ref().map(|g| {
-            let gs = g.y();
-            let a = s.to_array();
+            let (gs, a) = (g.links().to_array(), p.state.to_array());
             (0..4).map(|k| (gs[k] - a[k]).powi(2)).sum::<f64>().sqrt()
         });
-        self.history.push_back(HistorySample { t, state: s, energies: self.model.energies(&s), ghost_distance });
+        let (s, omega) = (&p.state, p.pole_rate);
+        self.history.push_back(HistorySample {
+            t: p.t,
+            state: *s,
+            energies: self.model.energies_at(s, omega),
+            pole_angle: p.pole_angle,
+            pole_rate: omega,
+            torque: self.model.drive_torque(p.t, s, omega),
+            angular_momentum: self.model.angular_momentum(s, omega),
+            ghost_distance,
+        });
         while self.history.len() > (HISTORY_SECS / HISTORY_DT) as usize {
             self.history.pop_front();
         }
     }
 
-    /// Changes the parameters at once, keeping the state; a new segment starts here.
-    pub fn set_params(&mut self, params: ModelParams) -> Result<(), ParamError> {
+    /// Changes the parameters at once, keeping the state and the pole's angle (and a free pole's
+    /// rate; a prescribed drive's rate is its own Ω(t)); a new segment starts here.
+    pub fn set_params(&mut self, params: ModelParams) -> Result<(), ViewerError> {
         let model = params.validate()?;
+        let mut solver = LiveSolver::new(&model, &self.pose, self.options)?;
+        let t = self.pose.t;
+        let pose = solver.interpolate(t)?;
+        let ghost = match self.ghost_pose {
+            Some(g) => Some(LiveSolver::new(&model, &g, self.options)?),
+            None => None,
+        };
         self.params = params;
         self.model = model;
-        self.equilibria = find_all(&model);
-        self.solver.modify_system(|m| *m = model);
-        // modify_system restarts at the solver's time; restart at the shown time instead.
-        self.solver.restart(self.t, self.state.to_array());
-        if let (Some(g), Some(gs)) = (self.ghost.as_mut(), self.ghost_state) {
-            g.modify_system(|m| *m = model);
-            g.restart(self.t, gs.to_array());
-        }
-        self.segment = Segment { t0: self.t, start: self.state };
-        self.changes.push(self.t);
+        self.solver = solver;
+        self.pose = pose;
+        self.ghost = ghost;
+        self.refresh_equilibria(true);
+        self.segment = Segment { t0: t, start: pose.state, pole_angle: pose.pole_angle, pole_rate: pose.pole_rate };
+        self.changes.push(t);
         Ok(())
     }
 
@@ -244,32 +343,36 @@ impl LiveSim {
 
     /// Starts again from `start` at t = 0 (history cleared); `start` becomes this run's start.
     pub fn reset(&mut self, start: State) {
-        self.t = 0.0;
-        self.state = start;
+        let pose = LiveSolver::start_pose(&self.model, start);
+        // The model was valid when the simulation started with it, so only a non-finite start
+        // can fail; keep the old run then.
+        let Ok(solver) = LiveSolver::new(&self.model, &pose, self.options) else { return };
+        self.solver = solver;
+        self.pose = pose;
         self.start = start;
-        self.solver.restart(0.0, start.to_array());
         self.history.clear();
         self.changes.clear();
-        self.segment = Segment { t0: 0.0, start };
+        self.segment = Segment { t0: 0.0, start, pole_angle: 0.0, pole_rate: pose.pole_rate };
         if self.ghost.is_some() {
             self.enable_ghost(GHOST_OFFSET);
         }
-        self.record(0.0, start);
+        self.refresh_equilibria(true);
+        self.record(&pose);
         self.next_sample = 1;
     }
 
     /// Starts a ghost pendulum `offset` rad away (in θ₁) from the current state.
     pub fn enable_ghost(&mut self, offset: f64) {
-        let mut g = self.state;
-        g.theta1 += offset;
-        self.ghost = Solver::new(self.model, self.t, g.to_array(), f64::INFINITY, self.options).ok();
-        self.ghost_state = Some(g);
+        let mut g = self.pose;
+        g.state.theta1 += offset;
+        self.ghost = LiveSolver::new(&self.model, &g, self.options).ok();
+        self.ghost_pose = self.ghost.is_some().then_some(g);
     }
 
     /// Stops the ghost.
     pub fn disable_ghost(&mut self) {
         self.ghost = None;
-        self.ghost_state = None;
+        self.ghost_pose = None;
     }
 
     /// Whether a ghost runs.
@@ -278,17 +381,19 @@ impl LiveSim {
     }
 
     /// The current setup as a scenario: the parameters, the segment's start, the integrator, and
-    /// `t_end` = the time run since the segment began.
-    pub fn to_scenario(&self, name: &str, base: &Scenario) -> Scenario {
+    /// `t_end` = the time run since the segment began. Run from t = 0, it reproduces the segment:
+    /// a prescribed drive is shifted in time by the segment's start, a free pole starts at the
+    /// segment's Ω.
+    pub fn to_scenario(&self, name: &str, base: &Scenario) -> Result<Scenario, KeyError> {
         let mut s = base.clone();
         s.name = name.to_string();
-        s.params = self.params;
+        s.params = self.params.clone();
         s.initial = self.segment.start;
         s.spec.solver = self.options;
-        let run = self.t - self.segment.t0;
+        let run = self.pose.t - self.segment.t0;
         s.spec.t_end = if run > 0.0 { run } else { base.spec.t_end };
         s.spec.dt_out = s.spec.dt_out.min(s.spec.t_end);
-        s
+        crate::drive::from_segment_start(&s, self.segment)
     }
 }
 
@@ -296,11 +401,132 @@ impl LiveSim {
 mod tests {
     #![allow(clippy::unwrap_used)]
     use super::*;
-    use rotpend_core::model::Damping;
+    use rotpend_core::model::{Damping, PoleDrive, WithPole};
+    use rotpend_core::ode::Solver;
     use rotpend_scenario::{Preset, Source, load};
+
+    /// Agreement of the live run with a direct run of the same solver: the same steps are taken,
+    /// so only the dense output's rounding differs.
+    const SAME_RUN: f64 = 1e-10;
+    /// Agreement of a saved segment run again from its file with the live run: the file's
+    /// numbers round-trip exactly, but the restarted solver chooses its own first step.
+    const RERUN: f64 = 1e-8;
 
     fn preset(n: u8) -> Scenario {
         load(&Source::Preset(Preset::get(n).unwrap()), &[]).unwrap()
+    }
+
+    fn named(name: &str) -> Scenario {
+        load(&Source::preset(name).unwrap(), &[]).unwrap()
+    }
+
+    /// Advances `live` to `t_end` by uneven frame times, as a real window produces.
+    fn run_frames(live: &mut LiveSim, t_end: f64) {
+        let mut k = 0usize;
+        while live.t() < t_end {
+            let dt: f64 = [1.0 / 60.0, 1.0 / 57.0, 1.0 / 90.0, 1.0 / 30.0][k % 4];
+            live.advance_by(dt.min(t_end - live.t())).unwrap();
+            k += 1;
+        }
+    }
+
+    #[test]
+    fn stepping_a_varying_drive_by_wall_time_equals_a_direct_run_with_the_pole() {
+        // A free pole under a DC motor, and a smooth ramp of Ω.
+        for name in ["motor", "spin-up"] {
+            let s = named(name);
+            let mut live = LiveSim::new(&s).unwrap();
+            run_frames(&mut live, 6.0);
+            let system = WithPole(live.model().clone());
+            let y0 = system.initial(&s.initial);
+            let mut direct = Solver::new(system, 0.0, y0, f64::INFINITY, s.spec.solver).unwrap();
+            let mut y = direct.advance_to(live.t()).unwrap();
+            if !live.model().has_free_pole() {
+                // A prescribed Ω is shown exact; the state's copy of it only follows Ω̇.
+                y[5] = live.model().prescribed_rate(live.t()).0;
+            }
+            let p = live.pose();
+            let got =
+                [p.state.theta1, p.state.theta2, p.state.theta1_dot, p.state.theta2_dot, p.pole_angle, p.pole_rate];
+            for i in 0..6 {
+                assert!((got[i] - y[i]).abs() < SAME_RUN, "{name}, component {i}: {} vs {}", got[i], y[i]);
+            }
+            // The pole really moved: the motor spins it up from rest, the ramp from 0.
+            assert!(p.pole_rate > 1.0 && p.pole_angle > 1.0, "{name}: Ω = {}, φ = {}", p.pole_rate, p.pole_angle);
+            let h = live.history().back().unwrap();
+            assert_eq!((h.pole_rate, h.torque), (p.pole_rate, live.model().drive_torque(h.t, &h.state, h.pole_rate)));
+            assert_eq!(live.jacobi(), None, "{name}: h means nothing when Ω varies");
+        }
+    }
+
+    #[test]
+    fn a_free_pole_without_torque_keeps_its_angular_momentum() {
+        // PHYSICS §10: dL_z/dt = τ = 0, with no friction in the free-pole example.
+        /// Relative drift of L_z allowed over 5 s at the example's tolerances.
+        const LZ_DRIFT: f64 = 1e-6;
+        let mut live = LiveSim::new(&named("free-pole")).unwrap();
+        let l0 = live.angular_momentum();
+        run_frames(&mut live, 5.0);
+        let rates: Vec<f64> = live.history().iter().map(|h| h.pole_rate).collect();
+        let spread = rates.iter().cloned().fold(f64::MIN, f64::max) - rates.iter().cloned().fold(f64::MAX, f64::min);
+        assert!(spread > 0.1, "the swinging links change Ω (figure-skater effect): spread {spread}");
+        for h in live.history() {
+            assert!(
+                (h.angular_momentum - l0).abs() < LZ_DRIFT * l0.abs(),
+                "L_z at {}: {} vs {l0}",
+                h.t,
+                h.angular_momentum
+            );
+        }
+    }
+
+    #[test]
+    fn a_saved_varying_drive_reloads_to_the_same_drive_and_reproduces_the_segment() {
+        for name in ["motor", "spin-up"] {
+            let base = named(name);
+            let mut live = LiveSim::new(&base).unwrap();
+            run_frames(&mut live, 1.3);
+            // A change mid-run starts the segment the file must reproduce from its t = 0.
+            let mut p = live.params().clone();
+            p.hub_offset = 0.2;
+            live.set_params(p).unwrap();
+            let segment = live.segment();
+            run_frames(&mut live, 3.0);
+            let saved = live.to_scenario("saved", &base).unwrap();
+            let dir = std::env::temp_dir().join(format!("rotpend-viewer-drive-{name}-{}", std::process::id()));
+            std::fs::create_dir_all(&dir).unwrap();
+            let path = dir.join("saved.toml");
+            let status = crate::files::save(&live, &base, &path);
+            assert!(status.starts_with("saved"), "{status}");
+            let text = std::fs::read_to_string(&path).unwrap();
+            let loaded = load(&Source::File(&path), &[]).unwrap();
+            std::fs::remove_dir_all(&dir).unwrap();
+            assert!(text.contains("[model.pole]"), "{text}");
+            assert_eq!(loaded.params, saved.params, "{name}");
+            assert_eq!(loaded.params.hub_offset, 0.2);
+            match (&loaded.params.drive, &live.params().drive) {
+                (PoleDrive::Free { inertia: a, torque: ta }, PoleDrive::Free { inertia: b, torque: tb }) => {
+                    assert_eq!((a, ta), (b, tb));
+                    assert_eq!(loaded.params.pole_rate, segment.pole_rate, "a free pole restarts at the segment's Ω");
+                }
+                (PoleDrive::Profile(_), PoleDrive::Profile(_)) => {}
+                other => panic!("{name}: the drive changed kind: {other:?}"),
+            }
+            let model = loaded.params.validate().unwrap();
+            let system = WithPole(model);
+            let y0 = system.initial(&loaded.initial);
+            let y = Solver::new(system, 0.0, y0, f64::INFINITY, loaded.spec.solver)
+                .unwrap()
+                .advance_to(loaded.spec.t_end)
+                .unwrap();
+            let p = live.pose();
+            let got = [p.state.theta1, p.state.theta2, p.state.theta1_dot, p.state.theta2_dot];
+            for i in 0..4 {
+                assert!((got[i] - y[i]).abs() < RERUN, "{name}, component {i}: {} vs {}", got[i], y[i]);
+            }
+            assert!((p.pole_rate - y[5]).abs() < RERUN, "{name}: Ω {} vs {}", p.pole_rate, y[5]);
+            assert!((p.pole_angle - segment.pole_angle - y[4]).abs() < RERUN, "{name}: φ");
+        }
     }
 
     #[test]
@@ -314,7 +540,7 @@ mod tests {
             live.advance_by(dt.min(5.0 - live.t())).unwrap();
             k += 1;
         }
-        let mut direct = Solver::new(*live.model(), 0.0, s.initial.to_array(), f64::INFINITY, s.spec.solver).unwrap();
+        let mut direct = Solver::new(live.model(), 0.0, s.initial.to_array(), f64::INFINITY, s.spec.solver).unwrap();
         let y = direct.advance_to(live.t()).unwrap();
         let a = live.state().to_array();
         for i in 0..4 {
@@ -329,10 +555,10 @@ mod tests {
         live.advance_by(1.3).unwrap();
         let before = live.state();
         let acc_before = live.model().accelerations(&before);
-        let mut p = *live.params();
+        let mut p = live.params().clone();
         p.pole_rate = 2.0 * std::f64::consts::PI;
         p.damping = Damping::Joint { c1: 0.5, c2: 0.5 };
-        live.set_params(p).unwrap();
+        live.set_params(p.clone()).unwrap();
         assert_eq!(live.state(), before);
         let acc_after = live.model().accelerations(&live.state());
         assert!((acc_after[0] - acc_before[0]).abs() > 1e-3);
@@ -341,6 +567,7 @@ mod tests {
         live.advance_by(0.5).unwrap();
         assert!((live.t() - 1.8).abs() < 1e-12);
         assert!(live.set_params(ModelParams { g: -1.0, ..p }).is_err());
+        assert!((live.t() - 1.8).abs() < 1e-12, "a refused change leaves the run alone");
     }
 
     #[test]
@@ -370,13 +597,13 @@ mod tests {
         let base = preset(4);
         let mut live = LiveSim::new(&base).unwrap();
         live.advance_by(0.7).unwrap();
-        let mut p = *live.params();
+        let mut p = live.params().clone();
         p.pole_rate = 5.0;
         live.set_params(p).unwrap();
         for _ in 0..150 {
             live.advance_by(1.0 / 60.0).unwrap();
         }
-        let saved = live.to_scenario("saved", &base);
+        let saved = live.to_scenario("saved", &base).unwrap();
         let dir = std::env::temp_dir().join(format!("rotpend-viewer-save-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         let path = dir.join("saved.toml");

@@ -45,15 +45,16 @@ fn to_screen(origin: Pos2, camera: &Camera, p: Point3) -> Pos2 {
 }
 
 /// The angle of link `which` that puts its end (the middle joint for link 1, the tip for link 2)
-/// nearest the pointer on screen, the other angle held: a search over 720 angles.
-fn angle_under_pointer(scene: &Scene, origin: Pos2, t: f64, s: &State, which: Grab, pointer: Pos2) -> f64 {
+/// nearest the pointer on screen with the pole at `pole_angle`, the other angle held: a search
+/// over 720 angles.
+fn angle_under_pointer(scene: &Scene, origin: Pos2, pole_angle: f64, s: &State, which: Grab, pointer: Pos2) -> f64 {
     let distance = |th: f64| {
         let mut trial = *s;
         match which {
             Grab::Link1 => trial.theta1 = th,
             Grab::Link2 => trial.theta2 = th,
         }
-        let x = scene.view_positions(t, &trial);
+        let x = scene.view_positions(pole_angle, &trial);
         to_screen(origin, scene.camera(), if which == Grab::Link1 { x.hinge2 } else { x.tip }).distance(pointer)
     };
     (0..720)
@@ -94,7 +95,7 @@ impl View3d {
             width: rect.width().max(1.0) as u32,
             height: rect.height().max(1.0) as u32,
         };
-        Scene::new(*sim.model(), view, &self.title).with_zoom(self.zoom)
+        Scene::new(sim.model().clone(), view, &self.title).with_zoom(self.zoom)
     }
 
     /// Draws the view and handles its mouse input; returns a new start when a joint is dragged.
@@ -112,12 +113,13 @@ impl View3d {
             .iter()
             .filter(|h| h.t >= t - TRAIL_SECS)
             .step_by(2)
-            .map(|h| scene.view_positions(h.t, &h.state).tip)
+            .map(|h| scene.view_positions(h.pole_angle, &h.state).tip)
             .collect();
+        let overlay = Overlay { t, pole_angle: sim.pole_angle(), pole_rate: sim.pole_rate(), jacobi: sim.jacobi() };
         let content = FrameContent {
             ghost: sim.ghost_state(),
             note: (!session.playing).then_some(PAUSED_NOTE),
-            ..FrameContent::new(sim.state(), Overlay { t, jacobi: sim.energies().jacobi }, &trail)
+            ..FrameContent::new(sim.state(), overlay, &trail)
         };
         crate::paint_egui::paint(&painter, rect.min, rect.width(), &scene.build(&content));
         actions
@@ -133,14 +135,14 @@ impl View3d {
         session: &Session,
     ) -> Vec<Action> {
         let origin = response.rect.min;
-        let (t, state) = (sim.t(), sim.state());
+        let (phi, state) = (sim.pole_angle(), sim.state());
         let mut actions = Vec::new();
         if response.drag_started() {
             self.grab = None;
             if !session.playing
                 && let Some(p) = response.interact_pointer_pos()
             {
-                let pos = scene.view_positions(t, &state);
+                let pos = scene.view_positions(phi, &state);
                 let near = |q: Point3| to_screen(origin, scene.camera(), q).distance(p) < GRAB_RADIUS;
                 self.grab = if near(pos.tip) {
                     Some(Grab::Link2)
@@ -155,7 +157,7 @@ impl View3d {
             match (self.grab, response.interact_pointer_pos()) {
                 (Some(which), Some(p)) => {
                     let mut s = State { theta1_dot: 0.0, theta2_dot: 0.0, ..state };
-                    let best = angle_under_pointer(scene, origin, t, &s, which, p);
+                    let best = angle_under_pointer(scene, origin, phi, &s, which, p);
                     match which {
                         Grab::Link1 => s.theta1 = best,
                         Grab::Link2 => s.theta2 = best,
@@ -193,16 +195,16 @@ mod tests {
         for frame in [ViewFrame::World, ViewFrame::Pole] {
             let (azimuth, elevation) = frame.default_camera();
             let view = ViewSpec { frame, azimuth, elevation, width: 500, height: 800 };
-            let scene = Scene::new(model, view, "test");
+            let scene = Scene::new(model.clone(), view, "test");
             let t = 0.8;
             let wanted = State { theta1: 0.9, theta2: -1.3, ..State::default() };
-            let x = scene.view_positions(t, &wanted);
+            let x = scene.view_positions(2.0 * t, &wanted);
             let start = State { theta1: 0.2, theta2: 0.4, ..State::default() };
             let at = |p: Point3| to_screen(origin, scene.camera(), p);
-            let th1 = angle_under_pointer(&scene, origin, t, &start, Grab::Link1, at(x.hinge2));
+            let th1 = angle_under_pointer(&scene, origin, 2.0 * t, &start, Grab::Link1, at(x.hinge2));
             assert!((th1 - 0.9).abs() < 0.01, "{frame:?}: θ1 = {th1}");
             let held = State { theta1: 0.9, ..start };
-            let th2 = angle_under_pointer(&scene, origin, t, &held, Grab::Link2, at(x.tip));
+            let th2 = angle_under_pointer(&scene, origin, 2.0 * t, &held, Grab::Link2, at(x.tip));
             assert!((th2 + 1.3).abs() < 0.01, "{frame:?}: θ2 = {th2}");
         }
     }

@@ -3,7 +3,7 @@
 use std::fmt::Write as _;
 
 use anyhow::{Context, Result, anyhow, bail};
-use rotpend_core::analysis::continuation::{Bifurcation, BranchPoint, continue_branches};
+use rotpend_core::analysis::continuation::{Bifurcation, BranchPoint, CriticalKind, continue_branches};
 use rotpend_core::analysis::equilibria::EquilibriumKind;
 use serde::Serialize;
 
@@ -18,6 +18,11 @@ pub struct CriticalRow {
     pub pole_rate: f64,
     pub theta1: f64,
     pub theta2: f64,
+    /// `pitchfork` or `fold`.
+    #[serde(rename = "type")]
+    pub kind: CriticalKind,
+    /// For a pitchfork the equilibrium's kind just below and above; for a fold the kinds of the
+    /// two equilibria that meet there.
     pub kind_below: EquilibriumKind,
     pub kind_above: EquilibriumKind,
 }
@@ -96,10 +101,15 @@ fn panels(bif: &Bifurcation) -> [Panel; 2] {
 }
 
 fn print_table(critical: &[CriticalRow]) {
-    println!("{:>16} {:>12} {:>12}  change", "Ω (rad/s)", "θ1 (rad)", "θ2 (rad)");
+    println!("{:>16} {:>12} {:>12}  {:<9}  change", "Ω (rad/s)", "θ1 (rad)", "θ2 (rad)", "type");
     for c in critical {
+        let name = c.kind.name();
+        let arrow = match c.kind {
+            CriticalKind::Pitchfork => "→",
+            CriticalKind::Fold => "meets",
+        };
         println!(
-            "{:>16.12} {:>12.6} {:>12.6}  {} → {}",
+            "{:>16.12} {:>12.6} {:>12.6}  {name:<9}  {} {arrow} {}",
             c.pole_rate,
             c.theta1,
             c.theta2,
@@ -112,6 +122,7 @@ fn print_table(critical: &[CriticalRow]) {
 /// `rotpend bifurcation`.
 pub fn bifurcation(args: &BifurcationArgs) -> Result<()> {
     let s = load(&args.scenario, &[])?;
+    super::common::require_constant_rate(&s, "bifurcation")?;
     let (from, to) = range(args)?;
     let bif = continue_branches(&s.params, from, to, args.steps).map_err(|e| anyhow!("model.{e}"))?;
     let staged = StagedDir::create(&out_dir(&args.out, &s, "bifurcation"))?;
@@ -123,6 +134,7 @@ pub fn bifurcation(args: &BifurcationArgs) -> Result<()> {
             pole_rate: c.pole_rate,
             theta1: c.theta1,
             theta2: c.theta2,
+            kind: c.kind,
             kind_below: c.kind_below,
             kind_above: c.kind_above,
         })

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use anyhow::{Result, anyhow, bail};
 
 use crate::cli::{OutArgs, ScenarioArgs, ScenarioSource};
-use rotpend_scenario::{self as scenario, Preset, Scenario, Source};
+use rotpend_scenario::{self as scenario, Scenario, Source};
 
 /// `KEY=VALUE` pairs of `--set`.
 pub fn parse_set(set: &[String]) -> Result<Vec<(String, String)>> {
@@ -26,12 +26,12 @@ pub fn load(args: &ScenarioArgs, extra: &[(String, String)]) -> Result<Scenario>
 
 /// The scenario named by `source` (or preset `default` when it names none), with `--set` and
 /// then `extra` applied.
-pub fn load_source(source: &ScenarioSource, default: Option<u8>, extra: &[(String, String)]) -> Result<Scenario> {
+pub fn load_source(source: &ScenarioSource, default: Option<&str>, extra: &[(String, String)]) -> Result<Scenario> {
     let mut overrides = parse_set(&source.set)?;
     overrides.extend_from_slice(extra);
-    let from = match (&source.file, source.preset.or(default)) {
+    let from = match (&source.file, source.preset.as_deref().or(default)) {
         (Some(path), _) => Source::File(path),
-        (None, Some(n)) => Source::Preset(Preset::get(n).map_err(|e| anyhow!(e))?),
+        (None, Some(name)) => Source::preset(name).map_err(|e| anyhow!(e))?,
         (None, None) => bail!("give a scenario FILE or --preset N"),
     };
     Ok(scenario::load(&from, &overrides)?)
@@ -72,5 +72,18 @@ pub fn progress_bar(len: u64, unit: &str, hidden: bool) -> indicatif::ProgressBa
 /// Prints a value as pretty JSON on stdout.
 pub fn print_json(value: &impl serde::Serialize) -> Result<()> {
     println!("{}", serde_json::to_string_pretty(value)?);
+    Ok(())
+}
+
+/// Relative equilibria, their bifurcations and Poincaré sections of the rotating frame need a
+/// constant Ω: any other drive stops `command` with a one-line error that says so.
+pub fn require_constant_rate(s: &Scenario, command: &str) -> Result<()> {
+    if s.params.drive != rotpend_core::model::PoleDrive::Constant {
+        bail!(
+            "{command}: needs a constant pole rate (relative equilibria and the rotating frame's invariants exist only then); {} has model.pole.kind = \"{}\" — give model.pole_rate instead, or use run, lyapunov or sweep",
+            s.name,
+            s.params.drive.kind()
+        );
+    }
     Ok(())
 }

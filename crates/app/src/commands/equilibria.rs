@@ -57,6 +57,7 @@ pub fn rows(model: &Model) -> Vec<EquilibriumRow> {
 /// `rotpend equilibria`.
 pub fn equilibria(args: &EquilibriaArgs) -> Result<()> {
     let s = load(&args.scenario, &[])?;
+    super::common::require_constant_rate(&s, "equilibria")?;
     let model = s.params.validate().map_err(|e| anyhow!("model.{e}"))?;
     let rows = rows(&model);
     if args.scenario.json {

@@ -4,8 +4,8 @@ use std::fmt::Write as _;
 use std::ops::ControlFlow;
 
 use anyhow::{Context, Result, anyhow};
-use rotpend_core::analysis::lyapunov::{LyapunovOptions, LyapunovSpectrum, spectrum};
-use rotpend_core::model::State;
+use rotpend_core::analysis::lyapunov::{LyapunovOptions, spectrum};
+use rotpend_core::model::{PoleDrive, State, WithPole};
 use rotpend_scenario::Scenario;
 use serde::Serialize;
 
@@ -17,12 +17,21 @@ use crate::output::staging::StagedDir;
 /// The spectrum as `--json` prints it.
 #[derive(Debug, Serialize)]
 pub struct LyapunovJson {
-    /// 1/s, largest first.
-    pub exponents: [f64; 4],
+    /// 1/s, largest first: four for a prescribed pole (θ1, θ2, θ̇1, θ̇2), six for a free one
+    /// (with φ and Ω).
+    pub exponents: Vec<f64>,
     pub sum: f64,
-    /// Time average of −tr(M⁻¹D) along the orbit, 1/s: what the sum tends to as t_end grows.
+    /// Time average along the orbit of −tr(M⁻¹D), plus dτ/dΩ/(Ip + Izz) for a free pole, 1/s:
+    /// the phase-space contraction rate in canonical coordinates, what the sum tends to as
+    /// t_end grows.
     pub mean_minus_trace: f64,
     pub t_end: f64,
+}
+
+/// The running estimates at each re-orthonormalization: `(t, exponents in QR order)`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LyapunovHistory {
+    pub history: Vec<(f64, Vec<f64>)>,
 }
 
 /// The spectrum of `s` over `t_end` s, re-orthonormalized every `every` s, with the running
@@ -32,25 +41,46 @@ pub fn compute(
     t_end: f64,
     every: f64,
     mut on_interval: impl FnMut() -> ControlFlow<()>,
-) -> Result<(LyapunovJson, LyapunovSpectrum<4>)> {
+) -> Result<(LyapunovJson, LyapunovHistory)> {
     let model = s.params.validate().map_err(|e| anyhow!("model.{e}"))?;
     let opts = LyapunovOptions { t_end, renormalize_every: every, solver: s.spec.solver };
     let (mut trace_sum, mut samples) = (0.0, 0usize);
-    let result = spectrum::<_, 4, 20>(
-        model,
-        s.initial.to_array(),
-        &opts,
-        |_| on_interval(),
-        |_, y| {
-            let st = State::from_array(y);
-            trace_sum -= model.damping_rate(st.theta1, st.theta2);
-            samples += 1;
-        },
-    )
-    .map_err(|e| anyhow!("{}: {e}", s.name))?;
+    let fail = |e| anyhow!("{}: {e}", s.name);
+    let (exponents, history) = if let PoleDrive::Free { inertia, torque } = &s.params.drive {
+        let system = WithPole(model.clone());
+        let y0 = system.initial(&s.initial);
+        let r = spectrum::<_, 6, 42>(
+            system,
+            y0,
+            &opts,
+            |_| on_interval(),
+            |_, y| {
+                let st = WithPole::state(y);
+                trace_sum += -model.damping_rate(st.theta1, st.theta2)
+                    + torque.slope() / (inertia + model.izz(st.theta1, st.theta2));
+                samples += 1;
+            },
+        )
+        .map_err(fail)?;
+        (r.exponents.to_vec(), r.history.into_iter().map(|(t, e)| (t, e.to_vec())).collect())
+    } else {
+        let r = spectrum::<_, 4, 20>(
+            &model,
+            s.initial.to_array(),
+            &opts,
+            |_| on_interval(),
+            |_, y| {
+                let st = State::from_array(y);
+                trace_sum -= model.damping_rate(st.theta1, st.theta2);
+                samples += 1;
+            },
+        )
+        .map_err(fail)?;
+        (r.exponents.to_vec(), r.history.into_iter().map(|(t, e)| (t, e.to_vec())).collect())
+    };
     let mean_minus_trace = trace_sum / samples.max(1) as f64;
-    let sum: f64 = result.exponents.iter().sum();
-    Ok((LyapunovJson { exponents: result.exponents, sum, mean_minus_trace, t_end }, result))
+    let sum: f64 = exponents.iter().sum();
+    Ok((LyapunovJson { exponents, sum, mean_minus_trace, t_end }, LyapunovHistory { history }))
 }
 
 /// `rotpend lyapunov`.
@@ -68,15 +98,24 @@ pub fn lyapunov(args: &LyapunovArgs) -> Result<()> {
     let (sum, mean_minus_trace) = (out.sum, out.mean_minus_trace);
     let dir = out_dir(&args.out, &s, "lyapunov");
     let staged = StagedDir::create(&dir)?;
-    let mut csv = String::from("t,lambda1,lambda2,lambda3,lambda4\n");
+    let n = out.exponents.len();
+    let mut csv = String::from("t");
+    for j in 1..=n {
+        let _ = write!(csv, ",lambda{j}");
+    }
+    csv.push('\n');
     for (t, e) in &result.history {
-        let _ = writeln!(csv, "{t},{},{},{},{}", e[0], e[1], e[2], e[3]);
+        let _ = write!(csv, "{t}");
+        for x in e {
+            let _ = write!(csv, ",{x}");
+        }
+        csv.push('\n');
     }
     std::fs::write(staged.file("lyapunov.csv"), csv).context("cannot write lyapunov.csv")?;
-    let series = (0..4)
+    let series = (0..n)
         .map(|j| Series {
             label: format!("λ{} → {:.4}", j + 1, result.history.last().map_or(0.0, |h| h.1[j])),
-            color: CYCLE[j],
+            color: CYCLE[j % CYCLE.len()],
             style: Style::Line,
             points: result.history.iter().map(|(t, e)| (*t, e[j])).collect(),
         })

@@ -44,6 +44,7 @@ fn parse_section(text: &str) -> Result<Section> {
 
 pub fn poincare(args: &PoincareArgs) -> Result<()> {
     let s = load(&args.scenario, &[])?;
+    super::common::require_constant_rate(&s, "poincare")?;
     let model = s.params.validate().map_err(|e| anyhow!("model.{e}"))?;
     let section = parse_section(&args.section)?;
     let t_end = positive("--t-end", &args.t_end)?;

@@ -1,20 +1,28 @@
 //! `rotpend presets`.
 
-use anyhow::{Result, anyhow};
+use anyhow::{Result, anyhow, bail};
 
 use crate::cli::PresetsArgs;
-use rotpend_scenario::{PRESETS, Preset};
+use rotpend_scenario::{EXAMPLES, PRESETS, Source};
 
 pub fn presets(args: &PresetsArgs) -> Result<()> {
-    match args.toml {
-        Some(n) => print!("{}", Preset::get(n).map_err(|e| anyhow!(e.replace("--preset", "--toml")))?.to_toml()),
+    match &args.toml {
+        Some(name) => match Source::preset(name).map_err(|e| anyhow!(e.replace("--preset", "--toml")))? {
+            Source::Preset(p) => print!("{}", p.to_toml()),
+            Source::Example(e) => print!("{}", e.toml),
+            Source::File(_) | Source::Text { .. } => bail!("--toml: \"{name}\" is not a preset"),
+        },
         None => {
             println!("The report's ten scenarios (m = 1 kg, l = 1 m, g = 9.81 m/s², 20 s, DOP853 at 1e-10):");
             for p in &PRESETS {
                 println!("{}", p.describe());
             }
-            println!("\nRun one with `rotpend run --preset N`, all with `rotpend run --all`;");
-            println!("`rotpend presets --toml N` prints one as a scenario file to edit.");
+            println!("\nExamples of a real rig (PHYSICS §10), by name:");
+            for e in &EXAMPLES {
+                println!("    {:<10}  {}", e.name, e.summary);
+            }
+            println!("\nRun one with `rotpend run --preset N` or `--preset NAME`, the ten with `rotpend run --all`;");
+            println!("`rotpend presets --toml N` (or NAME) prints one as a scenario file to edit.");
         }
     }
     Ok(())

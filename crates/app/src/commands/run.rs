@@ -16,7 +16,7 @@ use crate::output::trajectory::TrajectoryWriter;
 use crate::report::{RunRecord, write_page};
 use rotpend_render::scene::ViewFrame;
 use rotpend_render::video::{self, VideoFormat, VideoOptions};
-use rotpend_scenario::{self as scenario, PRESETS, Preset, Scenario, Source};
+use rotpend_scenario::{self as scenario, PRESETS, Scenario, Source};
 
 /// What one finished run reports.
 #[derive(Debug)]
@@ -79,9 +79,9 @@ pub fn run(args: &RunArgs) -> Result<()> {
     if args.all {
         return run_all(args, &overrides, &video);
     }
-    let source = match (&args.file, args.preset) {
+    let source = match (&args.file, &args.preset) {
         (Some(path), None) => Source::File(path),
-        (None, Some(n)) => Source::Preset(Preset::get(n).map_err(|e| anyhow!(e))?),
+        (None, Some(name)) => Source::preset(name).map_err(|e| anyhow!(e))?,
         _ => bail!("run: give a scenario FILE, --preset N or --all (see `rotpend run --help`)"),
     };
     let scenario = scenario::load(&source, &overrides)?;
@@ -125,15 +125,24 @@ fn one_line(s: &Scenario, o: &RunOutcome) -> String {
     let st = &o.summary.statistics;
     let frictionless = s.params.damping.matrix().iter().flatten().all(|v| *v == 0.0);
     // Without friction the drift of h is the integrator's error; with it, the energy dissipated.
-    let jacobi = if frictionless {
-        format!("max|Δh| = {:.1e} J", o.summary.max_jacobi_drift)
+    let (first, last) = (&o.summary.initial, &o.summary.r#final);
+    let jacobi = match (o.summary.max_jacobi_drift, first.jacobi, last.jacobi) {
+        (Some(drift), _, _) if frictionless => format!("max|Δh| = {drift:.1e} J"),
+        (Some(_), Some(h0), Some(h1)) => format!("h: {:+.3} J by friction", h1 - h0),
+        // With a varying Ω there is no h: say what the pole did instead.
+        _ => format!(
+            "{} pole: Ω {:.3} → {:.3} rad/s, motor work {:+.3} J",
+            o.summary.drive, first.pole_rate, last.pole_rate, last.motor_work
+        ),
+    };
+    let omega = if s.params.drive == rotpend_core::model::PoleDrive::Constant {
+        format!("Ω = {:<7.4} rad/s", s.params.pole_rate)
     } else {
-        format!("h: {:+.3} J by friction", o.summary.r#final.jacobi - o.summary.initial.jacobi)
+        format!("Ω(0) = {:<7.4} rad/s", first.pole_rate)
     };
     let mut line = format!(
-        "{:<10} Ω = {:<7.4} rad/s  {} samples  {} steps ({} rejected)  {jacobi}  energy balance {:.1e} J  → {}",
+        "{:<10} {omega}  {} samples  {} steps ({} rejected)  {jacobi}  energy balance {:.1e} J  → {}",
         s.name,
-        s.params.pole_rate,
         st.samples,
         st.steps,
         st.rejected_steps,
@@ -157,7 +166,8 @@ pub fn run_one(
     let started = Instant::now();
     let model = scenario.params.validate().map_err(|e| anyhow!("{}: model.{e}", scenario.name))?;
     let staged = StagedDir::create(dir)?;
-    let equilibrium = equilibrium_start(&model, &scenario.initial);
+    // A relative equilibrium needs a constant Ω.
+    let equilibrium = if model.has_constant_rate() { equilibrium_start(&model, &scenario.initial) } else { None };
     if let Some(eq) = &equilibrium
         && let Some(tau) = eq.e_folding_time()
         && !quiet
@@ -167,9 +177,9 @@ pub fn run_one(
             scenario.name, scenario.initial.theta1, scenario.initial.theta2
         ));
     }
-    let mut writer = TrajectoryWriter::create(&staged.file("trajectory.csv"))?;
+    let mut writer = TrajectoryWriter::create(&staged.file("trajectory.csv"), model.has_constant_rate())?;
     let count = scenario.spec.sample_count();
-    let mut plot = PlotData::new(count);
+    let mut plot = PlotData::new(count, model.has_constant_rate());
     let mut index = 0u64;
     let report = simulate(&model, scenario.initial, &scenario.spec, |s| {
         index += 1;
@@ -219,7 +229,10 @@ fn title(s: &Scenario) -> String {
         )
     };
     format!(
-        "{}: Ω = {:.4} rad/s, θ(0) = ({:.4}, {:.4}) rad, {damping}",
-        s.name, s.params.pole_rate, s.initial.theta1, s.initial.theta2
+        "{}: {}, θ(0) = ({:.4}, {:.4}) rad, {damping}",
+        s.name,
+        crate::output::drive_text::drive_short(&s.params),
+        s.initial.theta1,
+        s.initial.theta2
     )
 }

@@ -34,13 +34,15 @@ pub struct PlotData {
     stride: u64,
     seen: u64,
     samples: Vec<Sample>,
+    /// Whether Ω is constant: then h is drawn; otherwise a panel shows Ω, τ and L_z.
+    constant_rate: bool,
 }
 
 impl PlotData {
-    /// For a run of `sample_count` samples.
-    pub fn new(sample_count: u64) -> Self {
+    /// For a run of `sample_count` samples; `constant_rate` says whether Ω is constant.
+    pub fn new(sample_count: u64, constant_rate: bool) -> Self {
         let stride = sample_count.div_ceil(MAX_PLOT_POINTS).max(1);
-        Self { stride, seen: 0, samples: Vec::with_capacity((sample_count / stride + 2) as usize) }
+        Self { stride, seen: 0, samples: Vec::with_capacity((sample_count / stride + 2) as usize), constant_rate }
     }
 
     /// Offers one sample; keeps every `stride`-th.
@@ -123,9 +125,23 @@ fn series(data: &PlotData, label: &str, color: RGBColor, dashed: bool, f: impl F
     Series { label: label.into(), color, style, points: data.samples.iter().map(|s| (s.t, f(s))).collect() }
 }
 
+/// The pole's panel when Ω varies: Ω(t), the drive's torque τ(t) and L_z(t).
+fn pole_panel(data: &PlotData) -> Option<Panel> {
+    (!data.constant_rate).then(|| {
+        Panel::time(
+            "pole: Ω (rad/s), τ (N·m), L_z (kg·m²/s)",
+            vec![
+                series(data, "Ω  pole rate", GREEN, false, |s| s.pole_rate),
+                series(data, "τ  drive torque", PURPLE, false, |s| s.motor_torque),
+                series(data, "L_z  angular momentum", BROWN, true, |s| s.angular_momentum),
+            ],
+        )
+    })
+}
+
 /// Writes `states.png` and `states.svg`.
 pub fn states(dir: &Path, title: &str, data: &PlotData) -> Result<()> {
-    let panels = [
+    let mut panels = vec![
         Panel::time(
             "angle (rad)",
             vec![
@@ -141,21 +157,22 @@ pub fn states(dir: &Path, title: &str, data: &PlotData) -> Result<()> {
             ],
         ),
     ];
+    panels.extend(pole_panel(data));
     draw_both(dir, "states", title, &panels)
 }
 
 /// Writes `energy.png` and `energy.svg`.
 pub fn energy(dir: &Path, title: &str, data: &PlotData) -> Result<()> {
-    let panels = [
-        Panel::time(
-            "energy (J)",
-            vec![
-                series(data, "T  kinetic", BLUE, false, |s| s.energies.kinetic),
-                series(data, "V  potential", ORANGE, false, |s| s.energies.potential),
-                series(data, "E = T + V", GREEN, false, |s| s.energies.energy),
-                series(data, "h  Jacobi integral", RED, false, |s| s.energies.jacobi),
-            ],
-        ),
+    let mut energies = vec![
+        series(data, "T  kinetic", BLUE, false, |s| s.energies.kinetic),
+        series(data, "V  potential", ORANGE, false, |s| s.energies.potential),
+        series(data, "E = T + V", GREEN, false, |s| s.energies.energy),
+    ];
+    if data.constant_rate {
+        energies.push(series(data, "h  Jacobi integral", RED, false, |s| s.energies.jacobi));
+    }
+    let mut panels = vec![
+        Panel::time("energy (J)", energies),
         Panel::time(
             "work since t = 0 (J)",
             vec![
@@ -165,6 +182,7 @@ pub fn energy(dir: &Path, title: &str, data: &PlotData) -> Result<()> {
             ],
         ),
     ];
+    panels.extend(pole_panel(data));
     draw_both(dir, "energy", title, &panels)
 }
 

@@ -21,14 +21,20 @@ pub struct Summary {
     pub statistics: Statistics,
     pub initial: SampleSummary,
     pub r#final: SampleSummary,
-    /// max |h(t) − h(0)|, J.
-    pub max_jacobi_drift: f64,
+    /// How the pole turns: `constant`, `ramp`, `harmonic`, `expression` or `free`.
+    #[serde(default)]
+    pub drive: String,
+    /// Which of h, E and L_z this run should conserve, and how far each drifted.
+    #[serde(default)]
+    pub conserved: Option<ConservedSummary>,
+    /// max |h(t) − h(0)|, J; null when Ω varies (h is then not defined).
+    pub max_jacobi_drift: Option<f64>,
     /// max |E(t) − E(0) − W_motor(t) + W_diss(t)|, J.
     pub energy_balance_residual: f64,
     /// [min, max] of E over the run, J.
     pub energy_range: [f64; 2],
-    /// [min, max] of h over the run, J.
-    pub jacobi_range: [f64; 2],
+    /// [min, max] of h over the run, J; null when Ω varies.
+    pub jacobi_range: Option<[f64; 2]>,
     /// The relative equilibrium the run is at rest on or settling onto at t_end, if any
     /// (`None`: still moving).
     pub final_equilibrium: Option<FinalEquilibrium>,
@@ -42,6 +48,25 @@ pub struct Summary {
     #[serde(default)]
     pub warnings: Vec<String>,
     pub wall_time_secs: f64,
+}
+
+/// Whether a quantity should stay constant in this run (by its drive and friction), and how far
+/// it moved over the samples.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize)]
+pub struct Quantity {
+    pub applies: bool,
+    /// max |q(t) − q(0)| over the samples (J, or kg·m²/s for L_z).
+    pub max_drift: f64,
+}
+
+/// The conserved quantities of PHYSICS §6 and §10: the Jacobi integral h (constant Ω, no
+/// friction), the energy E (no friction, no power into the pole) and L_z (a free pole without
+/// torque).
+#[derive(Debug, Clone, Copy, Serialize, Deserialize)]
+pub struct ConservedSummary {
+    pub jacobi: Option<Quantity>,
+    pub energy: Quantity,
+    pub angular_momentum: Quantity,
 }
 
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -95,13 +120,27 @@ pub struct SampleSummary {
     pub kinetic: f64,
     pub potential: f64,
     pub energy: f64,
-    pub jacobi: f64,
+    /// J; null when Ω varies.
+    pub jacobi: Option<f64>,
     pub motor_work: f64,
     pub dissipated_work: f64,
+    /// φ, rad.
+    #[serde(default)]
+    pub pole_angle: f64,
+    /// Ω, rad/s.
+    #[serde(default)]
+    pub pole_rate: f64,
+    /// L_z, kg·m²/s.
+    #[serde(default)]
+    pub angular_momentum: f64,
+    /// The drive's torque on the pole, N·m.
+    #[serde(default)]
+    pub motor_torque: f64,
 }
 
-impl From<&Sample> for SampleSummary {
-    fn from(s: &Sample) -> Self {
+impl SampleSummary {
+    /// The summary of a sample; `constant_rate` says whether h is defined.
+    pub fn of(s: &Sample, constant_rate: bool) -> Self {
         let State { theta1, theta2, theta1_dot, theta2_dot } = s.state;
         let Energies { kinetic, potential, energy, jacobi, .. } = s.energies;
         Self {
@@ -113,9 +152,13 @@ impl From<&Sample> for SampleSummary {
             kinetic,
             potential,
             energy,
-            jacobi,
+            jacobi: constant_rate.then_some(jacobi),
             motor_work: s.motor_work,
             dissipated_work: s.dissipated_work,
+            pole_angle: s.pole_angle,
+            pole_rate: s.pole_rate,
+            angular_momentum: s.angular_momentum,
+            motor_torque: s.motor_torque,
         }
     }
 }
@@ -177,7 +220,15 @@ impl FinalEquilibrium {
     }
 }
 
-fn final_equilibrium(model: &Model, s: &State) -> Option<FinalEquilibrium> {
+/// The relative equilibrium at the end; with a varying Ω, those of the pole's final rate.
+fn final_equilibrium(model: &Model, s: &State, final_rate: f64) -> Option<FinalEquilibrium> {
+    let frozen;
+    let model = if model.has_constant_rate() {
+        model
+    } else {
+        frozen = model.frozen_at(final_rate);
+        &frozen
+    };
     let end = classify_end(model, s);
     let near = end.near?;
     Some(FinalEquilibrium {
@@ -198,10 +249,10 @@ pub const RESIDUAL_WARN_FACTOR: f64 = 100.0;
 /// For the fixed-step RK4, which has no tolerance: the largest relative residual without a warning.
 pub const RK4_RESIDUAL_WARN: f64 = 1e-6;
 
-/// The run's energy scale, J: the largest |E|, |h| or work that occurred.
-fn energy_scale(report: &RunReport) -> f64 {
+/// The run's energy scale, J: the largest |E|, |h| (when defined) or work that occurred.
+fn energy_scale(report: &RunReport, constant_rate: bool) -> f64 {
     let [e0, e1] = report.energy_range;
-    let [h0, h1] = report.jacobi_range;
+    let [h0, h1] = if constant_rate { report.jacobi_range } else { [0.0, 0.0] };
     [e0, e1, h0, h1, report.last.motor_work, report.last.dissipated_work]
         .iter()
         .fold(f64::MIN_POSITIVE, |m, v| m.max(v.abs()))
@@ -210,7 +261,7 @@ fn energy_scale(report: &RunReport) -> f64 {
 /// A warning when the energy balance E − E(0) = W_motor − W_diss closes much worse than the
 /// tolerance promises, naming the setting to tighten.
 pub fn accuracy_warning(scenario: &Scenario, report: &RunReport) -> Option<String> {
-    let scale = energy_scale(report);
+    let scale = energy_scale(report, matches!(scenario.params.drive, rotpend_core::model::PoleDrive::Constant));
     let relative = report.energy_balance_residual / scale;
     let residual = format!(
         "the energy balance closes only to {:.1e} J, {relative:.1e} of the run's energy scale ({scale:.2e} J)",
@@ -248,6 +299,7 @@ impl Summary {
             Method::Rk4 { dt } => (None, None, Some(dt)),
             _ => (Some(solver.rtol), Some(solver.atol), None),
         };
+        let constant = model.has_constant_rate();
         Self {
             program: Program { name: env!("CARGO_PKG_NAME").into(), version: env!("CARGO_PKG_VERSION").into() },
             scenario: scenario.to_file(),
@@ -258,13 +310,23 @@ impl Summary {
                 rhs_evaluations: report.stats.rhs_evals,
                 samples: report.samples,
             },
-            initial: (&report.initial).into(),
-            r#final: (&report.last).into(),
-            max_jacobi_drift: report.max_jacobi_drift,
+            initial: SampleSummary::of(&report.initial, constant),
+            r#final: SampleSummary::of(&report.last, constant),
+            drive: model.drive().kind().to_string(),
+            conserved: Some(ConservedSummary {
+                jacobi: constant
+                    .then_some(Quantity { applies: report.conserved.jacobi, max_drift: report.max_jacobi_drift }),
+                energy: Quantity { applies: report.conserved.energy, max_drift: report.max_energy_drift },
+                angular_momentum: Quantity {
+                    applies: report.conserved.angular_momentum,
+                    max_drift: report.max_angular_momentum_drift,
+                },
+            }),
+            max_jacobi_drift: constant.then_some(report.max_jacobi_drift),
             energy_balance_residual: report.energy_balance_residual,
             energy_range: report.energy_range,
-            jacobi_range: report.jacobi_range,
-            final_equilibrium: final_equilibrium(model, &report.last.state),
+            jacobi_range: constant.then_some(report.jacobi_range),
+            final_equilibrium: final_equilibrium(model, &report.last.state, report.last.pole_rate),
             equilibrium_start: equilibrium.map(EquilibriumSummary::new),
             animation,
             warnings: accuracy_warning(scenario, report).into_iter().collect(),

@@ -83,7 +83,7 @@ fn energy_constant(runs: &[RunRecord]) -> Claim {
         if let Some(r) = preset_run(runs, n) {
             let s = &r.summary;
             let spread = s.energy_range[1] - s.energy_range[0];
-            let h_spread = s.jacobi_range[1] - s.jacobi_range[0];
+            let h_spread = s.jacobi_range.map_or(f64::NAN, |[lo, hi]| hi - lo);
             results.push(spread < CONSTANT_ENERGY);
             evidence.push(format!(
                 "scenario {n} (Ω = {:.4} rad/s): E varies by {spread:.3e} J over {} s, h by {h_spread:.1e} J",
@@ -218,9 +218,17 @@ fn unstable_starts(runs: &[RunRecord]) -> Claim {
             evidence.push(format!(
                 "scenario {n}: starts on an unstable equilibrium (e-folding time {tau}); E rises by up to {rise:.3} J above E(0) = {e0:.4} J; h {}",
                 if r.scenario.params.damping.matrix().iter().flatten().all(|v| *v == 0.0) {
-                    format!("stays within {:.1e} J of {:.4} J", s.max_jacobi_drift, s.initial.jacobi)
+                    format!(
+                        "stays within {:.1e} J of {:.4} J",
+                        s.max_jacobi_drift.unwrap_or(f64::NAN),
+                        s.initial.jacobi.unwrap_or(f64::NAN)
+                    )
                 } else {
-                    format!("falls from {:.4} J to {:.4} J", s.initial.jacobi, s.r#final.jacobi)
+                    format!(
+                        "falls from {:.4} J to {:.4} J",
+                        s.initial.jacobi.unwrap_or(f64::NAN),
+                        s.r#final.jacobi.unwrap_or(f64::NAN)
+                    )
                 }
             ));
         }

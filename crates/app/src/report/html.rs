@@ -7,6 +7,7 @@ use rotpend_core::model::Damping;
 
 use super::RunRecord;
 use super::claims::{self, Verdict};
+use crate::output::drive_text::drive_text;
 
 /// Escapes text for HTML content and attribute values.
 pub fn escape(s: &str) -> String {
@@ -112,21 +113,21 @@ pub fn page(runs: &[RunRecord], page_dir: &Path) -> String {
 }
 
 fn overview(h: &mut String, runs: &[RunRecord]) {
-    h.push_str("<h2 id=\"overview\">Overview</h2>\n<table>\n<tr><th>run</th><th>Ω (rad/s)</th><th>start θ₁, θ₂ (rad)</th><th>damping</th><th>how it ends (t_end)</th><th>max |h − h(0)| (J)</th><th>energy-balance residual (J)</th></tr>\n");
+    h.push_str("<h2 id=\"overview\">Overview</h2>\n<table>\n<tr><th>run</th><th>pole</th><th>start θ₁, θ₂ (rad)</th><th>damping</th><th>how it ends (t_end)</th><th>max |h − h(0)| (J)</th><th>energy-balance residual (J)</th></tr>\n");
     for r in runs {
         let s = &r.scenario;
         let _ = writeln!(
             h,
-            "<tr><td><a href=\"#{}\">{}</a></td><td class=\"num\">{:.4}</td><td class=\"num\">{:.4}, {:.4}</td><td>{}</td><td>{} ({} s)</td><td class=\"num\">{:.2e}</td><td class=\"num\">{:.2e}</td></tr>",
+            "<tr><td><a href=\"#{}\">{}</a></td><td>{}</td><td class=\"num\">{:.4}, {:.4}</td><td>{}</td><td>{} ({} s)</td><td class=\"num\">{}</td><td class=\"num\">{:.2e}</td></tr>",
             anchor(&s.name),
             escape(&s.name),
-            s.params.pole_rate,
+            escape(&drive_text(&s.params)),
             s.initial.theta1,
             s.initial.theta2,
             escape(&damping_text(&s.params.damping)),
             escape(&ending(r)),
             s.spec.t_end,
-            r.summary.max_jacobi_drift,
+            r.summary.max_jacobi_drift.map_or("— (Ω varies)".to_string(), |d| format!("{d:.2e}")),
             r.summary.energy_balance_residual
         );
     }
@@ -192,7 +193,7 @@ fn run_section(h: &mut String, r: &RunRecord, page_dir: &Path) {
     }
     h.push_str("</div>\n<table>\n");
     let rows = [
-        ("pole rate Ω", format!("{} rad/s", p.pole_rate)),
+        ("pole", drive_text(p)),
         (
             "link 1",
             format!(
@@ -229,8 +230,16 @@ fn run_section(h: &mut String, r: &RunRecord, page_dir: &Path) {
         ),
         ("ends", ending(r)),
         ("E range", format!("[{:.6}, {:.6}] J", sum.energy_range[0], sum.energy_range[1])),
-        ("h range", format!("[{:.6}, {:.6}] J", sum.jacobi_range[0], sum.jacobi_range[1])),
-        ("max |h − h(0)|", format!("{:.3e} J", sum.max_jacobi_drift)),
+        ("Ω", format!("{:.4} → {:.4} rad/s", sum.initial.pole_rate, sum.r#final.pole_rate)),
+        ("L_z", format!("{:.6} → {:.6} kg·m²/s", sum.initial.angular_momentum, sum.r#final.angular_momentum)),
+        ("motor work", format!("{:.6} J", sum.r#final.motor_work)),
+        (
+            "h range",
+            sum.jacobi_range.map_or("— (h is defined for a constant Ω only)".to_string(), |[lo, hi]| {
+                format!("[{lo:.6}, {hi:.6}] J")
+            }),
+        ),
+        ("max |h − h(0)|", sum.max_jacobi_drift.map_or("—".to_string(), |d| format!("{d:.3e} J"))),
         ("energy-balance residual", format!("{:.3e} J", sum.energy_balance_residual)),
     ];
     for (k, v) in rows {

@@ -1,6 +1,7 @@
 //! Equilibrium branches as the pole rate Ω varies: continuation with detection of the points
-//! where an equilibrium changes stability (det K = 0) and the branches born there (pitchforks,
-//! PHYSICS §7).
+//! where an equilibrium changes stability (det K = 0) and the branches born there: pitchforks
+//! (PHYSICS §7) and, once a hub offset breaks the θ → −θ symmetry, saddle-node folds where two
+//! equilibria are born or annihilate together (PHYSICS §10).
 
 use super::equilibria::{Equilibrium, EquilibriumKind, classify, find_all, refine, torus_distance, wrap_angle};
 use crate::model::{Model, ModelParams, ParamError};
@@ -9,6 +10,19 @@ use crate::model::{Model, ModelParams, ParamError};
 const CRITICAL_TOLERANCE: f64 = 1e-13;
 /// A continuation step may move an equilibrium at most this far, rad; farther means it was lost.
 const MAX_JUMP: f64 = 0.5;
+/// Two equilibria that appear (or vanish) together within this distance, rad, with det K of
+/// opposite signs, are the two halves of a fold: near one they separate like √|Ω − Ω*|, so a
+/// whole step may carry them apart farther than [`MAX_JUMP`].
+const FOLD_PAIR: f64 = 2.0 * MAX_JUMP;
+/// Newton's method on the fold system stops when its step in θ (rad) and in Ω² (relative) falls
+/// below this.
+const FOLD_STEP_TOLERANCE: f64 = 1e-13;
+/// Relative residual (to [`Model::torque_scale`], and its square for det K) a located fold must
+/// reach.
+const FOLD_RESIDUAL: f64 = 1e-11;
+/// Step of the central differences of det K in θ inside the fold system's Jacobian, rad (only
+/// the convergence rate depends on it; the residual is exact).
+const FOLD_FD_STEP: f64 = 1e-6;
 
 /// One point of a branch.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -19,7 +33,29 @@ pub struct BranchPoint {
     pub equilibrium: Equilibrium,
 }
 
-/// A point where an equilibrium changes stability.
+/// What happens at a critical point.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize), serde(rename_all = "lowercase"))]
+pub enum CriticalKind {
+    /// An equilibrium changes stability and continues through (det K changes sign along it);
+    /// with the θ → −θ symmetry of a rig without hub offset, a mirror pair of branches is born.
+    Pitchfork,
+    /// A saddle-node: two equilibria (det K of opposite signs) meet and annihilate, or are born
+    /// together; the branch turns back in Ω. Generic once a hub offset breaks the symmetry.
+    Fold,
+}
+
+impl CriticalKind {
+    /// Lowercase name (`pitchfork`, `fold`).
+    pub fn name(self) -> &'static str {
+        match self {
+            CriticalKind::Pitchfork => "pitchfork",
+            CriticalKind::Fold => "fold",
+        }
+    }
+}
+
+/// A point where an equilibrium changes stability (det K = 0).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CriticalPoint {
     /// Ω at which det K = 0, rad/s.
@@ -28,12 +64,17 @@ pub struct CriticalPoint {
     pub theta1: f64,
     /// rad.
     pub theta2: f64,
-    /// Its kind just below and just above.
+    /// A pitchfork or a fold.
+    pub kind: CriticalKind,
+    /// For a pitchfork, the equilibrium's kind just below; for a fold, the kind of the
+    /// equilibrium on `branch` (one of the two that meet, on the side of Ω where they exist).
     pub kind_below: EquilibriumKind,
-    /// Its kind just above.
+    /// For a pitchfork, its kind just above; for a fold, the kind of the one on `partner`.
     pub kind_above: EquilibriumKind,
     /// Index of the branch it lies on.
     pub branch: usize,
+    /// For a fold, the other branch that meets it there.
+    pub partner: Option<usize>,
 }
 
 /// All branches between two spins.
@@ -53,7 +94,7 @@ impl Bifurcation {
 }
 
 fn model_at(base: &ModelParams, pole_rate: f64) -> Result<Model, ParamError> {
-    ModelParams { pole_rate, ..*base }.validate()
+    ModelParams { pole_rate, ..base.clone() }.validate()
 }
 
 fn det_k(model: &Model, t1: f64, t2: f64) -> f64 {
@@ -65,12 +106,17 @@ fn det_k(model: &Model, t1: f64, t2: f64) -> f64 {
 ///
 /// At each step every equilibrium is found afresh ([`find_all`]) and each branch continues to
 /// the one nearest its secant predictor (one-to-one, nearest pairs first). A sign change of
-/// det K along a branch is located by bisection on Ω (to about 1e-13 rad/s); an equilibrium that
-/// no branch claims starts a new branch, rooted at the critical point of this step it is nearest
-/// to (the pitchfork it was born in), if any.
+/// det K along a branch is located by bisection on Ω (to about 1e-13 rad/s): a pitchfork. Two
+/// branches that end together, or two equilibria that appear together, with det K of opposite
+/// signs, are the halves of a fold: it is located by Newton's method on `∇U = 0, det K = 0` for
+/// `(θ1, θ2, Ω)`, and the branches end (or start) there. Any other equilibrium
+/// that no branch claims starts a new branch, rooted at the critical point of this step it is
+/// nearest to (the pitchfork it was born in), if any. A fold whose pair is born and dies within
+/// one step is not seen: take more steps.
 pub fn continue_branches(base: &ModelParams, from: f64, to: f64, steps: usize) -> Result<Bifurcation, ParamError> {
     let steps = steps.max(1);
     let omega = |k: usize| from + (to - from) * k as f64 / steps as f64;
+    let potential = Potential::new(base)?;
     let mut out = Bifurcation::default();
     let start = model_at(base, omega(0))?;
     let mut active: Vec<usize> = Vec::new();
@@ -106,14 +152,258 @@ pub fn continue_branches(base: &ModelParams, from: f64, to: f64, steps: usize) -
             out.branches[b].push(BranchPoint { pole_rate: w1, equilibrium: eq });
             next_active.push(b);
         }
-        for (eq, _) in found.iter().zip(&eq_taken).filter(|(_, taken)| !**taken) {
-            out.branches.push(new_branch(base, &critical_here, *eq, w1)?);
+        // Branches that found no equilibrium at w1: pairs of them ended in a fold.
+        let ended: Vec<(usize, Equilibrium, f64)> = active
+            .iter()
+            .filter(|b| !branch_done.contains(b))
+            .map(|&b| {
+                let e = out.branches[b][out.branches[b].len() - 1].equilibrium;
+                (b, e, det_k(&prev_model, e.theta1, e.theta2))
+            })
+            .collect();
+        for (x, y) in fold_pairs(&ended) {
+            let ((b, eb, _), (c, ec, _)) = (ended[x], ended[y]);
+            let Some(fold) = locate_fold(&potential, midpoint(&eb, &ec), (w0, w1)) else { continue };
+            let point = fold.critical(b, Some(c), eb.kind, ec.kind);
+            out.critical.push(point);
+            for branch in [b, c] {
+                out.branches[branch].push(fold.branch_point());
+            }
+        }
+        // Equilibria no branch claimed: a pitchfork's children, the two halves of a fold, or
+        // (if neither) a branch entering the torus of seeds unannounced.
+        let unclaimed: Vec<Equilibrium> =
+            found.iter().zip(&eq_taken).filter(|(_, taken)| !**taken).map(|(eq, _)| *eq).collect();
+        let (children, rest): (Vec<Equilibrium>, Vec<Equilibrium>) =
+            unclaimed.into_iter().partition(|eq| nearest_critical(&critical_here, eq).is_some());
+        for eq in children {
+            out.branches.push(new_branch(base, nearest_critical(&critical_here, &eq), eq, w1)?);
+            next_active.push(out.branches.len() - 1);
+        }
+        let born: Vec<(usize, Equilibrium, f64)> =
+            rest.iter().enumerate().map(|(i, e)| (i, *e, det_k(&model, e.theta1, e.theta2))).collect();
+        let mut rooted = vec![false; born.len()];
+        for (x, y) in fold_pairs(&born) {
+            let (eb, ec) = (born[x].1, born[y].1);
+            let Some(fold) = locate_fold(&potential, midpoint(&eb, &ec), (w0, w1)) else { continue };
+            let (b, c) = (out.branches.len(), out.branches.len() + 1);
+            let point = fold.critical(b, Some(c), eb.kind, ec.kind);
+            for eq in [eb, ec] {
+                out.branches.push(new_branch(base, Some(&point), eq, w1)?);
+                next_active.push(out.branches.len() - 1);
+            }
+            out.critical.push(point);
+            rooted[x] = true;
+            rooted[y] = true;
+        }
+        for (eq, _) in born.iter().map(|(_, e, _)| e).zip(&rooted).filter(|(_, r)| !**r) {
+            out.branches.push(new_branch(base, None, *eq, w1)?);
             next_active.push(out.branches.len() - 1);
         }
         active = next_active;
     }
     out.critical.sort_by(|a, b| a.pole_rate.total_cmp(&b.pole_rate));
     Ok(out)
+}
+
+/// The critical point of this step nearest to `eq` within [`MAX_JUMP`] (the pitchfork it was
+/// born in), if any.
+fn nearest_critical<'a>(critical_here: &'a [CriticalPoint], eq: &Equilibrium) -> Option<&'a CriticalPoint> {
+    critical_here
+        .iter()
+        .map(|c| (torus_distance((c.theta1, c.theta2), (eq.theta1, eq.theta2)), c))
+        .filter(|(d, _)| *d < MAX_JUMP)
+        .min_by(|x, y| x.0.total_cmp(&y.0))
+        .map(|(_, c)| c)
+}
+
+/// Disjoint pairs `(x, y)` of `candidates` (`(id, equilibrium, det K)`) that may be the two halves
+/// of a fold: det K of opposite signs, within [`FOLD_PAIR`] of each other, nearest pairs first.
+fn fold_pairs(candidates: &[(usize, Equilibrium, f64)]) -> Vec<(usize, usize)> {
+    let mut pairs: Vec<(f64, usize, usize)> = Vec::new();
+    for (x, (_, a, da)) in candidates.iter().enumerate() {
+        for (y, (_, b, db)) in candidates.iter().enumerate().skip(x + 1) {
+            let d = torus_distance((a.theta1, a.theta2), (b.theta1, b.theta2));
+            if d < FOLD_PAIR && da * db < 0.0 {
+                pairs.push((d, x, y));
+            }
+        }
+    }
+    pairs.sort_by(|p, q| p.0.total_cmp(&q.0));
+    let mut used = vec![false; candidates.len()];
+    let mut out = Vec::new();
+    for (_, x, y) in pairs {
+        if !used[x] && !used[y] {
+            used[x] = true;
+            used[y] = true;
+            out.push((x, y));
+        }
+    }
+    out
+}
+
+/// The point halfway between two equilibria on the torus.
+fn midpoint(a: &Equilibrium, b: &Equilibrium) -> (f64, f64) {
+    (a.theta1 + 0.5 * wrap_angle(b.theta1 - a.theta1), a.theta2 + 0.5 * wrap_angle(b.theta2 - a.theta2))
+}
+
+/// `∇U` and `K = Hess U` as functions of `(θ, w = Ω²)`: both are affine in w, so two models (at
+/// Ω = 0 and Ω = 1) give them, and their w-derivatives, exactly.
+struct Potential {
+    at_rest: Model,
+    unit: Model,
+}
+
+impl Potential {
+    fn new(base: &ModelParams) -> Result<Self, ParamError> {
+        Ok(Self { at_rest: model_at(base, 0.0)?, unit: model_at(base, 1.0)? })
+    }
+
+    /// `(∇U, ∂∇U/∂w)`, N·m and N·m·s².
+    fn gradient(&self, t1: f64, t2: f64, w: f64) -> ([f64; 2], [f64; 2]) {
+        let (g0, g1) =
+            (self.at_rest.effective_potential_gradient(t1, t2), self.unit.effective_potential_gradient(t1, t2));
+        let dw = [g1[0] - g0[0], g1[1] - g0[1]];
+        ([g0[0] + w * dw[0], g0[1] + w * dw[1]], dw)
+    }
+
+    /// `(K, ∂K/∂w)`, N·m/rad and N·m·s²/rad.
+    fn hessian(&self, t1: f64, t2: f64, w: f64) -> ([[f64; 2]; 2], [[f64; 2]; 2]) {
+        let (k0, k1) =
+            (self.at_rest.effective_potential_hessian(t1, t2), self.unit.effective_potential_hessian(t1, t2));
+        let dw: [[f64; 2]; 2] = std::array::from_fn(|i| std::array::from_fn(|j| k1[i][j] - k0[i][j]));
+        (std::array::from_fn(|i| std::array::from_fn(|j| k0[i][j] + w * dw[i][j])), dw)
+    }
+
+    /// `(det K, ∂ det K/∂w)`.
+    fn det(&self, t1: f64, t2: f64, w: f64) -> (f64, f64) {
+        let (k, dw) = self.hessian(t1, t2, w);
+        let det = k[0][0] * k[1][1] - k[0][1] * k[1][0];
+        (det, dw[0][0] * k[1][1] + k[0][0] * dw[1][1] - dw[0][1] * k[1][0] - k[0][1] * dw[1][0])
+    }
+
+    /// `U` at `(θ, w)`, J.
+    fn value(&self, t1: f64, t2: f64, w: f64) -> f64 {
+        let u0 = self.at_rest.effective_potential(t1, t2);
+        u0 + w * (self.unit.effective_potential(t1, t2) - u0)
+    }
+
+    /// The torque scale at `w` ([`Model::torque_scale`], affine in w too).
+    fn scale(&self, w: f64) -> f64 {
+        let (s0, s1) = (self.at_rest.torque_scale(), self.unit.torque_scale());
+        (s0 + w * (s1 - s0)).max(f64::MIN_POSITIVE)
+    }
+}
+
+/// A located fold.
+#[derive(Debug, Clone, Copy)]
+struct Fold {
+    pole_rate: f64,
+    theta1: f64,
+    theta2: f64,
+    effective_potential: f64,
+}
+
+impl Fold {
+    fn critical(
+        &self,
+        branch: usize,
+        partner: Option<usize>,
+        kind_below: EquilibriumKind,
+        kind_above: EquilibriumKind,
+    ) -> CriticalPoint {
+        CriticalPoint {
+            pole_rate: self.pole_rate,
+            theta1: self.theta1,
+            theta2: self.theta2,
+            kind: CriticalKind::Fold,
+            kind_below,
+            kind_above,
+            branch,
+            partner,
+        }
+    }
+
+    fn branch_point(&self) -> BranchPoint {
+        BranchPoint {
+            pole_rate: self.pole_rate,
+            equilibrium: Equilibrium {
+                theta1: self.theta1,
+                theta2: self.theta2,
+                kind: EquilibriumKind::Degenerate,
+                effective_potential: self.effective_potential,
+            },
+        }
+    }
+}
+
+/// 3×3 solve by Cramer's rule; `None` if singular.
+fn solve3(a: [[f64; 3]; 3], b: [f64; 3]) -> Option<[f64; 3]> {
+    let det3 = |m: &[[f64; 3]; 3]| {
+        m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
+            + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])
+    };
+    let det = det3(&a);
+    if !det.is_finite() || det == 0.0 {
+        return None;
+    }
+    let x: [f64; 3] = std::array::from_fn(|k| {
+        let mut m = a;
+        for i in 0..3 {
+            m[i][k] = b[i];
+        }
+        det3(&m) / det
+    });
+    x.iter().all(|v| v.is_finite()).then_some(x)
+}
+
+/// Newton's method on the fold system `∇U(θ, w) = 0, det K(θ, w) = 0` in `(θ1, θ2, w = Ω²)`,
+/// from `start` and the middle of the bracket; the fold if it converges with Ω in
+/// the bracket (widened by half its width) and θ within [`FOLD_PAIR`] of `start`.
+///
+/// At a fold the system is regular (K has a one-dimensional kernel that ∂∇U/∂w does not lie
+/// in, and det K changes along it), so Newton converges quadratically; the θ-derivatives of
+/// det K are central differences of the exact Hessian.
+fn locate_fold(potential: &Potential, start: (f64, f64), bracket: (f64, f64)) -> Option<Fold> {
+    let (lo, hi) = (bracket.0.min(bracket.1), bracket.0.max(bracket.1));
+    let sign = if lo + hi < 0.0 { -1.0 } else { 1.0 };
+    let mid = 0.5 * (lo + hi);
+    let (mut t1, mut t2, mut w) = (start.0, start.1, mid * mid);
+    let det_only = |t1: f64, t2: f64, w: f64| potential.det(t1, t2, w).0;
+    for _ in 0..60 {
+        let (g, gw) = potential.gradient(t1, t2, w);
+        let (k, _) = potential.hessian(t1, t2, w);
+        let (det, det_w) = potential.det(t1, t2, w);
+        let h = FOLD_FD_STEP;
+        let det_t1 = (det_only(t1 + h, t2, w) - det_only(t1 - h, t2, w)) / (2.0 * h);
+        let det_t2 = (det_only(t1, t2 + h, w) - det_only(t1, t2 - h, w)) / (2.0 * h);
+        let sigma = potential.scale(w);
+        let jac =
+            [[k[0][0], k[0][1], gw[0]], [k[1][0], k[1][1], gw[1]], [det_t1 / sigma, det_t2 / sigma, det_w / sigma]];
+        let [d1, d2, dw] = solve3(jac, [-g[0], -g[1], -det / sigma])?;
+        // Damp long steps in θ, and keep w = Ω² ≥ 0.
+        let len = d1.abs().max(d2.abs());
+        let f = if len > 0.2 { 0.2 / len } else { 1.0 };
+        let (n1, n2, nw) = (t1 + f * d1, t2 + f * d2, (w + f * dw).max(0.0));
+        let converged = f == 1.0 && len < FOLD_STEP_TOLERANCE && (nw - w).abs() < FOLD_STEP_TOLERANCE * (1.0 + w);
+        (t1, t2, w) = (n1, n2, nw);
+        if converged {
+            break;
+        }
+    }
+    let (g, _) = potential.gradient(t1, t2, w);
+    let (det, _) = potential.det(t1, t2, w);
+    let sigma = potential.scale(w);
+    let converged = g[0].abs().max(g[1].abs()) <= FOLD_RESIDUAL * sigma && det.abs() <= FOLD_RESIDUAL * sigma * sigma;
+    let pole_rate = sign * w.sqrt();
+    let slack = 0.5 * (hi - lo);
+    let nearby = torus_distance(start, (t1, t2)) < FOLD_PAIR;
+    if !(converged && nearby && pole_rate >= lo - slack && pole_rate <= hi + slack) {
+        return None;
+    }
+    let (theta1, theta2) = (wrap_angle(t1), wrap_angle(t2));
+    let effective_potential = potential.value(theta1, theta2, w);
+    Some(Fold { pole_rate, theta1, theta2, effective_potential })
 }
 
 /// The secant prediction of where `branch` lies at Ω = `w1`.
@@ -154,21 +444,16 @@ fn nearest_pairs(
     pairs
 }
 
-/// A new branch through `eq` at Ω = `w1`, rooted at the critical point of this step nearest to
-/// it (the pitchfork it was born in), if any is within [`MAX_JUMP`].
+/// A new branch through `eq` at Ω = `w1`, rooted at `parent` (the critical point it was born
+/// in), if any.
 fn new_branch(
     base: &ModelParams,
-    critical_here: &[CriticalPoint],
+    parent: Option<&CriticalPoint>,
     eq: Equilibrium,
     w1: f64,
 ) -> Result<Vec<BranchPoint>, ParamError> {
-    let parent = critical_here
-        .iter()
-        .map(|c| (torus_distance((c.theta1, c.theta2), (eq.theta1, eq.theta2)), c))
-        .filter(|(d, _)| *d < MAX_JUMP)
-        .min_by(|x, y| x.0.total_cmp(&y.0));
     let mut branch = Vec::new();
-    if let Some((_, c)) = parent {
+    if let Some(c) = parent {
         let root = Equilibrium {
             theta1: c.theta1,
             theta2: c.theta2,
@@ -208,9 +493,11 @@ fn locate(base: &ModelParams, branch: usize, last: BranchPoint, w1: f64) -> Resu
         pole_rate: w,
         theta1: theta.0,
         theta2: theta.1,
+        kind: CriticalKind::Pitchfork,
         kind_below: kind_at(&below),
         kind_above: kind_at(&above),
         branch,
+        partner: None,
     })
 }
 

@@ -85,6 +85,7 @@ pub fn refine(model: &Model, theta1: f64, theta2: f64) -> Option<Equilibrium> {
     for _ in 0..60 {
         let [g1, g2] = model.effective_potential_gradient(x1, x2);
         if g1.abs().max(g2.abs()) <= tol {
+            (x1, x2) = polish(model, x1, x2);
             let snap = |x: f64| {
                 // Land exactly on 0 and π when Newton ends within round-off of them.
                 let w = wrap_angle(x);
@@ -119,6 +120,31 @@ pub fn refine(model: &Model, theta1: f64, theta2: f64) -> Option<Equilibrium> {
     None
 }
 
+/// Most Newton steps [`polish`] takes.
+const POLISH_STEPS: usize = 20;
+
+/// Newton steps past a small gradient, for as long as they shrink. Near a degenerate
+/// equilibrium (close to a fold or a pitchfork) `|∇U| ≤ tol` leaves the position loose along
+/// the soft direction by about √(tol/U‴), far more than [`SAME_EQUILIBRIUM`], so that one
+/// equilibrium reached from two seeds would count twice; Newton's method still converges there.
+fn polish(model: &Model, mut x1: f64, mut x2: f64) -> (f64, f64) {
+    let mut last = f64::INFINITY;
+    for _ in 0..POLISH_STEPS {
+        let [g1, g2] = model.effective_potential_gradient(x1, x2);
+        let [[a, b], [_, d]] = model.effective_potential_hessian(x1, x2);
+        let det = a * d - b * b;
+        let (dx1, dx2) = ((d * g1 - b * g2) / det, (a * g2 - b * g1) / det);
+        let len = dx1.abs().max(dx2.abs());
+        if !(len < last && len < SAME_EQUILIBRIUM.sqrt()) {
+            break;
+        }
+        x1 -= dx1;
+        x2 -= dx2;
+        last = len;
+    }
+    (x1, x2)
+}
+
 /// Seeds per angle of the grid from which [`find_all`] starts Newton's method.
 pub const SEED_GRID: usize = 24;
 /// Two equilibria closer than this (rad, on the torus) are the same.
@@ -130,8 +156,9 @@ pub fn torus_distance(a: (f64, f64), b: (f64, f64)) -> f64 {
 }
 
 /// Every relative equilibrium on the torus, found without a starting guess: the four states
-/// (mπ, nπ), which are equilibria at every spin, and Newton's method from a
-/// [`SEED_GRID`]² grid of starts, duplicates merged. Sorted by (θ₁, θ₂).
+/// (mπ, nπ), which are equilibria at every spin without a hub offset (with one, Newton's method
+/// starts from them), and Newton's method from a [`SEED_GRID`]² grid of starts, duplicates
+/// merged. Sorted by (θ₁, θ₂).
 pub fn find_all(model: &Model) -> Vec<Equilibrium> {
     let mut found: Vec<Equilibrium> = Vec::new();
     let mut add = |eq: Equilibrium| {
@@ -139,13 +166,21 @@ pub fn find_all(model: &Model) -> Vec<Equilibrium> {
             found.push(eq);
         }
     };
+    let tol = GRADIENT_TOLERANCE * model.torque_scale();
     for (a, b) in [(0.0, 0.0), (0.0, PI), (PI, 0.0), (PI, PI)] {
-        add(Equilibrium {
-            theta1: a,
-            theta2: b,
-            kind: classify(model, a, b),
-            effective_potential: model.effective_potential(a, b),
-        });
+        // Exact equilibria at every spin without a hub offset; with one (and Ω ≠ 0) they are
+        // not, and serve as seeds.
+        let [g1, g2] = model.effective_potential_gradient(a, b);
+        if g1.abs().max(g2.abs()) <= tol {
+            add(Equilibrium {
+                theta1: a,
+                theta2: b,
+                kind: classify(model, a, b),
+                effective_potential: model.effective_potential(a, b),
+            });
+        } else if let Some(eq) = refine(model, a, b) {
+            add(eq);
+        }
     }
     for i in 0..SEED_GRID {
         for j in 0..SEED_GRID {

@@ -52,7 +52,7 @@ pub fn crossings(
     section: Section,
     mut on_crossing: impl FnMut(f64, &State),
 ) -> Result<usize, SolveError> {
-    let mut s = Solver::new(*model, 0.0, start.to_array(), t_end, solver)?;
+    let mut s = Solver::new(model, 0.0, start.to_array(), t_end, solver)?;
     let mut count = 0;
     let i = section.index();
     while s.t() < t_end {

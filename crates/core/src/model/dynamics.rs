@@ -1,6 +1,6 @@
 //! Mass matrix and equations of motion (PHYSICS §2, §4).
 
-use super::{ExtendedState, ModelParams, State};
+use super::{ExtendedState, ModelParams, PoleDrive, State};
 use crate::ode::OdeSystem;
 use crate::trig::sin_cos2;
 
@@ -42,9 +42,9 @@ impl Trig {
     }
 }
 
-/// A validated parameter set with its constants precomputed (PHYSICS §2). Build one with
+/// A validated parameter set with its constants precomputed (PHYSICS §2, §10). Build one with
 /// [`ModelParams::validate`]; it is then guaranteed to have a positive definite mass matrix.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Model {
     params: ModelParams,
     /// `I1 = m1 a1² + m2 l1² + J1`, kg·m².
@@ -64,14 +64,25 @@ pub struct Model {
     pub(crate) omega2: f64,
     /// Damping matrix `D`, N·m·s/rad.
     pub(crate) d: [[f64; 2]; 2],
+    /// Hub offset terms `r (m1 a1 + m2 l1)`, `r m2 a2` (kg·m²) and `(m1 + m2) r²` (kg·m²).
+    pub(crate) r1: f64,
+    pub(crate) r2: f64,
+    pub(crate) rr: f64,
+    /// Whether the hub offset is non-zero (its terms are skipped otherwise, so a rig without
+    /// one computes exactly what the report's does).
+    pub(crate) has_offset: bool,
 }
 
 impl Model {
     pub(crate) fn from_valid(params: ModelParams) -> Self {
         let (l1, l2) = (params.link1, params.link2);
         let g = params.g;
+        let r = params.hub_offset;
         Self {
-            params,
+            r1: r * (l1.m * l1.a + l2.m * l1.l),
+            r2: r * l2.m * l2.a,
+            rr: (l1.m + l2.m) * r * r,
+            has_offset: r != 0.0,
             i1: l1.m * l1.a * l1.a + l2.m * l1.l * l1.l + l1.j,
             i2: l2.m * l2.a * l2.a + l2.j,
             b: l2.m * l1.l * l2.a,
@@ -81,6 +92,7 @@ impl Model {
             a2: l2.axial,
             omega2: params.pole_rate * params.pole_rate,
             d: params.damping.matrix(),
+            params,
         }
     }
 
@@ -89,9 +101,62 @@ impl Model {
         &self.params
     }
 
-    /// The pole rate Ω, rad/s.
+    /// The pole rate Ω of a constant drive, rad/s; with another drive, the rate at t = 0 for a
+    /// free pole and `pole_rate` as given for a profile (use [`Model::prescribed_rate`]).
     pub fn pole_rate(&self) -> f64 {
         self.params.pole_rate
+    }
+
+    /// How the pole turns.
+    pub fn drive(&self) -> &PoleDrive {
+        &self.params.drive
+    }
+
+    /// Whether Ω is constant (the report's rig): only then are the Jacobi integral and the
+    /// relative equilibria defined.
+    pub fn has_constant_rate(&self) -> bool {
+        matches!(self.params.drive, PoleDrive::Constant)
+    }
+
+    /// Whether the pole turns freely, with φ and Ω as state variables ([`super::WithPole`]).
+    pub fn has_free_pole(&self) -> bool {
+        matches!(self.params.drive, PoleDrive::Free { .. })
+    }
+
+    /// The same rig with the pole held at the constant rate `omega` (rad/s): the model whose
+    /// relative equilibria an instant of a varying drive is compared with.
+    pub fn frozen_at(&self, omega: f64) -> Model {
+        Model::from_valid(ModelParams { pole_rate: omega, drive: PoleDrive::Constant, ..self.params.clone() })
+    }
+
+    /// The inertia of a free pole about its axis, kg·m² (0 for a prescribed pole, whose inertia
+    /// is the drive's business).
+    pub fn pole_inertia(&self) -> f64 {
+        match self.params.drive {
+            PoleDrive::Free { inertia, .. } => inertia,
+            _ => 0.0,
+        }
+    }
+
+    /// `(Ω(t), Ω̇(t))` of a prescribed drive, rad/s and rad/s²; a free pole's initial rate and 0.
+    #[inline(always)]
+    pub fn prescribed_rate(&self, t: f64) -> (f64, f64) {
+        match &self.params.drive {
+            PoleDrive::Profile(p) => p.rate(t),
+            PoleDrive::Constant | PoleDrive::Free { .. } => (self.params.pole_rate, 0.0),
+        }
+    }
+
+    /// Ω² at time `t` of a prescribed drive (exactly the precomputed Ω² when it is constant).
+    #[inline(always)]
+    fn prescribed_omega2(&self, t: f64) -> f64 {
+        match &self.params.drive {
+            PoleDrive::Profile(p) => {
+                let w = p.rate(t).0;
+                w * w
+            }
+            PoleDrive::Constant | PoleDrive::Free { .. } => self.omega2,
+        }
     }
 
     /// The damping matrix `D`, N·m·s/rad.
@@ -131,62 +196,144 @@ impl Model {
     /// ```
     ///
     /// solved by Cramer's rule (det M > 0 for every valid model).
+    ///
+    /// This is at the model's constant rate; [`Model::accelerations_at`] takes any Ω.
     #[inline(always)]
     pub fn accelerations(&self, s: &State) -> [f64; 2] {
-        self.accelerations_with(&Trig::of(s.theta1, s.theta2), s)
+        self.accelerations_with(&Trig::of(s.theta1, s.theta2), s, self.omega2)
+    }
+
+    /// `[θ̈1, θ̈2]` with the pole turning at `omega` (rad/s) at this instant: Ω̇ does not enter
+    /// (PHYSICS §10).
+    #[inline(always)]
+    pub fn accelerations_at(&self, s: &State, omega: f64) -> [f64; 2] {
+        self.accelerations_with(&Trig::of(s.theta1, s.theta2), s, omega * omega)
     }
 
     #[inline(always)]
-    pub(crate) fn accelerations_with(&self, trig: &Trig, s: &State) -> [f64; 2] {
+    pub(crate) fn accelerations_with(&self, trig: &Trig, s: &State, omega2: f64) -> [f64; 2] {
         let Trig { s1, c1, s2, c2 } = *trig;
-        self.acceleration_formula([s1, c1, s2, c2], s.theta1_dot, s.theta2_dot)
+        self.acceleration_formula([s1, c1, s2, c2], s.theta1_dot, s.theta2_dot, omega2)
     }
 
-    /// PHYSICS §4 solved for `[θ̈1, θ̈2]`, from `[sin θ1, cos θ1, sin θ2, cos θ2]` and the rates,
-    /// in any number type: `f64` for the right-hand side, dual numbers for the exact Jacobian
-    /// (`model/jacobian.rs`). One formula for both.
+    /// PHYSICS §4 (with §10's hub offset) solved for `[θ̈1, θ̈2]`, from
+    /// `[sin θ1, cos θ1, sin θ2, cos θ2]`, the rates and Ω², in any number type: `f64` for the
+    /// right-hand side, dual numbers for the exact Jacobian (`model/jacobian.rs`). One formula
+    /// for both.
     #[inline(always)]
     pub(crate) fn acceleration_formula<T: Scalar>(
         &self,
         [s1, c1, s2, c2]: [T; 4],
         theta1_dot: T,
         theta2_dot: T,
+        omega2: T,
     ) -> [T; 2] {
         let k = T::constant;
         let (i1, i2, b, g1, g2) = (k(self.i1), k(self.i2), k(self.b), k(self.g1), k(self.g2));
-        let (a1, a2, omega2) = (k(self.a1), k(self.a2), k(self.omega2));
+        let (a1, a2) = (k(self.a1), k(self.a2));
         let cos_d = c1 * c2 + s1 * s2;
         let sin_d = s1 * c2 - c1 * s2;
         let [q1, q2] = self.friction_formula(theta1_dot, theta2_dot);
-        let r1 = -b * sin_d * theta2_dot * theta2_dot - g1 * s1 + omega2 * ((i1 - a1) * s1 * c1 + b * c1 * s2) + q1;
-        let r2 = b * sin_d * theta1_dot * theta1_dot - g2 * s2 + omega2 * ((i2 - a2) * s2 * c2 + b * s1 * c2) + q2;
+        let [mut spin1, mut spin2] = [(i1 - a1) * s1 * c1 + b * c1 * s2, (i2 - a2) * s2 * c2 + b * s1 * c2];
+        if self.has_offset {
+            spin1 = spin1 + k(self.r1) * c1;
+            spin2 = spin2 + k(self.r2) * c2;
+        }
+        let r1 = -b * sin_d * theta2_dot * theta2_dot - g1 * s1 + omega2 * spin1 + q1;
+        let r2 = b * sin_d * theta1_dot * theta1_dot - g2 * s2 + omega2 * spin2 + q2;
         let m12 = b * cos_d;
         let inv_det = k(1.0) / (i1 * i2 - m12 * m12);
         [(i2 * r1 - m12 * r2) * inv_det, (i1 * r2 - m12 * r1) * inv_det]
     }
 
-    /// `dIzz/dt = 2 [(I1 − A1) s1 c1 θ̇1 + B (c1 s2 θ̇1 + s1 c2 θ̇2) + (I2 − A2) s2 c2 θ̇2]`, kg·m²/s.
+    /// `dIzz/dt = 2 [(I1 − A1) s1 c1 θ̇1 + B (c1 s2 θ̇1 + s1 c2 θ̇2) + (I2 − A2) s2 c2 θ̇2
+    /// + r (G1/g) c1 θ̇1 + r (G2/g) c2 θ̇2]`, kg·m²/s.
     #[inline(always)]
-    pub(crate) fn izz_rate(&self, s: &State) -> f64 {
+    pub fn izz_rate(&self, s: &State) -> f64 {
         self.izz_rate_with(&Trig::of(s.theta1, s.theta2), s)
     }
 
     #[inline(always)]
     pub(crate) fn izz_rate_with(&self, trig: &Trig, s: &State) -> f64 {
         let Trig { s1, c1, s2, c2 } = *trig;
-        2.0 * ((self.i1 - self.a1) * s1 * c1 * s.theta1_dot
-            + self.b * (c1 * s2 * s.theta1_dot + s1 * c2 * s.theta2_dot)
-            + (self.i2 - self.a2) * s2 * c2 * s.theta2_dot)
+        self.izz_rate_formula([s1, c1, s2, c2], s.theta1_dot, s.theta2_dot)
     }
 
-    /// The motor torque that holds Ω constant, `τ = Ω dIzz/dt`, N·m (PHYSICS §6).
+    /// `dIzz/dt` in any number type.
+    #[inline(always)]
+    pub(crate) fn izz_rate_formula<T: Scalar>(&self, [s1, c1, s2, c2]: [T; 4], theta1_dot: T, theta2_dot: T) -> T {
+        let k = T::constant;
+        let (i1, i2, b, a1, a2) = (k(self.i1), k(self.i2), k(self.b), k(self.a1), k(self.a2));
+        let mut sum = (i1 - a1) * s1 * c1 * theta1_dot
+            + b * (c1 * s2 * theta1_dot + s1 * c2 * theta2_dot)
+            + (i2 - a2) * s2 * c2 * theta2_dot;
+        if self.has_offset {
+            sum = sum + k(self.r1) * c1 * theta1_dot + k(self.r2) * c2 * theta2_dot;
+        }
+        k(2.0) * sum
+    }
+
+    /// `Izz(q; r) = I1 s1² + 2 B s1 s2 + I2 s2² + A1 c1² + A2 c2² + 2 r (G1 s1 + G2 s2)/g
+    /// + (m1 + m2) r²` in any number type.
+    #[inline(always)]
+    pub(crate) fn izz_formula<T: Scalar>(&self, [s1, c1, s2, c2]: [T; 4]) -> T {
+        let k = T::constant;
+        let mut izz = k(self.i1) * s1 * s1
+            + k(2.0) * k(self.b) * s1 * s2
+            + k(self.i2) * s2 * s2
+            + k(self.a1) * c1 * c1
+            + k(self.a2) * c2 * c2;
+        if self.has_offset {
+            izz = izz + k(2.0) * (k(self.r1) * s1 + k(self.r2) * s2) + k(self.rr);
+        }
+        izz
+    }
+
+    /// The motor torque that holds Ω constant, `τ = Ω dIzz/dt`, N·m (PHYSICS §6), at the
+    /// model's constant rate.
     pub fn motor_torque(&self, s: &State) -> f64 {
         self.params.pole_rate * self.izz_rate(s)
     }
 
-    /// The motor's power `P_motor = τ Ω`, W.
+    /// The motor's power `P_motor = τ Ω`, W, at the model's constant rate.
     pub fn motor_power(&self, s: &State) -> f64 {
         self.omega2 * self.izz_rate(s)
+    }
+
+    /// The torque a prescribed drive needs to impose `(Ω, Ω̇)`, `τ = Izz Ω̇ + Ω dIzz/dt`, N·m
+    /// (PHYSICS §10).
+    pub fn prescribed_torque(&self, s: &State, omega: f64, omega_dot: f64) -> f64 {
+        let trig = Trig::of(s.theta1, s.theta2);
+        let Trig { s1, c1, s2, c2 } = trig;
+        self.izz_formula([s1, c1, s2, c2]) * omega_dot + omega * self.izz_rate_with(&trig, s)
+    }
+
+    /// The torque on the pole at time `t`, N·m: the motor's law on a free pole turning at
+    /// `omega`, the torque the drive needs otherwise.
+    pub fn drive_torque(&self, t: f64, s: &State, omega: f64) -> f64 {
+        match &self.params.drive {
+            PoleDrive::Constant => self.motor_torque(s),
+            PoleDrive::Profile(p) => {
+                let (rate, rate_dot) = p.rate(t);
+                self.prescribed_torque(s, rate, rate_dot)
+            }
+            PoleDrive::Free { torque, .. } => torque.torque(omega),
+        }
+    }
+
+    /// The pole's angular acceleration Ω̇, rad/s², at time `t` with the pole turning at `omega`:
+    /// the profile's for a prescribed drive, `(τ − Ω dIzz/dt)/(Ip + Izz)` for a free pole.
+    pub fn pole_acceleration(&self, t: f64, s: &State, omega: f64) -> f64 {
+        match &self.params.drive {
+            PoleDrive::Constant => 0.0,
+            PoleDrive::Profile(p) => p.rate(t).1,
+            PoleDrive::Free { inertia, torque } => {
+                let Trig { s1, c1, s2, c2 } = Trig::of(s.theta1, s.theta2);
+                let trig = [s1, c1, s2, c2];
+                (torque.torque(omega) - omega * self.izz_rate_formula(trig, s.theta1_dot, s.theta2_dot))
+                    / (inertia + self.izz_formula(trig))
+            }
+        }
     }
 
     /// `tr(M⁻¹D)`, 1/s: the rate at which friction contracts phase-space volume, so the time
@@ -205,29 +352,42 @@ impl Model {
     }
 }
 
-/// The model as a first-order system in `[θ1, θ2, θ̇1, θ̇2]`; autonomous, `t` unused.
+/// The model as a first-order system in `[θ1, θ2, θ̇1, θ̇2]`, with Ω(t) of a prescribed drive
+/// (autonomous when it is constant). A free pole's rate is a state variable: integrate
+/// [`super::WithPole`] for it; as a four-state system the model holds Ω at its initial value.
 impl OdeSystem<4> for Model {
     #[inline(always)]
-    fn rhs(&self, _t: f64, y: &[f64; 4]) -> [f64; 4] {
+    fn rhs(&self, t: f64, y: &[f64; 4]) -> [f64; 4] {
         let s = State::from_array(y);
-        let [a1, a2] = self.accelerations(&s);
+        let [a1, a2] = self.accelerations_with(&Trig::of(s.theta1, s.theta2), &s, self.prescribed_omega2(t));
         [y[2], y[3], a1, a2]
     }
 }
 
 /// The model with the motor and dissipated work integrated alongside the state
-/// (`[θ1, θ2, θ̇1, θ̇2, W_motor, W_diss]`).
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// (`[θ1, θ2, θ̇1, θ̇2, W_motor, W_diss]`), for a prescribed drive (constant or Ω(t)).
+#[derive(Debug, Clone, PartialEq)]
 pub struct WithWork(pub Model);
 
 impl OdeSystem<6> for WithWork {
     #[inline(always)]
-    fn rhs(&self, _t: f64, y: &[f64; 6]) -> [f64; 6] {
+    fn rhs(&self, t: f64, y: &[f64; 6]) -> [f64; 6] {
         let x = ExtendedState::from_array(y);
         let s = &x.state;
+        let m = &self.0;
         let trig = Trig::of(s.theta1, s.theta2);
-        let [a1, a2] = self.0.accelerations_with(&trig, s);
-        let motor_power = self.0.omega2 * self.0.izz_rate_with(&trig, s);
-        [s.theta1_dot, s.theta2_dot, a1, a2, motor_power, self.0.dissipated_power(s)]
+        let (a, motor_power) = match &m.params.drive {
+            PoleDrive::Profile(p) => {
+                let (omega, omega_dot) = p.rate(t);
+                let Trig { s1, c1, s2, c2 } = trig;
+                let izz = m.izz_formula([s1, c1, s2, c2]);
+                let torque = izz * omega_dot + omega * m.izz_rate_with(&trig, s);
+                (m.accelerations_with(&trig, s, omega * omega), torque * omega)
+            }
+            PoleDrive::Constant | PoleDrive::Free { .. } => {
+                (m.accelerations_with(&trig, s, m.omega2), m.omega2 * m.izz_rate_with(&trig, s))
+            }
+        };
+        [s.theta1_dot, s.theta2_dot, a[0], a[1], motor_power, m.dissipated_power(s)]
     }
 }

@@ -1,25 +1,26 @@
 //! The exact Jacobian of the pendulum's right-hand side, for the variational equations:
-//! forward-mode dual numbers with four directions carried through the same acceleration formula
-//! as the right-hand side ([`Model::accelerations`]), so it is exact to rounding.
+//! forward-mode dual numbers (four directions, five with a free pole's rate) carried through the
+//! same acceleration formula as the right-hand side ([`Model::accelerations`]), so it is exact to
+//! rounding.
 
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
 use super::dynamics::Scalar;
-use super::{Model, State};
+use super::{Model, PoleDrive, State, WithPole};
 use crate::ode::Jacobian;
 
-/// `v + Σ d[k] ε_k` with `ε_j ε_k = 0`: a value and its derivatives along the four state
-/// directions (θ1, θ2, θ̇1, θ̇2).
+/// `v + Σ d[k] ε_k` with `ε_j ε_k = 0`: a value and its derivatives along `K` state directions
+/// (θ1, θ2, θ̇1, θ̇2, and Ω for a free pole).
 #[derive(Debug, Clone, Copy, PartialEq)]
-struct Dual4 {
+struct Dual<const K: usize> {
     v: f64,
-    d: [f64; 4],
+    d: [f64; K],
 }
 
-impl Dual4 {
+impl<const K: usize> Dual<K> {
     /// A value whose derivative along direction `k` is `slope` (and 0 along the others).
     fn along(v: f64, k: usize, slope: f64) -> Self {
-        let mut d = [0.0; 4];
+        let mut d = [0.0; K];
         d[k] = slope;
         Self { v, d }
     }
@@ -30,14 +31,14 @@ impl Dual4 {
     }
 }
 
-impl Scalar for Dual4 {
+impl<const K: usize> Scalar for Dual<K> {
     #[inline(always)]
     fn constant(x: f64) -> Self {
-        Self { v: x, d: [0.0; 4] }
+        Self { v: x, d: [0.0; K] }
     }
 }
 
-impl Add for Dual4 {
+impl<const K: usize> Add for Dual<K> {
     type Output = Self;
     #[inline(always)]
     fn add(self, o: Self) -> Self {
@@ -45,7 +46,7 @@ impl Add for Dual4 {
     }
 }
 
-impl Sub for Dual4 {
+impl<const K: usize> Sub for Dual<K> {
     type Output = Self;
     #[inline(always)]
     fn sub(self, o: Self) -> Self {
@@ -53,7 +54,7 @@ impl Sub for Dual4 {
     }
 }
 
-impl Mul for Dual4 {
+impl<const K: usize> Mul for Dual<K> {
     type Output = Self;
     /// The product rule: `(u v)' = u' v + u v'`.
     #[allow(clippy::suspicious_arithmetic_impl)]
@@ -63,7 +64,7 @@ impl Mul for Dual4 {
     }
 }
 
-impl Div for Dual4 {
+impl<const K: usize> Div for Dual<K> {
     type Output = Self;
     /// The quotient rule: `(u / v)' = (u' − (u / v) v') / v`.
     #[allow(clippy::suspicious_arithmetic_impl)]
@@ -75,7 +76,7 @@ impl Div for Dual4 {
     }
 }
 
-impl Neg for Dual4 {
+impl<const K: usize> Neg for Dual<K> {
     type Output = Self;
     #[inline(always)]
     fn neg(self) -> Self {
@@ -83,24 +84,76 @@ impl Neg for Dual4 {
     }
 }
 
+/// `[sin θ1, cos θ1, sin θ2, cos θ2]` as duals: d sin θ = cos θ dθ, d cos θ = −sin θ dθ, along
+/// θ1 (direction 0) and θ2 (direction 1).
+fn dual_trig<const K: usize>(s: &State) -> [Dual<K>; 4] {
+    let (s1, c1) = s.theta1.sin_cos();
+    let (s2, c2) = s.theta2.sin_cos();
+    [Dual::along(s1, 0, c1), Dual::along(c1, 0, -s1), Dual::along(s2, 1, c2), Dual::along(c2, 1, -s2)]
+}
+
 impl Model {
-    /// `[θ̈1, θ̈2]` and their exact partial derivatives `∂θ̈ᵢ/∂(θ1, θ2, θ̇1, θ̇2)`.
+    /// `[θ̈1, θ̈2]` and their exact partial derivatives `∂θ̈ᵢ/∂(θ1, θ2, θ̇1, θ̇2)`, at the model's
+    /// constant rate.
     pub fn acceleration_jacobian(&self, s: &State) -> ([f64; 2], [[f64; 4]; 2]) {
-        let (s1, c1) = s.theta1.sin_cos();
-        let (s2, c2) = s.theta2.sin_cos();
-        // d sin θ = cos θ dθ, d cos θ = −sin θ dθ, along θ1 (direction 0) and θ2 (direction 1).
-        let trig =
-            [Dual4::along(s1, 0, c1), Dual4::along(c1, 0, -s1), Dual4::along(s2, 1, c2), Dual4::along(c2, 1, -s2)];
-        let [a1, a2] = self.acceleration_formula(trig, Dual4::var(s.theta1_dot, 2), Dual4::var(s.theta2_dot, 3));
+        self.acceleration_jacobian_at(s, self.omega2)
+    }
+
+    fn acceleration_jacobian_at(&self, s: &State, omega2: f64) -> ([f64; 2], [[f64; 4]; 2]) {
+        let trig = dual_trig::<4>(s);
+        let [a1, a2] = self.acceleration_formula(
+            trig,
+            Dual::var(s.theta1_dot, 2),
+            Dual::var(s.theta2_dot, 3),
+            Dual::constant(omega2),
+        );
         ([a1.v, a2.v], [a1.d, a2.d])
     }
 }
 
 impl Jacobian<4> for Model {
-    /// `∂f/∂y` for `y = [θ1, θ2, θ̇1, θ̇2]`, exact (forward-mode dual numbers).
-    fn jacobian(&self, _t: f64, y: &[f64; 4]) -> [[f64; 4]; 4] {
-        let (_, [row1, row2]) = self.acceleration_jacobian(&State::from_array(y));
+    /// `∂f/∂y` for `y = [θ1, θ2, θ̇1, θ̇2]`, exact (forward-mode dual numbers), with Ω(t) of a
+    /// prescribed drive.
+    fn jacobian(&self, t: f64, y: &[f64; 4]) -> [[f64; 4]; 4] {
+        let (omega, _) = self.prescribed_rate(t);
+        let omega2 = if self.has_constant_rate() { self.omega2 } else { omega * omega };
+        let (_, [row1, row2]) = self.acceleration_jacobian_at(&State::from_array(y), omega2);
         [[0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 1.0], row1, row2]
+    }
+}
+
+impl Jacobian<6> for WithPole {
+    /// `∂f/∂y` for `y = [θ1, θ2, θ̇1, θ̇2, φ, Ω]`, exact; nothing depends on φ, and with a
+    /// prescribed drive nothing depends on Ω either (Ω(t) is imposed).
+    fn jacobian(&self, t: f64, y: &[f64; 6]) -> [[f64; 6]; 6] {
+        let m = &self.0;
+        let s = State::from_array(&[y[0], y[1], y[2], y[3]]);
+        let trig = dual_trig::<5>(&s);
+        let (w1, w2) = (Dual::var(s.theta1_dot, 2), Dual::var(s.theta2_dot, 3));
+        let (accelerations, pole) = match &m.params().drive {
+            PoleDrive::Free { inertia, torque } => {
+                let omega = Dual::var(y[5], 4);
+                let a = m.acceleration_formula(trig, w1, w2, omega * omega);
+                let izz_rate = m.izz_rate_formula(trig, w1, w2);
+                let izz = m.izz_formula(trig);
+                (a, (torque.formula(omega) - omega * izz_rate) / (Dual::constant(*inertia) + izz))
+            }
+            PoleDrive::Constant | PoleDrive::Profile(_) => {
+                let (omega, _) = m.prescribed_rate(t);
+                (m.acceleration_formula(trig, w1, w2, Dual::constant(omega * omega)), Dual::constant(0.0))
+            }
+        };
+        // Columns: θ1, θ2, θ̇1, θ̇2 (directions 0–3), φ (none), Ω (direction 4).
+        let row = |x: Dual<5>| [x.d[0], x.d[1], x.d[2], x.d[3], 0.0, x.d[4]];
+        let phi_row = if m.has_free_pole() { [0.0, 0.0, 0.0, 0.0, 0.0, 1.0] } else { [0.0; 6] };
+        [
+            [0.0, 0.0, 1.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 1.0, 0.0, 0.0],
+            row(accelerations[0]),
+            row(accelerations[1]),
+            phi_row,
+            row(pole),
+        ]
     }
 }
 

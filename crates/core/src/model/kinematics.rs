@@ -2,8 +2,9 @@
 //! viewer all draw from.
 //!
 //! Frames: `world` is inertial with z up and the pole on the z axis, the top hinge at the origin.
-//! `pole` turns with the pole by φ = Ω t about z; the swing plane is its y–z plane, so a point at
-//! distance r along a link at angle θ sits at `pole = (0, r sin θ, −r cos θ)` and
+//! `pole` turns with the pole by φ (φ = Ω t for a constant rate) about z; the swing plane is its
+//! y–z plane, so a point at distance ρ along link 1 at angle θ sits at
+//! `pole = (0, r + ρ sin θ, −ρ cos θ)`, r being the hub offset (PHYSICS §10), and
 //! `world = Rz(φ) · pole`.
 
 use super::dynamics::Trig;
@@ -23,9 +24,10 @@ pub struct Point3 {
 /// World-frame positions of the pendulum's landmarks at one instant, m.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Positions {
-    /// Pole angle φ = Ω t, rad.
+    /// Pole angle φ, rad.
     pub pole_angle: f64,
-    /// The top hinge (pole–link 1), at the origin.
+    /// The top hinge (pole–link 1): at the origin, or at the end of the hub arm (the hub offset
+    /// along the swing plane's y axis).
     pub hinge1: Point3,
     /// The middle hinge: tip of link 1.
     pub hinge2: Point3,
@@ -44,7 +46,8 @@ fn world_from_swing_plane(pole_angle: f64, y: f64, z: f64) -> Point3 {
 }
 
 impl Model {
-    /// Positions at time `t` (φ = Ω t) in state `s`.
+    /// Positions at time `t` in state `s` with the pole at φ = Ω t (a constant rate; with another
+    /// drive use [`Model::positions_at_pole_angle`] with its φ(t)).
     pub fn positions(&self, t: f64, s: &State) -> Positions {
         self.positions_at_pole_angle(self.pole_rate() * t, s)
     }
@@ -53,10 +56,11 @@ impl Model {
     pub fn positions_at_pole_angle(&self, pole_angle: f64, s: &State) -> Positions {
         let (l1, l2) = (self.params().link1, self.params().link2);
         let Trig { s1, c1, s2, c2 } = Trig::of(s.theta1, s.theta2);
-        let at = |y: f64, z: f64| world_from_swing_plane(pole_angle, y, z);
+        let r = self.params().hub_offset;
+        let at = |y: f64, z: f64| world_from_swing_plane(pole_angle, r + y, z);
         Positions {
             pole_angle,
-            hinge1: Point3::default(),
+            hinge1: at(0.0, 0.0),
             hinge2: at(l1.l * s1, -l1.l * c1),
             tip: at(l1.l * s1 + l2.l * s2, -l1.l * c1 - l2.l * c2),
             com1: at(l1.a * s1, -l1.a * c1),

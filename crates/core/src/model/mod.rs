@@ -4,6 +4,7 @@
 //! cited as "PHYSICS §n". SI units and radians throughout.
 
 mod damping;
+mod drive;
 mod dynamics;
 mod effective_potential;
 mod energy;
@@ -13,8 +14,10 @@ mod kinematics;
 mod link;
 mod params;
 mod state;
+mod with_pole;
 
 pub use damping::Damping;
+pub use drive::{PoleDrive, RampShape, RateCurve, RateFunction, RateProfile, TorqueLaw};
 pub use dynamics::{Model, WithWork};
 pub use energy::Energies;
 pub use error::ParamError;
@@ -22,3 +25,4 @@ pub use kinematics::{Point3, Positions};
 pub use link::Link;
 pub use params::ModelParams;
 pub use state::{ExtendedState, State};
+pub use with_pole::{WithPole, WithPoleAndWork};

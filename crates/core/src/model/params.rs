@@ -2,13 +2,13 @@
 
 use super::dynamics::Model;
 use super::error::{ParamError, finite};
-use super::{Damping, Link};
+use super::{Damping, Link, PoleDrive};
 
 /// Standard gravity used by the presets, m/s².
 pub const STANDARD_GRAVITY: f64 = 9.81;
 
 /// Everything that defines the system (PHYSICS §1, §5). Validate it into a [`Model`] to simulate.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct ModelParams {
     /// The link hanging from the pole.
     pub link1: Link,
@@ -16,8 +16,15 @@ pub struct ModelParams {
     pub link2: Link,
     /// Gravitational acceleration `g`, m/s², along −z (≥ 0).
     pub g: f64,
-    /// Pole rate Ω, rad/s; positive = counter-clockwise seen from above.
+    /// Pole rate Ω, rad/s; positive = counter-clockwise seen from above. With a
+    /// [`PoleDrive::Free`] pole it is the rate at t = 0; a [`PoleDrive::Profile`] ignores it (its
+    /// rate is the profile's).
     pub pole_rate: f64,
+    /// How the pole turns (PHYSICS §10); the report's constant rate by default.
+    pub drive: PoleDrive,
+    /// Distance of hinge 1 from the pole axis, m, in the swing plane on the side of positive θ
+    /// (PHYSICS §10; the report's rig has 0).
+    pub hub_offset: f64,
     /// Joint friction.
     pub damping: Damping,
 }
@@ -30,6 +37,8 @@ impl Default for ModelParams {
             link2: Link::default(),
             g: STANDARD_GRAVITY,
             pole_rate: 0.0,
+            drive: PoleDrive::Constant,
+            hub_offset: 0.0,
             damping: Damping::default(),
         }
     }
@@ -45,6 +54,8 @@ impl ModelParams {
             return Err(ParamError::value("g", self.g, "must be ≥ 0 m/s²"));
         }
         finite("pole_rate", self.pole_rate)?;
+        finite("hub_offset", self.hub_offset)?;
+        self.drive.validate()?;
         self.damping.validate()?;
         let Link { m: m1, a: a1, j: j1, .. } = self.link1;
         let Link { j: j2, .. } = self.link2;
@@ -55,6 +66,6 @@ impl ModelParams {
                 "link 1 has no inertia about its hinge (a = 0 and j = 0) and link 2 none about its centre (j = 0): the mass matrix is singular at θ1 = θ2",
             ));
         }
-        Ok(Model::from_valid(*self))
+        Ok(Model::from_valid(self.clone()))
     }
 }

@@ -22,3 +22,10 @@ pub trait Jacobian<const N: usize>: OdeSystem<N> {
     /// `J[i][j] = ∂f_i/∂y_j` at `(t, y)`.
     fn jacobian(&self, t: f64, y: &[f64; N]) -> [[f64; N]; N];
 }
+
+impl<const N: usize, S: Jacobian<N> + ?Sized> Jacobian<N> for &S {
+    #[inline]
+    fn jacobian(&self, t: f64, y: &[f64; N]) -> [[f64; N]; N] {
+        (**self).jacobian(t, y)
+    }
+}

@@ -1,7 +1,7 @@
 //! Helpers shared by the core's integration tests.
 #![allow(dead_code)]
 
-use rotpend_core::model::{Damping, Link, Model, ModelParams, State};
+use rotpend_core::model::{Damping, Link, Model, ModelParams, RateProfile, State, TorqueLaw};
 use std::f64::consts::PI;
 
 /// SplitMix64: a tiny deterministic generator, so the random cases are the same on every run.
@@ -57,7 +57,14 @@ pub fn random_params(rng: &mut Rng) -> ModelParams {
             Damping::Matrix([[p * p, p * q], [p * q, q * q + r * r]])
         }
     };
-    ModelParams { link1, link2, g: rng.uniform(0.0, 20.0), pole_rate: rng.uniform(-7.0, 7.0), damping }
+    ModelParams {
+        link1,
+        link2,
+        g: rng.uniform(0.0, 20.0),
+        pole_rate: rng.uniform(-7.0, 7.0),
+        damping,
+        ..ModelParams::default()
+    }
 }
 
 /// A random state with angles anywhere on the torus and rates up to 5 rad/s.
@@ -67,5 +74,31 @@ pub fn random_state(rng: &mut Rng) -> State {
         theta2: rng.uniform(-PI, PI),
         theta1_dot: rng.uniform(-5.0, 5.0),
         theta2_dot: rng.uniform(-5.0, 5.0),
+    }
+}
+
+/// [`random_params`] with a random hub offset r ∈ [−1, 1) m (PHYSICS §10).
+pub fn random_offset_params(rng: &mut Rng) -> ModelParams {
+    let params = random_params(rng);
+    ModelParams { hub_offset: rng.uniform(-1.0, 1.0), ..params }
+}
+
+/// Torque law number `k % 4` (none, constant, speed control, DC motor) with random numbers.
+pub fn torque_law(rng: &mut Rng, k: usize) -> TorqueLaw {
+    match k % 4 {
+        0 => TorqueLaw::None,
+        1 => TorqueLaw::Constant { torque: rng.uniform(-3.0, 3.0) },
+        2 => TorqueLaw::SpeedControl { gain: rng.uniform(0.0, 5.0), target: rng.uniform(-7.0, 7.0) },
+        _ => TorqueLaw::DcMotor { stall_torque: rng.uniform(0.0, 5.0), free_speed: rng.uniform(1.0, 10.0) },
+    }
+}
+
+/// A random harmonic pole rate `Ω(t) = mean + amplitude·sin(2π f t + phase)`.
+pub fn random_harmonic(rng: &mut Rng) -> RateProfile {
+    RateProfile::Harmonic {
+        mean: rng.uniform(-6.0, 6.0),
+        amplitude: rng.uniform(0.0, 3.0),
+        frequency: rng.uniform(0.0, 2.0),
+        phase: rng.uniform(-PI, PI),
     }
 }

@@ -5,9 +5,9 @@ use std::ops::ControlFlow;
 use anyhow::{Result, anyhow};
 use rotpend_core::analysis::end_state::classify_end;
 use rotpend_core::analysis::lyapunov::{LyapunovOptions, spectrum};
-use rotpend_core::model::{Model, State};
+use rotpend_core::model::{Model, State, WithPole};
 use rotpend_core::ode::events::{EventFn, first_crossing};
-use rotpend_core::ode::{SolveError, Solver};
+use rotpend_core::ode::{OdeSystem, SolveError, Solver};
 use rotpend_scenario::Scenario;
 use serde::{Deserialize, Serialize};
 
@@ -72,25 +72,64 @@ impl Metric {
         self == Metric::FinalState
     }
 
+    /// Whether this metric means something for the scenario's drive: the Jacobi integral only
+    /// exists for a constant Ω.
+    pub fn check_applies(self, s: &Scenario) -> Result<()> {
+        if self == Metric::JacobiDrift && !matches!(s.params.drive, rotpend_core::model::PoleDrive::Constant) {
+            return Err(anyhow!(
+                "--metric jacobi-drift: the Jacobi integral is only conserved with a constant pole rate; this scenario's pole is {} (use final-state, flip-time or lyapunov)",
+                s.params.drive.kind()
+            ));
+        }
+        Ok(())
+    }
+
     /// Runs the scenario and formats its columns (comma-separated, empty where there is none).
     pub fn evaluate(self, s: &Scenario) -> Result<String> {
         let model = s.params.validate().map_err(|e| anyhow!("model.{e}"))?;
         let t_end = s.spec.t_end;
+        let free = model.has_free_pole();
         Ok(match self {
             Metric::FinalState => {
-                let mut solver = Solver::new(model, 0.0, s.initial.to_array(), t_end, s.spec.solver)?;
-                final_state(&model, &State::from_array(&solver.advance_to(t_end)?))
+                let (end, omega) = if free {
+                    let system = WithPole(model.clone());
+                    let y0 = system.initial(&s.initial);
+                    let y = Solver::new(system, 0.0, y0, t_end, s.spec.solver)?.advance_to(t_end)?;
+                    (WithPole::state(&y), y[5])
+                } else {
+                    let y = Solver::new(&model, 0.0, s.initial.to_array(), t_end, s.spec.solver)?.advance_to(t_end)?;
+                    (State::from_array(&y), model.prescribed_rate(t_end).0)
+                };
+                // The end is classified against the relative equilibria at the pole's final rate.
+                let at_end = if model.has_constant_rate() { model } else { model.frozen_at(omega) };
+                final_state(&at_end, &end)
             }
-            Metric::FlipTime => flip_time(model, s)?.map_or(String::new(), |t| t.to_string()),
+            Metric::FlipTime => {
+                let found = if free {
+                    let system = WithPole(model.clone());
+                    let y0 = system.initial(&s.initial);
+                    flip_time(system, y0, s)?
+                } else {
+                    flip_time(&model, s.initial.to_array(), s)?
+                };
+                found.map_or(String::new(), |t| t.to_string())
+            }
             Metric::Lyapunov => {
                 let opts = LyapunovOptions { t_end, renormalize_every: 0.5_f64.min(t_end), solver: s.spec.solver };
-                let r =
-                    spectrum::<_, 4, 20>(model, s.initial.to_array(), &opts, |_| ControlFlow::Continue(()), |_, _| {})?;
-                r.exponents[0].to_string()
+                let largest = if free {
+                    let system = WithPole(model.clone());
+                    let y0 = system.initial(&s.initial);
+                    spectrum::<_, 6, 42>(system, y0, &opts, |_| ControlFlow::Continue(()), |_, _| {})?.exponents[0]
+                } else {
+                    spectrum::<_, 4, 20>(&model, s.initial.to_array(), &opts, |_| ControlFlow::Continue(()), |_, _| {})?
+                        .exponents[0]
+                };
+                largest.to_string()
             }
             Metric::JacobiDrift => {
+                self.check_applies(s)?;
                 let h0 = model.energies(&s.initial).jacobi;
-                let mut solver = Solver::new(model, 0.0, s.initial.to_array(), t_end, s.spec.solver)?;
+                let mut solver = Solver::new(&model, 0.0, s.initial.to_array(), t_end, s.spec.solver)?;
                 let mut drift: f64 = 0.0;
                 while solver.t() < t_end {
                     solver.step()?;
@@ -127,8 +166,12 @@ fn final_state(model: &Model, f: &State) -> String {
 
 /// First time a link passes over the top (θᵢ crosses an odd multiple of π, where cos(θᵢ/2)
 /// changes sign), located by the core's event locator; `None` if neither does before `t_end`.
-fn flip_time(model: Model, s: &Scenario) -> Result<Option<f64>, SolveError> {
-    let mut solver = Solver::new(model, 0.0, s.initial.to_array(), s.spec.t_end, s.spec.solver)?;
-    let over_the_top: [EventFn<4>; 2] = [&|y| (y[0] / 2.0).cos(), &|y| (y[1] / 2.0).cos()];
+fn flip_time<S: OdeSystem<N>, const N: usize>(
+    system: S,
+    y0: [f64; N],
+    s: &Scenario,
+) -> Result<Option<f64>, SolveError> {
+    let mut solver = Solver::new(system, 0.0, y0, s.spec.t_end, s.spec.solver)?;
+    let over_the_top: [EventFn<N>; 2] = [&|y| (y[0] / 2.0).cos(), &|y| (y[1] / 2.0).cos()];
     Ok(first_crossing(&mut solver, &over_the_top, FLIP_TIME_TOLERANCE)?.map(|c| c.t))
 }

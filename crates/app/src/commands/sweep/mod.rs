@@ -52,8 +52,9 @@ fn prepare(args: &SweepArgs) -> Result<(Scenario, Grid)> {
     let _ = parse_set(&args.scenario.source.set)?;
     let base = load(&args.scenario, &extra)?;
     for corner in grid.corners() {
-        if let Err(e) = base.with_numbers(&corner) {
-            bail!("--grid: {e}");
+        match base.with_numbers(&corner) {
+            Err(e) => bail!("--grid: {e}"),
+            Ok(s) => args.metric.check_applies(&s)?,
         }
     }
     Ok((base, grid))
