@@ -226,3 +226,50 @@ fn the_report_page_shows_the_drive() {
     assert!(html.contains("smooth ramp 0.0000 → 6.2832 rad/s over [0, 5] s"), "the drive is named");
     assert!(html.contains("h is defined for a constant Ω only"));
 }
+
+#[test]
+fn dry_friction_from_the_command_line_sticks_and_says_when() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("dry.toml"),
+        "[model.dry_friction]\nhinge1 = 1.5\nhinge2 = 0.8\n[initial]\ntheta1 = 1.2\ntheta2 = 0.4\n[simulate]\nt_end = 15\n",
+    )
+    .unwrap();
+    let out = ok(&rotpend(dir.path(), &["run", "dry.toml", "--video", "none", "--out", "d"]));
+    assert!(out.contains("stuck at rest from t = "), "{out}");
+    let c = columns(&dir.path().join("d"));
+    let n = c["t"].len() - 1;
+    assert_eq!((c["hinge1_stuck"][n], c["hinge2_stuck"][n]), (1.0, 1.0));
+    assert_eq!((c["theta1_dot"][n], c["theta2_dot"][n]), (0.0, 0.0));
+    assert!(c["hinge1_stuck"].iter().any(|&v| v == 0.0), "it slipped first");
+    let s = summary(&dir.path().join("d"));
+    let dry = &s["dry_friction"];
+    assert!(dry["at_rest_from"].as_f64().unwrap() > 0.5, "{dry}");
+    assert!(s["final_equilibrium"].is_null(), "stuck is not an equilibrium of U");
+    assert!(s["energy_balance_residual"].as_f64().unwrap() < 1e-7);
+    // A sweep over starts ends stuck at different places: a band of rest positions.
+    let sweep = [
+        "sweep",
+        "dry.toml",
+        "--grid",
+        "initial.theta1=0.8:1.4:4",
+        "--metric",
+        "final-state",
+        "--t-end",
+        "15",
+        "--out",
+        "s",
+    ];
+    ok(&rotpend(dir.path(), &sweep));
+    let csv = std::fs::read_to_string(dir.path().join("s/sweep.csv")).unwrap();
+    let outcomes: Vec<&str> = csv.lines().skip(1).map(|l| l.rsplit(',').next().unwrap()).collect();
+    assert!(outcomes.iter().all(|o| o.starts_with("stuck(")), "{outcomes:?}");
+    let distinct: std::collections::HashSet<&&str> = outcomes.iter().collect();
+    assert!(distinct.len() > 1, "{outcomes:?}");
+    for args in [
+        &["lyapunov", "dry.toml"][..],
+        &["sweep", "dry.toml", "--grid", "initial.theta1=0:1:2", "--metric", "flip-time"],
+    ] {
+        one_error(&rotpend(dir.path(), args), "dry friction");
+    }
+}

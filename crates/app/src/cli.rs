@@ -8,10 +8,11 @@ pub use crate::commands::sweep::metric::Metric;
 use rotpend_scenario::expr::quote;
 use rotpend_scenario::file::IntegratorKind;
 
-/// rotpend: a double pendulum hanging from a vertical pole that spins at a constant rate Ω.
+/// rotpend: a double pendulum hanging from a vertical pole that spins.
 ///
-/// Simulates the report's ten scenarios and any scenario file, writing the trajectory (CSV),
-/// a summary (JSON) and state and energy plots (PNG, SVG) for each run.
+/// Simulates the report's ten scenarios (a constant spin Ω), the named examples of a real rig
+/// (a spin-up, a motor, a free pole, a hinge off the axis, dry friction) and any scenario file,
+/// writing the trajectory (CSV), a summary (JSON) and state and energy plots (PNG, SVG) for each run.
 #[derive(Debug, Parser)]
 #[command(name = "rotpend", version, propagate_version = true)]
 pub struct Cli {

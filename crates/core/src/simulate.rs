@@ -3,7 +3,9 @@
 
 use thiserror::Error;
 
-use crate::model::{Energies, ExtendedState, Model, PoleDrive, State, WithPoleAndWork, WithWork};
+use crate::model::{
+    Contact, Energies, ExtendedState, Model, PoleDrive, State, StickSlip, Switch, WithPoleAndWork, WithWork,
+};
 use crate::ode::{SolveError, Solver, SolverOptions, SolverStats};
 
 use self::pole_angle::AngleIntegral;
@@ -117,15 +119,18 @@ pub struct Sample {
     pub motor_power: f64,
     /// Motor work since t = 0, J.
     pub motor_work: f64,
-    /// Dissipated work since t = 0, J.
+    /// Dissipated work since t = 0 (viscous and dry friction), J.
     pub dissipated_work: f64,
+    /// Whether each hinge sticks (dry friction, PHYSICS §11).
+    pub stuck: [bool; 2],
 }
 
 impl Sample {
     /// The sample at time `t` with the pole at angle `pole_angle` turning at `pole_rate`.
     fn at(model: &Model, t: f64, x: &ExtendedState, pole_angle: f64, pole_rate: f64) -> Self {
         let s = &x.state;
-        if model.has_constant_rate() {
+        let stuck = [model.contact().is_stuck(0), model.contact().is_stuck(1)];
+        if model.has_constant_rate() && !model.has_dry_friction() {
             // The report's rig, computed exactly as it always was.
             return Self {
                 t,
@@ -139,6 +144,7 @@ impl Sample {
                 motor_power: model.motor_power(s),
                 motor_work: x.motor_work,
                 dissipated_work: x.dissipated_work,
+                stuck,
             };
         }
         let motor_torque = model.drive_torque(t, s, pole_rate);
@@ -154,6 +160,7 @@ impl Sample {
             motor_power: motor_torque * pole_rate,
             motor_work: x.motor_work,
             dissipated_work: x.dissipated_work,
+            stuck,
         }
     }
 }
@@ -174,7 +181,7 @@ pub struct Conserved {
 impl Conserved {
     /// What `model` conserves.
     pub fn of(model: &Model) -> Self {
-        let frictionless = model.damping_matrix().iter().flatten().all(|&d| d == 0.0);
+        let frictionless = model.damping_matrix().iter().flatten().all(|&d| d == 0.0) && !model.has_dry_friction();
         let torque_free = matches!(model.drive(), PoleDrive::Free { torque: crate::model::TorqueLaw::None, .. });
         Self {
             jacobi: model.has_constant_rate() && frictionless,
@@ -185,7 +192,7 @@ impl Conserved {
 }
 
 /// The diagnostics of a finished run.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct RunReport {
     /// Integrator work.
     pub stats: SolverStats,
@@ -211,6 +218,11 @@ pub struct RunReport {
     pub max_energy_drift: f64,
     /// `max |L_z(t) − L_z(0)|` over the samples, kg·m²/s.
     pub max_angular_momentum_drift: f64,
+    /// The hinges' contact modes with dry friction: the start and every switch (empty without).
+    pub switches: Vec<Switch>,
+    /// When the pendulum came to rest for good: both hinges stuck from then to the end, rates
+    /// exactly 0 (turning rigidly with the pole), s; `None` if it did not.
+    pub at_rest_from: Option<f64>,
 }
 
 /// Why a run stopped.
@@ -230,33 +242,46 @@ pub enum RunError<E> {
 /// The integration behind a run: the four-state system with its work integrals for a prescribed
 /// drive, the six-state one (with φ and Ω) for a free pole.
 enum Integration<'m> {
-    /// The solver, φ(t), and the profile's corners still ahead (in order).
-    Prescribed(Box<Solver<WithWork, 6>>, AngleIntegral<'m>, Vec<f64>),
+    /// The solver (bounded by the next corner), φ(t), the profile's corners still ahead (in
+    /// order) and the run's end.
+    Prescribed(Box<Solver<WithWork, 6>>, AngleIntegral<'m>, Vec<f64>, f64),
     Free(Box<Solver<WithPoleAndWork, 8>>),
+    /// With dry friction: the event-driven stick–slip integration (which restarts at the
+    /// profile's corners itself).
+    PrescribedStickSlip(Box<StickSlip<WithWork, 6>>, AngleIntegral<'m>),
+    FreeStickSlip(Box<StickSlip<WithPoleAndWork, 8>>),
 }
 
 impl Integration<'_> {
     /// `(state with works, φ, Ω)` at `t` (≥ the previous call's).
     fn advance_to(&mut self, model: &Model, t: f64) -> Result<(ExtendedState, f64, f64), SolveError> {
         match self {
-            Integration::Prescribed(solver, angle, corners) => {
+            Integration::Prescribed(solver, angle, corners, t_end) => {
                 // Stop exactly at each corner of the profile and restart there: stepping across a
                 // jump in Ω̇ would spoil the motor power's integral unseen by the error estimate.
+                // The solver's bound is the next corner, so no step ever crosses one.
                 while let Some(&corner) = corners.first()
                     && corner <= t
                 {
-                    let t_end = solver.t_bound();
-                    solver.set_t_bound(corner);
                     let y = solver.advance_to(corner)?;
-                    solver.restart(corner, y);
-                    solver.set_t_bound(t_end);
                     corners.remove(0);
+                    solver.restart(corner, y);
+                    solver.set_t_bound(corners.first().copied().unwrap_or(*t_end));
                 }
                 let x = ExtendedState::from_array(&solver.advance_to(t)?);
                 Ok((x, angle.at(t), model.prescribed_rate(t).0))
             }
             Integration::Free(solver) => {
                 let y = solver.advance_to(t)?;
+                let x = ExtendedState::from_array(&[y[0], y[1], y[2], y[3], y[6], y[7]]);
+                Ok((x, y[4], y[5]))
+            }
+            Integration::PrescribedStickSlip(driver, angle) => {
+                let x = ExtendedState::from_array(&driver.advance_to(t)?);
+                Ok((x, angle.at(t), model.prescribed_rate(t).0))
+            }
+            Integration::FreeStickSlip(driver) => {
+                let y = driver.advance_to(t)?;
                 let x = ExtendedState::from_array(&[y[0], y[1], y[2], y[3], y[6], y[7]]);
                 Ok((x, y[4], y[5]))
             }
@@ -267,6 +292,25 @@ impl Integration<'_> {
         match self {
             Integration::Prescribed(solver, ..) => solver.stats(),
             Integration::Free(solver) => solver.stats(),
+            Integration::PrescribedStickSlip(driver, _) => driver.stats(),
+            Integration::FreeStickSlip(driver) => driver.stats(),
+        }
+    }
+
+    /// The hinges' contact mode now (both slipping without dry friction).
+    fn contact(&self) -> Contact {
+        match self {
+            Integration::PrescribedStickSlip(driver, _) => driver.contact(),
+            Integration::FreeStickSlip(driver) => driver.contact(),
+            Integration::Prescribed(..) | Integration::Free(_) => Contact::default(),
+        }
+    }
+
+    fn switches(&self) -> Vec<Switch> {
+        match self {
+            Integration::PrescribedStickSlip(driver, _) => driver.switches().to_vec(),
+            Integration::FreeStickSlip(driver) => driver.switches().to_vec(),
+            Integration::Prescribed(..) | Integration::Free(_) => Vec::new(),
         }
     }
 }
@@ -282,25 +326,49 @@ pub fn simulate<E>(
     spec.validate()?;
     let y0 = ExtendedState { state: start, motor_work: 0.0, dissipated_work: 0.0 };
     let omega0 = model.prescribed_rate(0.0).0;
+    let dry = model.has_dry_friction();
     let mut run = match model.drive() {
         PoleDrive::Free { .. } => {
             let [a, b, c, d] = start.to_array();
             let y = [a, b, c, d, 0.0, omega0, 0.0, 0.0];
-            Integration::Free(Box::new(Solver::new(WithPoleAndWork(model.clone()), 0.0, y, spec.t_end, spec.solver)?))
+            let system = WithPoleAndWork(model.clone());
+            if dry {
+                Integration::FreeStickSlip(Box::new(StickSlip::new(system, 0.0, y, spec.t_end, spec.solver, &[])?))
+            } else {
+                Integration::Free(Box::new(Solver::new(system, 0.0, y, spec.t_end, spec.solver)?))
+            }
         }
         drive => {
             let profile = match drive {
                 PoleDrive::Profile(p) => Some(p),
                 _ => None,
             };
-            let solver = Solver::new(WithWork(model.clone()), 0.0, y0.to_array(), spec.t_end, spec.solver)?;
             let mut corners: Vec<f64> = profile.map_or_else(Vec::new, |p| p.corners());
             corners.retain(|&c| c > 0.0 && c < spec.t_end);
             corners.sort_by(f64::total_cmp);
-            Integration::Prescribed(Box::new(solver), AngleIntegral::new(model.pole_rate(), profile), corners)
+            let angle = AngleIntegral::new(model.pole_rate(), profile);
+            let system = WithWork(model.clone());
+            if dry {
+                let driver = StickSlip::new(system, 0.0, y0.to_array(), spec.t_end, spec.solver, &corners)?;
+                Integration::PrescribedStickSlip(Box::new(driver), angle)
+            } else {
+                let bound = corners.first().copied().unwrap_or(spec.t_end);
+                let solver = Solver::new(system, 0.0, y0.to_array(), bound, spec.solver)?;
+                Integration::Prescribed(Box::new(solver), angle, corners, spec.t_end)
+            }
         }
     };
-    let initial = Sample::at(model, 0.0, &y0, 0.0, omega0);
+    // The sample's contact flags come from the integration's current mode.
+    let mut in_mode = model.clone();
+    in_mode.set_contact(run.contact());
+    let y0 = if dry {
+        // The start as the integration took it (a stuck hinge's relative rate exactly 0).
+        let (x, _, _) = run.advance_to(model, 0.0)?;
+        x
+    } else {
+        y0
+    };
+    let initial = Sample::at(&in_mode, 0.0, &y0, 0.0, omega0);
     let (mut drift, mut increase, mut residual) = (0.0f64, 0.0f64, 0.0f64);
     let (mut energy_drift, mut momentum_drift) = (0.0f64, 0.0f64);
     let mut energy_range = [f64::INFINITY, f64::NEG_INFINITY];
@@ -313,7 +381,8 @@ pub fn simulate<E>(
             initial
         } else {
             let (x, angle, rate) = run.advance_to(model, t)?;
-            Sample::at(model, t, &x, angle, rate)
+            in_mode.set_contact(run.contact());
+            Sample::at(&in_mode, t, &x, angle, rate)
         };
         let e = &sample.energies;
         drift = drift.max((e.jacobi - initial.energies.jacobi).abs());
@@ -327,6 +396,8 @@ pub fn simulate<E>(
         on_sample(&sample).map_err(RunError::Sink)?;
         previous = sample;
     }
+    let switches = run.switches();
+    let at_rest_from = switches.last().filter(|s| s.contact.all_stuck()).map(|s| s.t);
     Ok(RunReport {
         stats: run.stats(),
         samples: count,
@@ -340,5 +411,7 @@ pub fn simulate<E>(
         conserved: Conserved::of(model),
         max_energy_drift: energy_drift,
         max_angular_momentum_drift: momentum_drift,
+        switches,
+        at_rest_from,
     })
 }

@@ -228,10 +228,13 @@ impl Scenario {
 
     fn __repr__(&self) -> String {
         let s = &self.resolved;
+        let pole = match s.params.drive {
+            rotpend_core::model::PoleDrive::Constant => format!("pole_rate={} rad/s", s.params.pole_rate),
+            ref drive => format!("pole={} (Ω(0) = {} rad/s)", drive.kind(), s.params.pole_rate),
+        };
         format!(
-            "Scenario(name={:?}, pole_rate={} rad/s, start=({}, {}) rad, damping={}, t_end={} s)",
+            "Scenario(name={:?}, {pole}, start=({}, {}) rad, damping={}, t_end={} s)",
             s.name,
-            s.params.pole_rate,
             s.initial.theta1,
             s.initial.theta2,
             s.params.damping.kind(),

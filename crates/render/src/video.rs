@@ -8,7 +8,7 @@ use std::path::Path;
 use std::process::{Child, Command, Stdio};
 
 use anyhow::{Context, Result, anyhow, bail};
-use rotpend_core::model::{Model, Point3, State, WithPole};
+use rotpend_core::model::{Model, Point3, PoleDrive, State, StickSlip, WithPole};
 use rotpend_core::ode::Solver;
 use serde::{Deserialize, Serialize};
 
@@ -166,11 +166,22 @@ struct Samples {
 enum PoseSolver<'m> {
     Constant(&'m Model, Box<Solver<&'m Model, 4>>),
     Driven(Box<Solver<WithPole, 6>>),
+    /// Dry friction: the event-driven stick–slip integration.
+    StickSlip(Box<StickSlip<WithPole, 6>>),
 }
 
 impl<'m> PoseSolver<'m> {
     fn new(model: &'m Model, scenario: &Scenario) -> Result<Self> {
         let (start, t_end, options) = (&scenario.initial, scenario.spec.t_end, scenario.spec.solver);
+        if model.has_dry_friction() {
+            let system = WithPole(model.clone());
+            let y0 = system.initial(start);
+            let corners = match model.drive() {
+                PoleDrive::Profile(p) => p.corners(),
+                _ => Vec::new(),
+            };
+            return Ok(PoseSolver::StickSlip(Box::new(StickSlip::new(system, 0.0, y0, t_end, options, &corners)?)));
+        }
         Ok(if model.has_constant_rate() {
             PoseSolver::Constant(model, Box::new(Solver::new(model, 0.0, start.to_array(), t_end, options)?))
         } else {
@@ -187,6 +198,10 @@ impl<'m> PoseSolver<'m> {
             }
             PoseSolver::Driven(solver) => {
                 let y = solver.advance_to(t)?;
+                Pose { t, state: WithPole::state(&y), pole_angle: y[4], pole_rate: y[5] }
+            }
+            PoseSolver::StickSlip(run) => {
+                let y = run.advance_to(t)?;
                 Pose { t, state: WithPole::state(&y), pole_angle: y[4], pole_rate: y[5] }
             }
         })

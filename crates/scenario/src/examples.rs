@@ -116,8 +116,8 @@ m = 1.0                  # kg
 l = 1.0                  # m
 
 [initial]
-theta1 = "pi/3"          # rad from straight down
-theta2 = "pi/2"          # rad
+theta1 = "pi/4"          # rad from straight down
+theta2 = "pi/3"          # rad
 
 [simulate]
 t_end = 20.0             # s

@@ -79,6 +79,21 @@ pub struct ModelSection {
     pub link2: Option<LinkSection>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub damping: Option<DampingSection>,
+    /// Coulomb friction in the hinges (PHYSICS §11).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dry_friction: Option<DryFrictionSection>,
+}
+
+/// `[model.dry_friction]`: Coulomb friction torque magnitudes, N·m.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DryFrictionSection {
+    /// Pole–link 1 hinge, N·m.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub hinge1: Option<Num>,
+    /// Link 1–link 2 hinge, N·m.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub hinge2: Option<Num>,
 }
 
 /// `[model.link1]`, `[model.link2]`.
@@ -120,6 +135,20 @@ pub enum PoleKind {
 }
 
 impl PoleKind {
+    /// Every kind, by name.
+    pub const ALL: [PoleKind; 5] =
+        [PoleKind::Constant, PoleKind::Ramp, PoleKind::Harmonic, PoleKind::Expression, PoleKind::Free];
+
+    /// The keys of `[model.pole]` this kind uses (besides `kind`).
+    pub fn keys(self) -> &'static [&'static str] {
+        match self {
+            PoleKind::Constant | PoleKind::Expression => &["rate"],
+            PoleKind::Ramp => &["from", "to", "start", "end", "shape"],
+            PoleKind::Harmonic => &["mean", "amplitude", "frequency", "phase"],
+            PoleKind::Free => &["rate", "inertia", "torque"],
+        }
+    }
+
     /// The name in files and on the command line.
     pub fn name(self) -> &'static str {
         match self {
@@ -148,6 +177,20 @@ pub enum TorqueKind {
 }
 
 impl TorqueKind {
+    /// Every kind, by name.
+    pub const ALL: [TorqueKind; 4] =
+        [TorqueKind::None, TorqueKind::Constant, TorqueKind::SpeedControl, TorqueKind::DcMotor];
+
+    /// The keys of `[model.pole.torque]` this kind uses (besides `kind`).
+    pub fn keys(self) -> &'static [&'static str] {
+        match self {
+            TorqueKind::None => &[],
+            TorqueKind::Constant => &["torque"],
+            TorqueKind::SpeedControl => &["gain", "target"],
+            TorqueKind::DcMotor => &["stall_torque", "free_speed"],
+        }
+    }
+
     /// The name in files and on the command line.
     pub fn name(self) -> &'static str {
         match self {

@@ -133,6 +133,12 @@ pub const KEYS: &[Key] = &[
         doc: "damping matrix [[d11, d12], [d21, d22]], N·m·s/rad",
         kind: KeyKind::Matrix,
     },
+    number("model.dry_friction.hinge1", "Coulomb friction torque in the pole–link 1 hinge, N·m (≥ 0)", |f| {
+        &mut dry(f).hinge1
+    }),
+    number("model.dry_friction.hinge2", "Coulomb friction torque in the link 1–link 2 hinge, N·m (≥ 0)", |f| {
+        &mut dry(f).hinge2
+    }),
     number("initial.theta1", "θ1(0), rad from straight down", |f| &mut f.initial.theta1),
     number("initial.theta2", "θ2(0), rad", |f| &mut f.initial.theta2),
     number("initial.theta1_dot", "θ̇1(0), rad/s", |f| &mut f.initial.theta1_dot),
@@ -150,6 +156,10 @@ pub const KEYS: &[Key] = &[
     },
 ];
 
+fn dry(f: &mut ScenarioFile) -> &mut crate::file::DryFrictionSection {
+    f.model.dry_friction.get_or_insert_with(Default::default)
+}
+
 fn damping(f: &mut ScenarioFile) -> &mut crate::file::DampingSection {
     f.model.damping.get_or_insert_with(Default::default)
 }
@@ -162,6 +172,32 @@ pub fn displace_shorthand(file: &mut ScenarioFile, path: &str) {
     } else if path == "model.pole_rate" {
         file.model.pole = None;
     }
+}
+
+/// Setting `model.pole.kind` (or `model.pole.torque.kind`) by `--set` to `kind` drops the keys of
+/// that table the new kind does not use, so that a file's ramp can become a free pole from the
+/// command line.
+pub fn prune_for_kind(table: &mut toml::Table, path: &str, kind: &str) {
+    use crate::file::{PoleKind, TorqueKind};
+    let (section, used): (&[&str], &[&str]) = match path {
+        "model.pole.kind" => match PoleKind::ALL.iter().find(|k| k.name() == kind) {
+            Some(k) => (&["model", "pole"], k.keys()),
+            None => return,
+        },
+        "model.pole.torque.kind" => match TorqueKind::ALL.iter().find(|k| k.name() == kind) {
+            Some(k) => (&["model", "pole", "torque"], k.keys()),
+            None => return,
+        },
+        _ => return,
+    };
+    let mut node = table;
+    for part in section {
+        match node.get_mut(*part) {
+            Some(toml::Value::Table(t)) => node = t,
+            _ => return,
+        }
+    }
+    node.retain(|key, _| key == "kind" || used.contains(&key));
 }
 
 /// The same for a TOML table, before it is read into a file.
@@ -283,6 +319,7 @@ mod tests {
                 "model.link1",
                 "model.link2",
                 "model.damping",
+                "model.dry_friction",
                 "initial",
                 "simulate"
             ]

@@ -101,7 +101,8 @@ fn toml_problem(text: &str, e: &toml::de::Error) -> Problem {
 
 /// Sets `key` (a dotted path to a known value) to `raw`, read as a TOML value when it is one
 /// (`0.5`, `true`, `[[1, 0], [0, 1]]`) and as a string otherwise (`2*pi`, `joint`). Setting a
-/// key of `[model.pole]` drops a `model.pole_rate` shorthand, and the other way round.
+/// key of `[model.pole]` drops a `model.pole_rate` shorthand, and the other way round; setting
+/// `model.pole.kind` (or `model.pole.torque.kind`) drops the keys the new kind does not use.
 pub fn apply_override(table: &mut toml::Table, key: &str, raw: &str) -> Result<(), KeyError> {
     keys::find(key)?;
     keys::displace_shorthand_in(table, key);
@@ -112,7 +113,7 @@ pub fn apply_override(table: &mut toml::Table, key: &str, raw: &str) -> Result<(
         .unwrap_or_else(|| toml::Value::String(raw.trim().to_string()));
     let mut parts: Vec<&str> = key.split('.').collect();
     let leaf = parts.pop().unwrap_or(key);
-    let mut node = table;
+    let mut node = &mut *table;
     for part in parts {
         let entry = node.entry(part.to_string()).or_insert_with(|| toml::Value::Table(toml::Table::new()));
         node = match entry {
@@ -120,7 +121,11 @@ pub fn apply_override(table: &mut toml::Table, key: &str, raw: &str) -> Result<(
             _ => return Err(KeyError::new(part, "is not a table")),
         };
     }
+    let kind = value.as_str().map(str::to_string);
     node.insert(leaf.to_string(), value);
+    if let Some(kind) = kind {
+        keys::prune_for_kind(table, key, &kind);
+    }
     Ok(())
 }
 

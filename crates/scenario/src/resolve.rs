@@ -1,7 +1,9 @@
 //! Resolving a parsed file: defaults filled in, every value validated into core types; and
 //! back, a resolved scenario written out with every value explicit.
 
-use rotpend_core::model::{Damping, Link, ModelParams, PoleDrive, RampShape, RateProfile, State, TorqueLaw};
+use rotpend_core::model::{
+    Damping, DryFriction, Link, ModelParams, PoleDrive, RampShape, RateProfile, State, TorqueLaw,
+};
 use rotpend_core::ode::{Method, SolverOptions};
 use rotpend_core::simulate::RunSpec;
 
@@ -227,6 +229,17 @@ fn resolve_torque(section: Option<&TorqueSection>) -> Result<TorqueLaw, KeyError
     })
 }
 
+/// A number for a one-line message: plain when moderate, `1.234e56` otherwise.
+fn short(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() || (1e-3..1e6).contains(&x.abs()) {
+        let text = format!("{x:.6}");
+        let trimmed = if text.contains('.') { text.trim_end_matches('0').trim_end_matches('.') } else { &text };
+        trimmed.to_string()
+    } else {
+        format!("{x:.3e}")
+    }
+}
+
 /// An expression's Ω(t) must be finite over the whole run, not only at its start.
 fn check_rate_is_finite(drive: &PoleDrive, t_end: f64) -> Result<(), KeyError> {
     let PoleDrive::Profile(RateProfile::Function(f)) = drive else { return Ok(()) };
@@ -237,8 +250,11 @@ fn check_rate_is_finite(drive: &PoleDrive, t_end: f64) -> Result<(), KeyError> {
             return Err(KeyError::new(
                 "model.pole.rate",
                 format!(
-                    "\"{}\" is not finite at t = {t} s (Ω = {rate}, Ω̇ = {slope})",
-                    crate::expr::quote(f.0.describe())
+                    "\"{}\" is not finite at t = {} s (Ω = {}, Ω̇ = {}), one of {RATE_CHECKS} points checked across [0, t_end]",
+                    crate::expr::quote(f.0.describe()),
+                    short(t),
+                    short(rate),
+                    short(slope)
                 ),
             ));
         }
@@ -312,6 +328,10 @@ pub fn resolve(file: ScenarioFile, default_name: &str) -> Result<Scenario, KeyEr
         drive,
         hub_offset: value(m.hub_offset, 0.0),
         damping: resolve_damping(m.damping.as_ref())?,
+        dry_friction: m.dry_friction.as_ref().map_or_else(DryFriction::default, |d| DryFriction {
+            hinge1: value(d.hinge1, 0.0),
+            hinge2: value(d.hinge2, 0.0),
+        }),
     };
     params.validate().map_err(|e| KeyError::from(e).under("model"))?;
     let initial = resolve_initial(&file.initial)?;
@@ -431,6 +451,10 @@ impl Scenario {
                 link1: Some(link_section(&p.link1)),
                 link2: Some(link_section(&p.link2)),
                 damping: Some(damping_section(&p.damping)),
+                dry_friction: (p.dry_friction != DryFriction::default()).then_some(crate::file::DryFrictionSection {
+                    hinge1: Some(Num(p.dry_friction.hinge1)),
+                    hinge2: Some(Num(p.dry_friction.hinge2)),
+                }),
             },
             initial: InitialSection {
                 theta1: Some(Num(self.initial.theta1)),

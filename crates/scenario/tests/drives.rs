@@ -164,3 +164,28 @@ fn every_example_loads_and_writes_back_to_itself() {
     assert!(Source::preset("spin-down").unwrap_err().contains("spin-up, motor, free-pole, hub-offset"));
     assert!(matches!(Source::preset("report-07"), Ok(Source::Preset(p)) if p.number == 7));
 }
+
+#[test]
+fn dry_friction_keys_resolve_and_bad_ones_name_the_hinge() {
+    let s = text("[model.dry_friction]\nhinge1 = 0.5\nhinge2 = \"1/4\"\n").unwrap();
+    assert_eq!(s.params.dry_friction, rotpend_core::model::DryFriction { hinge1: 0.5, hinge2: 0.25 });
+    let e = text("[model.dry_friction]\nhinge2 = -1\n").unwrap_err();
+    assert!(e.contains("model.dry_friction.hinge2: a friction torque magnitude must be ≥ 0 N·m (got -1)"), "{e}");
+    let e = text("[model.dry_friction]\nhinge3 = 1\n").unwrap_err();
+    assert!(e.contains("model.dry_friction.hinge3") && e.contains("did you mean"), "{e}");
+    // Written back only when present, and read back the same.
+    let again = text(&s.to_toml().unwrap()).unwrap();
+    assert_eq!(again.params.dry_friction, s.params.dry_friction);
+    assert!(!load(&Source::Preset(Preset::get(3).unwrap()), &[]).unwrap().to_toml().unwrap().contains("dry_friction"));
+}
+
+#[test]
+fn setting_the_kind_drops_the_keys_the_new_kind_does_not_use() {
+    let overrides = [("model.pole.kind", "free"), ("model.pole.inertia", "1")];
+    let overrides: Vec<(String, String)> = overrides.iter().map(|(k, v)| (k.to_string(), v.to_string())).collect();
+    let free = load(&Source::preset("spin-up").unwrap(), &overrides).unwrap();
+    assert_eq!(free.params.drive, PoleDrive::Free { inertia: 1.0, torque: TorqueLaw::None });
+    // In a file, a key the kind does not use is still an error.
+    let e = with_pole("kind = \"free\"\ninertia = 1\nto = 2").unwrap_err();
+    assert!(e.contains("model.pole.to: not used by kind = \"free\""), "{e}");
+}

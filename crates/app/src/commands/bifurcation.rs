@@ -92,7 +92,14 @@ fn panels(bif: &Bifurcation) -> [Panel; 2] {
                 });
             }
         }
-        Panel { x_label: "pole rate Ω (rad/s)".into(), y_label: label.into(), series, markers: marks, legend: false }
+        Panel {
+            x_label: "pole rate Ω (rad/s)".into(),
+            y_label: label.into(),
+            series,
+            markers: marks,
+            spans: Vec::new(),
+            legend: false,
+        }
     };
     [
         panel("θ₁* (rad)", &|p| p.equilibrium.theta1, bif.critical.iter().map(|c| (c.pole_rate, c.theta1)).collect()),

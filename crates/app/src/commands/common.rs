@@ -87,3 +87,15 @@ pub fn require_constant_rate(s: &Scenario, command: &str) -> Result<()> {
     }
     Ok(())
 }
+
+/// Variational equations and Poincaré sections need a smooth flow: dry friction's stick–slip
+/// stops `command` with a one-line error that says so.
+pub fn require_smooth_friction(s: &Scenario, command: &str) -> Result<()> {
+    if s.params.dry_friction != rotpend_core::model::DryFriction::default() {
+        bail!(
+            "{command}: needs a smooth flow, and {} has dry friction (model.dry_friction), whose stick–slip is not; use run, or sweep --metric final-state",
+            s.name
+        );
+    }
+    Ok(())
+}

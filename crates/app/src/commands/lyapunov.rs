@@ -42,6 +42,7 @@ pub fn compute(
     every: f64,
     mut on_interval: impl FnMut() -> ControlFlow<()>,
 ) -> Result<(LyapunovJson, LyapunovHistory)> {
+    super::common::require_smooth_friction(s, "lyapunov")?;
     let model = s.params.validate().map_err(|e| anyhow!("model.{e}"))?;
     let opts = LyapunovOptions { t_end, renormalize_every: every, solver: s.spec.solver };
     let (mut trace_sum, mut samples) = (0.0, 0usize);
@@ -125,6 +126,7 @@ pub fn lyapunov(args: &LyapunovArgs) -> Result<()> {
         y_label: "running estimate (1/s)".into(),
         series,
         markers: Vec::new(),
+        spans: Vec::new(),
         legend: true,
     };
     let title = format!(

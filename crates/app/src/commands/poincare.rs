@@ -45,6 +45,7 @@ fn parse_section(text: &str) -> Result<Section> {
 pub fn poincare(args: &PoincareArgs) -> Result<()> {
     let s = load(&args.scenario, &[])?;
     super::common::require_constant_rate(&s, "poincare")?;
+    super::common::require_smooth_friction(&s, "poincare")?;
     let model = s.params.validate().map_err(|e| anyhow!("model.{e}"))?;
     let section = parse_section(&args.section)?;
     let t_end = positive("--t-end", &args.t_end)?;
@@ -104,7 +105,14 @@ pub fn poincare(args: &PoincareArgs) -> Result<()> {
         SectionAngle::Theta1 => ("θ₂ (rad)", "dθ₂/dt (rad/s)"),
         SectionAngle::Theta2 => ("θ₁ (rad)", "dθ₁/dt (rad/s)"),
     };
-    let panel = Panel { x_label: x.into(), y_label: y.into(), series, markers: Vec::new(), legend: rows.len() <= 12 };
+    let panel = Panel {
+        x_label: x.into(),
+        y_label: y.into(),
+        series,
+        markers: Vec::new(),
+        spans: Vec::new(),
+        legend: rows.len() <= 12,
+    };
     let title = format!("{}: Poincaré section {} (upwards), h = {h0:.6} J, {t_end} s per start", s.name, args.section);
     plots::draw_both(&staged.file(""), "section", &title, &[panel])?;
     let dir = staged.commit()?;

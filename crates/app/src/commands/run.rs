@@ -123,7 +123,8 @@ fn run_all(args: &RunArgs, overrides: &[(String, String)], video: &VideoOptions)
 
 fn one_line(s: &Scenario, o: &RunOutcome) -> String {
     let st = &o.summary.statistics;
-    let frictionless = s.params.damping.matrix().iter().flatten().all(|v| *v == 0.0);
+    let frictionless = s.params.damping.matrix().iter().flatten().all(|v| *v == 0.0)
+        && s.params.dry_friction == rotpend_core::model::DryFriction::default();
     // Without friction the drift of h is the integrator's error; with it, the energy dissipated.
     let (first, last) = (&o.summary.initial, &o.summary.r#final);
     let jacobi = match (o.summary.max_jacobi_drift, first.jacobi, last.jacobi) {
@@ -140,8 +141,12 @@ fn one_line(s: &Scenario, o: &RunOutcome) -> String {
     } else {
         format!("Ω(0) = {:<7.4} rad/s", first.pole_rate)
     };
+    let rest = o.summary.dry_friction.as_ref().map_or(String::new(), |d| match (d.at_rest_from, d.stuck_at) {
+        (Some(t), Some([a, b])) => format!("  stuck at rest from t = {t:.4} s at ({a:.4}, {b:.4}) rad"),
+        _ => format!("  {} stick–slip switches", d.switches),
+    });
     let mut line = format!(
-        "{:<10} {omega}  {} samples  {} steps ({} rejected)  {jacobi}  energy balance {:.1e} J  → {}",
+        "{:<10} {omega}  {} samples  {} steps ({} rejected)  {jacobi}{rest}  energy balance {:.1e} J  → {}",
         s.name,
         st.samples,
         st.steps,
@@ -216,8 +221,24 @@ pub fn run_one(
 /// "report-03: Ω = 3.1416 rad/s, start (1.0472, 1.5708) rad, c1 = 0, c2 = 0".
 fn title(s: &Scenario) -> String {
     let d = s.params.damping.matrix();
+    let dry = s.params.dry_friction;
     let damping = if d.iter().flatten().all(|v| *v == 0.0) {
-        "no friction".to_string()
+        if dry == rotpend_core::model::DryFriction::default() {
+            "no friction".to_string()
+        } else {
+            format!("dry friction μ = ({}, {}) N·m", dry.hinge1, dry.hinge2)
+        }
+    } else if dry != rotpend_core::model::DryFriction::default() {
+        format!(
+            "{} damping D = [[{}, {}], [{}, {}]] N·m·s/rad, dry friction μ = ({}, {}) N·m",
+            s.params.damping.kind(),
+            d[0][0],
+            d[0][1],
+            d[1][0],
+            d[1][1],
+            dry.hinge1,
+            dry.hinge2
+        )
     } else {
         format!(
             "{} damping D = [[{}, {}], [{}, {}]] N·m·s/rad",

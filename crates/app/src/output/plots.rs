@@ -89,14 +89,57 @@ pub struct Panel {
     pub series: Vec<Series>,
     /// Points to mark with a ring (critical points, say).
     pub markers: Vec<(f64, f64)>,
+    /// Stretches of the x axis shaded behind the curves (a hinge stuck, say).
+    pub spans: Vec<Span>,
     /// Show the legend.
     pub legend: bool,
 }
 
+/// A shaded stretch `[from, to]` of a panel's x axis.
+#[derive(Debug, Clone)]
+pub struct Span {
+    pub from: f64,
+    pub to: f64,
+    /// Its colour (drawn translucent).
+    pub color: RGBColor,
+    /// Legend text, shown once per label.
+    pub label: String,
+}
+
 impl Panel {
     fn time(y_label: &str, series: Vec<Series>) -> Self {
-        Self { x_label: "time t (s)".into(), y_label: y_label.into(), series, markers: Vec::new(), legend: true }
+        Self {
+            x_label: "time t (s)".into(),
+            y_label: y_label.into(),
+            series,
+            markers: Vec::new(),
+            spans: Vec::new(),
+            legend: true,
+        }
     }
+}
+
+/// The stretches where each hinge sticks, from the samples' flags, as shaded spans.
+fn stuck_spans(data: &PlotData) -> Vec<Span> {
+    let mut spans = Vec::new();
+    for (k, color) in [(0, BLUE), (1, ORANGE)] {
+        let mut start: Option<f64> = None;
+        for (i, s) in data.samples.iter().enumerate() {
+            let last = i + 1 == data.samples.len();
+            match (start, s.stuck[k]) {
+                (None, true) => start = Some(s.t),
+                (Some(from), false) => {
+                    spans.push(Span { from, to: s.t, color, label: format!("hinge {} stuck", k + 1) });
+                    start = None;
+                }
+                _ => {}
+            }
+            if last && let Some(from) = start {
+                spans.push(Span { from, to: s.t.max(from), color, label: format!("hinge {} stuck", k + 1) });
+            }
+        }
+    }
+    spans
 }
 
 /// A qualitative colour cycle (matplotlib's "tab10").
@@ -158,6 +201,10 @@ pub fn states(dir: &Path, title: &str, data: &PlotData) -> Result<()> {
         ),
     ];
     panels.extend(pole_panel(data));
+    let spans = stuck_spans(data);
+    for p in &mut panels {
+        p.spans.clone_from(&spans);
+    }
     draw_both(dir, "states", title, &panels)
 }
 
@@ -183,6 +230,10 @@ pub fn energy(dir: &Path, title: &str, data: &PlotData) -> Result<()> {
         ),
     ];
     panels.extend(pole_panel(data));
+    let spans = stuck_spans(data);
+    for p in &mut panels {
+        p.spans.clone_from(&spans);
+    }
     draw_both(dir, "energy", title, &panels)
 }
 
@@ -279,6 +330,18 @@ fn draw<DB: DrawingBackend>(
             .axis_desc_style((FONT_FAMILY, 18))
             .light_line_style(RGBColor(235, 235, 235))
             .draw()?;
+        let mut labelled: Vec<&str> = Vec::new();
+        for span in &panel.spans {
+            let fill = ShapeStyle::from(&span.color.mix(0.16)).filled();
+            let anno = chart.draw_series(std::iter::once(Rectangle::new([(span.from, y0), (span.to, y1)], fill)))?;
+            if !span.label.is_empty() && !labelled.contains(&span.label.as_str()) {
+                labelled.push(&span.label);
+                let c = span.color;
+                anno.label(span.label.as_str()).legend(move |(x, y)| {
+                    Rectangle::new([(x, y - 6), (x + 24, y + 6)], ShapeStyle::from(&c.mix(0.3)).filled())
+                });
+            }
+        }
         for s in &panel.series {
             let style = ShapeStyle::from(&s.color).stroke_width(2);
             let anno = match s.style {
@@ -300,7 +363,7 @@ fn draw<DB: DrawingBackend>(
             let ring = ShapeStyle::from(&BLACK).stroke_width(2);
             chart.draw_series(panel.markers.iter().map(|&p| Circle::new(p, 7, ring)))?;
         }
-        if panel.legend && panel.series.iter().any(|s| !s.label.is_empty()) {
+        if panel.legend && (panel.series.iter().any(|s| !s.label.is_empty()) || !panel.spans.is_empty()) {
             chart
                 .configure_series_labels()
                 .position(SeriesLabelPosition::UpperRight)

@@ -40,6 +40,9 @@ pub struct Summary {
     pub final_equilibrium: Option<FinalEquilibrium>,
     /// Present when the run starts at rest on a relative equilibrium.
     pub equilibrium_start: Option<EquilibriumSummary>,
+    /// With dry friction: when each hinge stuck, and when the pendulum came to rest for good.
+    #[serde(default)]
+    pub dry_friction: Option<DryFrictionSummary>,
     /// The animation written, if any.
     #[serde(default)]
     pub animation: Option<AnimationInfo>,
@@ -48,6 +51,54 @@ pub struct Summary {
     #[serde(default)]
     pub warnings: Vec<String>,
     pub wall_time_secs: f64,
+}
+
+/// Most stuck intervals listed per hinge in `summary.json` (the CSV has every row's flags).
+pub const MAX_INTERVALS: usize = 1000;
+
+/// Stick–slip in a run with dry friction (PHYSICS §11).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct DryFrictionSummary {
+    /// Changes of contact mode after the start.
+    pub switches: usize,
+    /// `[from, to]` intervals (s) in which each hinge stuck, hinge 1 then hinge 2 (the first
+    /// [`MAX_INTERVALS`] of each).
+    pub stuck_intervals: [Vec<[f64; 2]>; 2],
+    /// When both hinges stuck for good, rates exactly 0 (turning rigidly with the pole), s.
+    pub at_rest_from: Option<f64>,
+    /// Where it came to rest, rad: stuck at (θ1, θ2), in general not an equilibrium of U.
+    pub stuck_at: Option<[f64; 2]>,
+}
+
+impl DryFrictionSummary {
+    fn of(report: &RunReport) -> Self {
+        let mut intervals: [Vec<[f64; 2]>; 2] = [Vec::new(), Vec::new()];
+        let t_end = report.last.t;
+        for k in 0..2 {
+            let mut from: Option<f64> = None;
+            for sw in &report.switches {
+                match (from, sw.contact.is_stuck(k)) {
+                    (None, true) => from = Some(sw.t),
+                    (Some(f), false) => {
+                        intervals[k].push([f, sw.t]);
+                        from = None;
+                    }
+                    _ => {}
+                }
+            }
+            if let Some(f) = from {
+                intervals[k].push([f, t_end]);
+            }
+            intervals[k].truncate(MAX_INTERVALS);
+        }
+        let stuck_at = report.at_rest_from.map(|_| [report.last.state.theta1, report.last.state.theta2]);
+        Self {
+            switches: report.switches.len().saturating_sub(1),
+            stuck_intervals: intervals,
+            at_rest_from: report.at_rest_from,
+            stuck_at,
+        }
+    }
 }
 
 /// Whether a quantity should stay constant in this run (by its drive and friction), and how far
@@ -136,6 +187,9 @@ pub struct SampleSummary {
     /// The drive's torque on the pole, N·m.
     #[serde(default)]
     pub motor_torque: f64,
+    /// Whether each hinge sticks (dry friction).
+    #[serde(default)]
+    pub stuck: [bool; 2],
 }
 
 impl SampleSummary {
@@ -159,6 +213,7 @@ impl SampleSummary {
             pole_rate: s.pole_rate,
             angular_momentum: s.angular_momentum,
             motor_torque: s.motor_torque,
+            stuck: s.stuck,
         }
     }
 }
@@ -326,8 +381,14 @@ impl Summary {
             energy_balance_residual: report.energy_balance_residual,
             energy_range: report.energy_range,
             jacobi_range: constant.then_some(report.jacobi_range),
-            final_equilibrium: final_equilibrium(model, &report.last.state, report.last.pole_rate),
+            // Stuck at rest by dry friction is not an equilibrium of U (`dry_friction.stuck_at`).
+            final_equilibrium: if report.at_rest_from.is_some() {
+                None
+            } else {
+                final_equilibrium(model, &report.last.state, report.last.pole_rate)
+            },
             equilibrium_start: equilibrium.map(EquilibriumSummary::new),
+            dry_friction: model.has_dry_friction().then(|| DryFrictionSummary::of(report)),
             animation,
             warnings: accuracy_warning(scenario, report).into_iter().collect(),
             wall_time_secs,

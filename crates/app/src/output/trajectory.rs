@@ -8,10 +8,10 @@ use anyhow::{Context, Result};
 use rotpend_core::simulate::Sample;
 
 /// The header, in SI units: see the README's column table.
-pub const HEADER: &str = "t,theta1,theta2,theta1_dot,theta2_dot,theta1_ddot,theta2_ddot,kinetic,potential,energy,jacobi,motor_torque,motor_power,motor_work,dissipated_work,pole_angle,pole_rate,angular_momentum";
+pub const HEADER: &str = "t,theta1,theta2,theta1_dot,theta2_dot,theta1_ddot,theta2_ddot,kinetic,potential,energy,jacobi,motor_torque,motor_power,motor_work,dissipated_work,pole_angle,pole_rate,angular_momentum,hinge1_stuck,hinge2_stuck";
 
 /// The columns, in order: the header's names.
-pub const COLUMNS: [&str; 18] = [
+pub const COLUMNS: [&str; 20] = [
     "t",
     "theta1",
     "theta2",
@@ -30,14 +30,16 @@ pub const COLUMNS: [&str; 18] = [
     "pole_angle",
     "pole_rate",
     "angular_momentum",
+    "hinge1_stuck",
+    "hinge2_stuck",
 ];
 
 /// The index of the `jacobi` column.
 const JACOBI: usize = 10;
 
 /// One sample's row, in the order of [`COLUMNS`]; `jacobi` is NaN when Ω varies
-/// (`constant_rate` false), where h is not defined.
-pub fn row(s: &Sample, constant_rate: bool) -> [f64; 18] {
+/// (`constant_rate` false), where h is not defined; the stuck flags are 0 or 1.
+pub fn row(s: &Sample, constant_rate: bool) -> [f64; 20] {
     let st = &s.state;
     let e = &s.energies;
     [
@@ -59,6 +61,8 @@ pub fn row(s: &Sample, constant_rate: bool) -> [f64; 18] {
         s.pole_angle,
         s.pole_rate,
         s.angular_momentum,
+        f64::from(u8::from(s.stuck[0])),
+        f64::from(u8::from(s.stuck[1])),
     ]
 }
 

@@ -232,6 +232,13 @@ impl RateProfile {
                         format!("the ramp must end after it starts (start = {start} s)"),
                     ));
                 }
+                if !((to - from) / (end - start)).is_finite() {
+                    return Err(ParamError::value(
+                        "pole.end",
+                        *end,
+                        "the ramp is too steep: (to − from)/(end − start) overflows",
+                    ));
+                }
                 Ok(())
             }
             RateProfile::Harmonic { mean, amplitude, frequency, phase } => {
@@ -242,6 +249,13 @@ impl RateProfile {
                 if *frequency < 0.0 {
                     return Err(ParamError::value("pole.frequency", *frequency, "must be ≥ 0 Hz"));
                 }
+                if !(amplitude * 2.0 * std::f64::consts::PI * frequency).is_finite() {
+                    return Err(ParamError::value(
+                        "pole.frequency",
+                        *frequency,
+                        "is too high for this amplitude: Ω̇ = 2π·frequency·amplitude overflows",
+                    ));
+                }
                 Ok(())
             }
             RateProfile::Function(f) => {
@@ -249,7 +263,7 @@ impl RateProfile {
                 if !(rate.is_finite() && slope.is_finite()) {
                     return Err(ParamError::new(
                         "pole.rate",
-                        format!("{} is not finite at t = 0 (Ω = {rate}, Ω̇ = {slope})", f.0.describe()),
+                        format!("\"{}\" is not finite at t = 0 s (Ω = {rate:e}, Ω̇ = {slope:e})", f.0.describe()),
                     ));
                 }
                 Ok(())

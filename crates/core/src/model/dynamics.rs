@@ -71,6 +71,11 @@ pub struct Model {
     /// Whether the hub offset is non-zero (its terms are skipped otherwise, so a rig without
     /// one computes exactly what the report's does).
     pub(crate) has_offset: bool,
+    /// Whether either hinge has dry friction (PHYSICS §11).
+    pub(crate) has_dry_friction: bool,
+    /// Which hinges stick and which way the others slip: the mode the equations are in. Only a
+    /// [`super::StickSlip`] integration changes it, at the events where it switches.
+    pub(crate) contact: super::Contact,
 }
 
 impl Model {
@@ -83,6 +88,8 @@ impl Model {
             r2: r * l2.m * l2.a,
             rr: (l1.m + l2.m) * r * r,
             has_offset: r != 0.0,
+            has_dry_friction: params.dry_friction.hinge1 > 0.0 || params.dry_friction.hinge2 > 0.0,
+            contact: super::Contact::default(),
             i1: l1.m * l1.a * l1.a + l2.m * l1.l * l1.l + l1.j,
             i2: l2.m * l2.a * l2.a + l2.j,
             b: l2.m * l1.l * l2.a,
@@ -210,8 +217,13 @@ impl Model {
         self.accelerations_with(&Trig::of(s.theta1, s.theta2), s, omega * omega)
     }
 
+    /// `[θ̈1, θ̈2]` at Ω², with the hinges' dry friction in the model's contact mode when it has
+    /// any (PHYSICS §11).
     #[inline(always)]
     pub(crate) fn accelerations_with(&self, trig: &Trig, s: &State, omega2: f64) -> [f64; 2] {
+        if self.has_dry_friction {
+            return self.contact_solution(trig, s, omega2, self.contact).accelerations;
+        }
         let Trig { s1, c1, s2, c2 } = *trig;
         self.acceleration_formula([s1, c1, s2, c2], s.theta1_dot, s.theta2_dot, omega2)
     }
@@ -223,11 +235,29 @@ impl Model {
     #[inline(always)]
     pub(crate) fn acceleration_formula<T: Scalar>(
         &self,
-        [s1, c1, s2, c2]: [T; 4],
+        trig: [T; 4],
         theta1_dot: T,
         theta2_dot: T,
         omega2: T,
     ) -> [T; 2] {
+        let k = T::constant;
+        let (i1, i2) = (k(self.i1), k(self.i2));
+        let (m12, [r1, r2]) = self.force_formula(trig, theta1_dot, theta2_dot, omega2);
+        let inv_det = k(1.0) / (i1 * i2 - m12 * m12);
+        [(i2 * r1 - m12 * r2) * inv_det, (i1 * r2 - m12 * r1) * inv_det]
+    }
+
+    /// The two sides of PHYSICS §4 before they are solved: the mass matrix's off-diagonal
+    /// `B cos δ` and the generalized forces `[R1, R2]` (everything but `M θ̈`, viscous friction
+    /// included), so that `M θ̈ = R`.
+    #[inline(always)]
+    pub(crate) fn force_formula<T: Scalar>(
+        &self,
+        [s1, c1, s2, c2]: [T; 4],
+        theta1_dot: T,
+        theta2_dot: T,
+        omega2: T,
+    ) -> (T, [T; 2]) {
         let k = T::constant;
         let (i1, i2, b, g1, g2) = (k(self.i1), k(self.i2), k(self.b), k(self.g1), k(self.g2));
         let (a1, a2) = (k(self.a1), k(self.a2));
@@ -241,9 +271,7 @@ impl Model {
         }
         let r1 = -b * sin_d * theta2_dot * theta2_dot - g1 * s1 + omega2 * spin1 + q1;
         let r2 = b * sin_d * theta1_dot * theta1_dot - g2 * s2 + omega2 * spin2 + q2;
-        let m12 = b * cos_d;
-        let inv_det = k(1.0) / (i1 * i2 - m12 * m12);
-        [(i2 * r1 - m12 * r2) * inv_det, (i1 * r2 - m12 * r1) * inv_det]
+        (b * cos_d, [r1, r2])
     }
 
     /// `dIzz/dt = 2 [(I1 − A1) s1 c1 θ̇1 + B (c1 s2 θ̇1 + s1 c2 θ̇2) + (I2 − A2) s2 c2 θ̇2
@@ -348,7 +376,8 @@ impl Model {
     /// The power dissipated by friction, `θ̇ᵀ D θ̇`, W (≥ 0).
     pub fn dissipated_power(&self, s: &State) -> f64 {
         let [q1, q2] = self.friction_forces(s.theta1_dot, s.theta2_dot);
-        -(q1 * s.theta1_dot + q2 * s.theta2_dot)
+        let viscous = -(q1 * s.theta1_dot + q2 * s.theta2_dot);
+        if self.has_dry_friction { viscous + self.dry_friction_power(s, self.contact) } else { viscous }
     }
 }
 

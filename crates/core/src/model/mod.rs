@@ -5,6 +5,7 @@
 
 mod damping;
 mod drive;
+mod dry_friction;
 mod dynamics;
 mod effective_potential;
 mod energy;
@@ -14,10 +15,12 @@ mod kinematics;
 mod link;
 mod params;
 mod state;
+mod stick_slip;
 mod with_pole;
 
 pub use damping::Damping;
 pub use drive::{PoleDrive, RampShape, RateCurve, RateFunction, RateProfile, TorqueLaw};
+pub use dry_friction::{Contact, ContactSolution, DryFriction, Hinge};
 pub use dynamics::{Model, WithWork};
 pub use energy::Energies;
 pub use error::ParamError;
@@ -25,4 +28,5 @@ pub use kinematics::{Point3, Positions};
 pub use link::Link;
 pub use params::ModelParams;
 pub use state::{ExtendedState, State};
+pub use stick_slip::{RigSystem, StickSlip, Switch, describe as describe_contact};
 pub use with_pole::{WithPole, WithPoleAndWork};

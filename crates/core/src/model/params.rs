@@ -2,7 +2,7 @@
 
 use super::dynamics::Model;
 use super::error::{ParamError, finite};
-use super::{Damping, Link, PoleDrive};
+use super::{Damping, DryFriction, Link, PoleDrive};
 
 /// Standard gravity used by the presets, m/s².
 pub const STANDARD_GRAVITY: f64 = 9.81;
@@ -27,6 +27,8 @@ pub struct ModelParams {
     pub hub_offset: f64,
     /// Joint friction.
     pub damping: Damping,
+    /// Coulomb friction in the hinges (PHYSICS §11; none by default).
+    pub dry_friction: DryFriction,
 }
 
 impl Default for ModelParams {
@@ -40,6 +42,7 @@ impl Default for ModelParams {
             drive: PoleDrive::Constant,
             hub_offset: 0.0,
             damping: Damping::default(),
+            dry_friction: DryFriction::default(),
         }
     }
 }
@@ -53,10 +56,19 @@ impl ModelParams {
         if self.g < 0.0 {
             return Err(ParamError::value("g", self.g, "must be ≥ 0 m/s²"));
         }
-        finite("pole_rate", self.pole_rate)?;
-        finite("hub_offset", self.hub_offset)?;
         self.drive.validate()?;
+        // A profile's rate is its own (pole_rate holds its Ω(0), already checked with it).
+        if !matches!(self.drive, PoleDrive::Profile(_)) {
+            let field = if matches!(self.drive, PoleDrive::Free { .. }) { "pole.rate" } else { "pole_rate" };
+            finite(field, self.pole_rate)?;
+        }
+        finite("hub_offset", self.hub_offset)?;
+        let (l1, l2) = (self.link1, self.link2);
+        if !((l1.m + l2.m) * self.hub_offset * self.hub_offset).is_finite() {
+            return Err(ParamError::value("hub_offset", self.hub_offset, "is too large: (m1 + m2) r² overflows"));
+        }
         self.damping.validate()?;
+        self.dry_friction.validate()?;
         let Link { m: m1, a: a1, j: j1, .. } = self.link1;
         let Link { j: j2, .. } = self.link2;
         // PHYSICS §4: det M ≥ (m1 a1² + J1)(m2 a2² + J2) + m2 l1² J2, zero only if both vanish.

@@ -50,6 +50,35 @@ pub enum SolveError {
         /// Time reached, s.
         t: f64,
     },
+    /// Events switched the system's equations faster than any physics: `switches` times within
+    /// `window` seconds around `t`, last by `what`.
+    #[error(
+        "chattering at t = {t} s: {what} switched the equations {switches} times within {window:e} s; the event cannot be resolved at this tolerance (loosen rtol/atol, or change the friction so the holding torque does not sit at its limit)"
+    )]
+    Chattering {
+        /// Time reached, s.
+        t: f64,
+        /// What switched (which event).
+        what: String,
+        /// Switches within the window.
+        switches: u64,
+        /// The window, s.
+        window: f64,
+    },
+    /// The step budget ran out in a run that switches its equations at events.
+    #[error(
+        "step budget of {max_steps} steps exhausted at t = {t} s after {switches} stick–slip switches, the last to {last}; raise simulate.max_steps or loosen the tolerances"
+    )]
+    StepBudgetAtSwitch {
+        /// Time reached, s.
+        t: f64,
+        /// The budget, accepted plus rejected steps.
+        max_steps: u64,
+        /// Switches so far.
+        switches: u64,
+        /// The last switch, in words.
+        last: String,
+    },
     /// The solver options are unusable.
     #[error("{field}: {reason}{}", got(.value))]
     InvalidOptions {

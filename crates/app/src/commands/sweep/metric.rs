@@ -5,7 +5,7 @@ use std::ops::ControlFlow;
 use anyhow::{Result, anyhow};
 use rotpend_core::analysis::end_state::classify_end;
 use rotpend_core::analysis::lyapunov::{LyapunovOptions, spectrum};
-use rotpend_core::model::{Model, State, WithPole};
+use rotpend_core::model::{Model, State, StickSlip, WithPole};
 use rotpend_core::ode::events::{EventFn, first_crossing};
 use rotpend_core::ode::{OdeSystem, SolveError, Solver};
 use rotpend_scenario::Scenario;
@@ -75,6 +75,13 @@ impl Metric {
     /// Whether this metric means something for the scenario's drive: the Jacobi integral only
     /// exists for a constant Ω.
     pub fn check_applies(self, s: &Scenario) -> Result<()> {
+        let dry = s.params.dry_friction != rotpend_core::model::DryFriction::default();
+        if dry && self != Metric::FinalState {
+            return Err(anyhow!(
+                "--metric {}: not available with dry friction (model.dry_friction), whose stick–slip makes the flow non-smooth; use final-state, whose outcome says where the pendulum stuck",
+                self.name()
+            ));
+        }
         if self == Metric::JacobiDrift && !matches!(s.params.drive, rotpend_core::model::PoleDrive::Constant) {
             return Err(anyhow!(
                 "--metric jacobi-drift: the Jacobi integral is only conserved with a constant pole rate; this scenario's pole is {} (use final-state, flip-time or lyapunov)",
@@ -90,6 +97,31 @@ impl Metric {
         let t_end = s.spec.t_end;
         let free = model.has_free_pole();
         Ok(match self {
+            Metric::FinalState if model.has_dry_friction() => {
+                self.check_applies(s)?;
+                let (end, omega, stuck) = if free {
+                    let system = WithPole(model.clone());
+                    let y0 = system.initial(&s.initial);
+                    let mut run = StickSlip::new(system, 0.0, y0, t_end, s.spec.solver, &[])?;
+                    let y = run.advance_to(t_end)?;
+                    (WithPole::state(&y), y[5], run.contact().all_stuck())
+                } else {
+                    let corners = match model.drive() {
+                        rotpend_core::model::PoleDrive::Profile(p) => p.corners(),
+                        _ => Vec::new(),
+                    };
+                    let mut run =
+                        StickSlip::new(model.clone(), 0.0, s.initial.to_array(), t_end, s.spec.solver, &corners)?;
+                    let y = run.advance_to(t_end)?;
+                    (State::from_array(&y), model.prescribed_rate(t_end).0, run.contact().all_stuck())
+                };
+                if stuck {
+                    stuck_state(&end)
+                } else {
+                    let at_end = if model.has_constant_rate() { model } else { model.frozen_at(omega) };
+                    final_state(&at_end, &end)
+                }
+            }
             Metric::FinalState => {
                 let (end, omega) = if free {
                     let system = WithPole(model.clone());
@@ -139,6 +171,15 @@ impl Metric {
             }
         })
     }
+}
+
+/// The final-state columns of a pendulum stuck at rest by dry friction: not on an equilibrium of
+/// U, so no equilibrium columns; kind and motion `stuck`, outcome `stuck(θ1;θ2)`.
+fn stuck_state(f: &State) -> String {
+    format!(
+        "{},{},{},{},,,stuck,,,stuck,stuck({:+.6};{:+.6})",
+        f.theta1, f.theta2, f.theta1_dot, f.theta2_dot, f.theta1, f.theta2
+    )
 }
 
 /// The final-state columns: the state, then the equilibrium it is at rest on or settling onto
