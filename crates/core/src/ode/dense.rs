@@ -1,7 +1,16 @@
 //! Dense output: a polynomial that interpolates one accepted step.
 
-/// The most coefficient vectors any method here needs (DOP853's 7th-degree interpolant).
-pub const MAX_DENSE_TERMS: usize = 8;
+/// The most coefficient vectors any method here needs (Vern9's 9th-degree interpolant).
+pub const MAX_DENSE_TERMS: usize = 10;
+
+/// How the coefficient vectors of a [`DenseSegment`] combine.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum DenseForm {
+    /// Hairer's nested form `r0 + s (r1 + s' (r2 + s (r3 + …)))`, `s' = 1 − s`.
+    Hairer,
+    /// Powers of `s`: `r0 + s (r1 + s (r2 + …))` (Verner's interpolants).
+    Power,
+}
 
 /// The continuous extension of one step from `t0` to `t0 + h`, in Hairer's nested form
 ///
@@ -11,7 +20,8 @@ pub const MAX_DENSE_TERMS: usize = 8;
 ///
 /// the form used by Hairer's `contd5` (DOPRI5) and `contd8` (DOP853) routines (Hairer, Nørsett &
 /// Wanner, *Solving ODEs I*, 2nd ed., §II.6). A cubic Hermite interpolant fits the same form with
-/// four terms, so every method shares one evaluator.
+/// four terms, so every method shares one evaluator. Verner's interpolants come as polynomials in
+/// `s` ([`DenseForm::Power`]).
 #[derive(Debug, Clone, PartialEq)]
 pub struct DenseSegment<const N: usize> {
     /// Start of the step, s.
@@ -22,6 +32,8 @@ pub struct DenseSegment<const N: usize> {
     pub r: [[f64; N]; MAX_DENSE_TERMS],
     /// How many of `r` are used.
     pub terms: usize,
+    /// How `r` combines.
+    pub form: DenseForm,
 }
 
 impl<const N: usize> DenseSegment<N> {
@@ -37,7 +49,7 @@ impl<const N: usize> DenseSegment<N> {
             r[2][i] = bspl;
             r[3][i] = dy - h * f1[i] - bspl;
         }
-        Self { t0, h, r, terms: 4 }
+        Self { t0, h, r, terms: 4, form: DenseForm::Hairer }
     }
 
     /// End of the step, s.
@@ -52,7 +64,10 @@ impl<const N: usize> DenseSegment<N> {
         let s1 = 1.0 - s;
         let mut acc = self.r[self.terms - 1];
         for j in (0..self.terms - 1).rev() {
-            let factor = if j % 2 == 0 { s } else { s1 };
+            let factor = match self.form {
+                DenseForm::Hairer if j % 2 == 1 => s1,
+                _ => s,
+            };
             for (a, r) in acc.iter_mut().zip(&self.r[j]) {
                 *a = r + factor * *a;
             }

@@ -1,7 +1,8 @@
 //! Explicit Runge–Kutta integrators for fixed-size systems, with error control and dense output.
 //!
-//! Nothing here knows about pendulums. A method is data (a Butcher tableau in [`tableau`]) run by
-//! one stage loop; the step-size controller is written once ([`controller`]); the solver is a
+//! Nothing here knows about pendulums. A method is data (one file in [`methods`]: its Butcher
+//! tableau, error estimate, dense output and controller) run by one stage loop; the step-size
+//! controller is written once ([`controller`]); the solver is a
 //! pull API ([`Solver::step`], [`Solver::advance_to`], [`Solver::interpolate`]) that a batch
 //! run and a GUI drive alike.
 
@@ -9,13 +10,14 @@ pub mod controller;
 pub mod dense;
 mod error;
 pub mod events;
+pub mod methods;
 mod options;
 mod solver;
 mod stages;
 mod system;
 pub mod tableau;
 
-pub use dense::DenseSegment;
+pub use dense::{DenseForm, DenseSegment};
 pub use error::SolveError;
 pub(crate) use error::got;
 pub use options::{Method, SolverOptions, SolverStats};

@@ -1,8 +1,11 @@
 //! What the user chooses about an integration.
 
 use super::SolveError;
+use super::methods::{Scheme, with_scheme};
 
-/// The integration method. Choices are data: an enum, not a trait object.
+/// The integration method. Choices are data: an enum, not a trait object; each variant's
+/// tableau, error estimate, dense output and step-size controller live in its own file in
+/// `ode/methods/`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Method {
     /// Classical fixed-step fourth-order Runge–Kutta with step `dt` (s); cubic Hermite dense output.
@@ -19,19 +22,19 @@ pub enum Method {
 impl Method {
     /// The lowercase name used on the command line and in files.
     pub fn name(&self) -> &'static str {
-        match self {
-            Method::Rk4 { .. } => "rk4",
-            Method::Dopri5 => "dopri5",
-            Method::Dop853 => "dop853",
-        }
+        with_scheme!(self, M => M::NAME)
     }
 
     /// Classical order of the propagating solution.
     pub fn order(&self) -> u32 {
+        with_scheme!(self, M => M::ORDER)
+    }
+
+    /// The step of a fixed-step method, s.
+    pub fn fixed_step(&self) -> Option<f64> {
         match self {
-            Method::Rk4 { .. } => 4,
-            Method::Dopri5 => 5,
-            Method::Dop853 => 8,
+            Method::Rk4 { dt } => Some(*dt),
+            _ => None,
         }
     }
 }

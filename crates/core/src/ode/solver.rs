@@ -2,12 +2,18 @@
 
 use super::controller::{ERR_PREV_FLOOR, StepController};
 use super::dense::DenseSegment;
-use super::stages::{self, Stages};
-use super::tableau;
+use super::methods::{Scheme, with_scheme};
+use super::stages::{MAX_STAGES, Stages};
 use super::{Method, OdeSystem, SolveError, SolverOptions, SolverStats};
 
-/// Scaled error norm of a step: `(h, y0, y1, stages, rtol, atol) → err` (accept when ≤ 1).
-type ErrorNorm<const N: usize> = fn(f64, &[f64; N], &[f64; N], &Stages<N>, f64, f64) -> f64;
+/// How the steps are sized.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum StepRule {
+    /// A fixed step, s.
+    Fixed(f64),
+    /// Adaptive, by the method's error estimate and this controller.
+    Adaptive(StepController),
+}
 
 /// Integrates `y' = f(t, y)` forward from `t0` to at most `t_bound`, one accepted step at a time.
 ///
@@ -29,7 +35,9 @@ type ErrorNorm<const N: usize> = fn(f64, &[f64; N], &[f64; N], &Stages<N>, f64, 
 pub struct Solver<S, const N: usize> {
     system: S,
     options: SolverOptions,
-    controller: StepController,
+    /// The method run (`options.method` with `Auto` resolved).
+    method: Method,
+    rule: StepRule,
     t_bound: f64,
     /// Current time and state, and `f(t, y)`.
     t: f64,
@@ -59,15 +67,24 @@ impl<S: OdeSystem<N>, const N: usize> Solver<S, N> {
         if t_bound.is_nan() || t_bound < t0 {
             return Err(SolveError::OutOfRange { t: t_bound, t_min: t0, t_max: f64::INFINITY });
         }
-        let controller = match options.method {
-            Method::Dopri5 => StepController::DOPRI5,
-            _ => StepController::DOP853,
+        let method = options.method;
+        let rule = match (with_scheme!(method, M => M::CONTROLLER), method.fixed_step()) {
+            (Some(controller), None) => StepRule::Adaptive(controller),
+            (None, Some(dt)) => StepRule::Fixed(dt),
+            _ => {
+                return Err(SolveError::InvalidOptions {
+                    field: "method",
+                    value: None,
+                    reason: format!("{} must have either a step-size controller or a fixed step", method.name()),
+                });
+            }
         };
         let f = system.rhs(t0, &y0);
         let mut solver = Self {
             system,
             options,
-            controller,
+            method,
+            rule,
             t_bound,
             t: t0,
             y: y0,
@@ -76,7 +93,7 @@ impl<S: OdeSystem<N>, const N: usize> Solver<S, N> {
             t_prev: t0,
             y_prev: y0,
             h_last: 0.0,
-            k: [[0.0; N]; 16],
+            k: [[0.0; N]; MAX_STAGES],
             dense: None,
             err_prev: ERR_PREV_FLOOR,
             last_rejected: false,
@@ -170,11 +187,13 @@ impl<S: OdeSystem<N>, const N: usize> Solver<S, N> {
         if remaining <= 0.0 {
             return Err(SolveError::OutOfRange { t: self.t, t_min: self.t_prev, t_max: self.t_bound });
         }
-        match self.options.method {
-            Method::Rk4 { dt } => self.step_fixed(dt),
-            // DOPRI5's error estimate uses its closing stage; DOP853's does not.
-            Method::Dopri5 => self.step_adaptive(&tableau::DOPRI5, stages::dopri5_error, true),
-            Method::Dop853 => self.step_adaptive(&tableau::DOP853, stages::dop853_error, false),
+        with_scheme!(self.method, M => self.step_with::<M>())
+    }
+
+    fn step_with<M: Scheme>(&mut self) -> Result<(), SolveError> {
+        match self.rule {
+            StepRule::Fixed(dt) => self.step_fixed::<M>(dt),
+            StepRule::Adaptive(controller) => self.step_adaptive::<M>(controller),
         }
     }
 
@@ -205,18 +224,12 @@ impl<S: OdeSystem<N>, const N: usize> Solver<S, N> {
     }
 
     /// The dense output of the last accepted step (computed on first use: DOP853 spends three
-    /// extra evaluations on it).
+    /// extra evaluations on it, Vern7 five and Vern9 nine).
     pub fn dense_segment(&mut self) -> &DenseSegment<N> {
         if self.dense.is_none() {
             let (t0, h, y0, y1) = (self.t_prev, self.h_last, self.y_prev, self.y);
-            let seg = match self.options.method {
-                Method::Rk4 { .. } => stages::rk4_dense(t0, h, &y0, &y1, &self.k),
-                Method::Dopri5 => stages::dopri5_dense(t0, h, &y0, &y1, &self.k),
-                Method::Dop853 => {
-                    self.stats.rhs_evals += 3;
-                    stages::dop853_dense(&self.system, t0, h, &y0, &y1, &mut self.k)
-                }
-            };
+            let (seg, evals) = with_scheme!(self.method, M => M::dense(&self.system, t0, h, &y0, &y1, &mut self.k));
+            self.stats.rhs_evals += evals;
             self.dense = Some(seg);
         }
         match &self.dense {
@@ -252,23 +265,20 @@ impl<S: OdeSystem<N>, const N: usize> Solver<S, N> {
         self.stats.steps += 1;
     }
 
-    fn step_fixed(&mut self, dt: f64) -> Result<(), SolveError> {
+    fn step_fixed<M: Scheme>(&mut self, dt: f64) -> Result<(), SolveError> {
         self.check_budget()?;
         let (h, ends_on_bound) = self.clip_to_bound(dt);
-        let (y_new, _) = self.trial_step(&tableau::RK4, |_, _, _, _, _, _| 0.0, h, true);
-        if !y_new.iter().chain(&self.k[4]).all(|v| v.is_finite()) {
+        let y_new = self.trial_step::<M>(h, true);
+        let last = M::STAGES - 1;
+        if !y_new.iter().chain(&self.k[last]).all(|v| v.is_finite()) {
             return Err(SolveError::NonFinite { t: self.t, h });
         }
-        self.accept(h, ends_on_bound, y_new, 4);
+        self.accept(h, ends_on_bound, y_new, last);
         Ok(())
     }
 
-    fn step_adaptive<const STAGES: usize>(
-        &mut self,
-        tab: &tableau::ButcherTableau<STAGES>,
-        error_norm: ErrorNorm<N>,
-        closing_in_error: bool,
-    ) -> Result<(), SolveError> {
+    fn step_adaptive<M: Scheme>(&mut self, controller: StepController) -> Result<(), SolveError> {
+        let (closing_in_error, last) = (M::CLOSING_IN_ERROR, M::STAGES - 1);
         let mut h = self.h_next;
         loop {
             self.check_budget()?;
@@ -277,30 +287,31 @@ impl<S: OdeSystem<N>, const N: usize> Solver<S, N> {
             if 0.1 * h.abs() <= self.t.abs() * f64::EPSILON || h <= f64::MIN_POSITIVE {
                 return Err(SolveError::StepSizeUnderflow { t: self.t, h });
             }
-            let (y_new, err) = self.trial_step(tab, error_norm, h, closing_in_error);
-            let closing_finite = !closing_in_error || self.k[STAGES - 1].iter().all(|v| v.is_finite());
+            let y_new = self.trial_step::<M>(h, closing_in_error);
+            let err = M::error(h, &self.y, &y_new, &self.k, self.options.rtol, self.options.atol);
+            let closing_finite = !closing_in_error || self.k[last].iter().all(|v| v.is_finite());
             let finite = err.is_finite() && closing_finite && y_new.iter().all(|v| v.is_finite());
             if finite && err <= 1.0 {
                 if !closing_in_error {
-                    self.k[STAGES - 1] = self.system.rhs(self.t + h, &y_new);
+                    self.k[last] = self.system.rhs(self.t + h, &y_new);
                     self.stats.rhs_evals += 1;
-                    if !self.k[STAGES - 1].iter().all(|v| v.is_finite()) {
+                    if !self.k[last].iter().all(|v| v.is_finite()) {
                         return Err(SolveError::NonFinite { t: self.t + h, h });
                     }
                 }
-                let mut h_new = h * self.controller.accepted(err, self.err_prev);
+                let mut h_new = h * controller.accepted(err, self.err_prev);
                 if self.last_rejected {
                     h_new = h_new.min(h);
                 }
                 self.err_prev = err.max(ERR_PREV_FLOOR);
                 self.last_rejected = false;
-                self.accept(h, ends_on_bound, y_new, STAGES - 1);
+                self.accept(h, ends_on_bound, y_new, last);
                 self.h_next = h_new;
                 return Ok(());
             }
             // Rejected: a non-finite trial state shrinks the step hard; if it persists the step
             // underflows and the error says where.
-            h *= if finite { self.controller.rejected(err) } else { 0.1 };
+            h *= if finite { controller.rejected(err) } else { 0.1 };
             self.last_rejected = true;
             self.stats.rejected += 1;
             if !finite && h <= self.t.abs() * f64::EPSILON * 10.0 {
@@ -309,20 +320,13 @@ impl<S: OdeSystem<N>, const N: usize> Solver<S, N> {
         }
     }
 
-    /// Runs the stages of one step of size `h` from the current state; returns the propagated
-    /// solution and its scaled error norm (stages left in `self.k`; the closing stage only if
-    /// `closing`).
-    fn trial_step<const STAGES: usize>(
-        &mut self,
-        tab: &tableau::ButcherTableau<STAGES>,
-        error_norm: ErrorNorm<N>,
-        h: f64,
-        closing: bool,
-    ) -> ([f64; N], f64) {
+    /// Runs the stages of one step of size `h` from the current state and returns the propagated
+    /// solution (stages left in `self.k`; the closing stage only if `closing`).
+    fn trial_step<M: Scheme>(&mut self, h: f64, closing: bool) -> [f64; N] {
         self.k[0] = self.f;
-        let y_new = stages::run_stages(&self.system, tab, self.t, &self.y, h, &mut self.k, closing);
-        self.stats.rhs_evals += (STAGES - 2 + usize::from(closing)) as u64;
-        (y_new, error_norm(h, &self.y, &y_new, &self.k, self.options.rtol, self.options.atol))
+        let y_new = M::stages(&self.system, self.t, &self.y, h, &mut self.k, closing);
+        self.stats.rhs_evals += (M::STAGES - 2 + usize::from(closing)) as u64;
+        y_new
     }
 
     /// Takes one step of exactly `h` (s) with no error control, whatever the method, and returns
@@ -333,20 +337,10 @@ impl<S: OdeSystem<N>, const N: usize> Solver<S, N> {
         if !(h > 0.0 && self.t + h <= self.t_bound) {
             return Err(SolveError::OutOfRange { t: self.t + h, t_min: self.t, t_max: self.t_bound });
         }
-        let (y_new, err, last) = match self.options.method {
-            Method::Rk4 { .. } => {
-                let (y, _) = self.trial_step(&tableau::RK4, |_, _, _, _, _, _| 0.0, h, true);
-                (y, 0.0, 4)
-            }
-            Method::Dopri5 => {
-                let (y, e) = self.trial_step(&tableau::DOPRI5, stages::dopri5_error, h, true);
-                (y, e, 6)
-            }
-            Method::Dop853 => {
-                let (y, e) = self.trial_step(&tableau::DOP853, stages::dop853_error, h, true);
-                (y, e, 12)
-            }
-        };
+        let (y_new, err, last) = with_scheme!(self.method, M => {
+            let y = self.trial_step::<M>(h, true);
+            (y, M::error(h, &self.y, &y, &self.k, self.options.rtol, self.options.atol), M::STAGES - 1)
+        });
         if !y_new.iter().chain(&self.k[last]).all(|v| v.is_finite()) {
             return Err(SolveError::NonFinite { t: self.t, h });
         }
@@ -362,10 +356,10 @@ impl<S: OdeSystem<N>, const N: usize> Solver<S, N> {
             return h;
         }
         let (rtol, atol) = (self.options.rtol, self.options.atol);
-        let order = match self.options.method {
-            Method::Rk4 { dt } => return dt,
-            m => m.order(),
-        };
+        if let StepRule::Fixed(dt) = self.rule {
+            return dt;
+        }
+        let order = self.method.order();
         let sk = |y: f64| atol + rtol * y.abs();
         let norm = |v: &[f64; N], y: &[f64; N]| {
             (v.iter().zip(y).map(|(a, b)| (a / sk(*b)).powi(2)).sum::<f64>() / N as f64).sqrt()
