@@ -244,11 +244,11 @@ pub struct RunArgs {
     #[arg(long, value_enum)]
     pub integrator: Option<IntegratorArg>,
 
-    /// Relative tolerance of dopri5/dop853, in (0, 1) [default: 1e-10].
+    /// Relative tolerance of the adaptive integrators, in (0, 1) [default: 1e-10].
     #[arg(long, value_name = "TOL", allow_hyphen_values = true)]
     pub rtol: Option<String>,
 
-    /// Absolute tolerance of dopri5/dop853, in (0, 1) [default: 1e-10].
+    /// Absolute tolerance of the adaptive integrators, in (0, 1) [default: 1e-10].
     #[arg(long, value_name = "TOL", allow_hyphen_values = true)]
     pub atol: Option<String>,
 
@@ -390,6 +390,10 @@ pub enum IntegratorArg {
     Dopri5,
     /// Hairer's DOP853, 8(5,3), adaptive.
     Dop853,
+    /// Verner's "most efficient" 7(6) pair, adaptive.
+    Vern7,
+    /// Verner's "most efficient" 9(8) pair, adaptive.
+    Vern9,
 }
 
 impl From<IntegratorArg> for IntegratorKind {
@@ -398,6 +402,8 @@ impl From<IntegratorArg> for IntegratorKind {
             IntegratorArg::Rk4 => IntegratorKind::Rk4,
             IntegratorArg::Dopri5 => IntegratorKind::Dopri5,
             IntegratorArg::Dop853 => IntegratorKind::Dop853,
+            IntegratorArg::Vern7 => IntegratorKind::Vern7,
+            IntegratorArg::Vern9 => IntegratorKind::Vern9,
         }
     }
 }

@@ -21,6 +21,16 @@ const ORDER_SLACK: f64 = 0.35;
 /// Step of the fixed-step DOP853 reference, s (its error is far below round-off).
 const REFERENCE_STEP: f64 = 2e-3;
 
+/// Step sizes in the asymptotic range of Vern7 (global errors from 3e-9 down to 1e-12).
+const VERN7_STEPS: [f64; 7] = [0.12, 0.1, 0.08, 0.07, 0.06, 0.05, 0.04];
+/// Step sizes for Vern9 (global errors from 4e-8 down to 5e-11). Verner chose the pair to make
+/// its leading (ninth-order) error term small, so on this problem the tenth-order term still
+/// weighs at these steps and the measured slope is 9.2–10.5 depending on the range (smaller steps
+/// reach the reference's round-off): the test asks for at least 9 and less than 10.5.
+const VERN9_STEPS: [f64; 6] = [0.2, 0.17, 0.15, 0.13, 0.115, 0.1];
+/// Largest slope accepted for Vern9 (see [`VERN9_STEPS`]).
+const VERN9_MAX_SLOPE: f64 = 10.5;
+
 fn model() -> Model {
     report_model(PI, 0.3)
 }
@@ -82,6 +92,18 @@ fn dop853_is_eighth_order() {
     assert!((p - 8.0).abs() < ORDER_SLACK, "order {p}");
 }
 
+#[test]
+fn vern7_is_seventh_order() {
+    let p = measured_order(Method::Vern7, &VERN7_STEPS);
+    assert!((p - 7.0).abs() < ORDER_SLACK, "order {p}");
+}
+
+#[test]
+fn vern9_is_ninth_order() {
+    let p = measured_order(Method::Vern9, &VERN9_STEPS);
+    assert!(p > 9.0 - ORDER_SLACK && p < VERN9_MAX_SLOPE, "order {p}");
+}
+
 /// Error of the dense output at 7 interior points of every step, against the reference's.
 fn dense_error(method: Method, h: f64, reference: &mut Solver<Model, 4>) -> f64 {
     let steps = (T_END / h).round() as usize;
@@ -105,15 +127,19 @@ fn dense_error(method: Method, h: f64, reference: &mut Solver<Model, 4>) -> f64 
 #[test]
 fn dense_output_has_the_expected_order() {
     // Hermite (RK4): 4; DOPRI5's continuous extension: 4 locally, 5 from the global error it
-    // carries, so at least 4; DOP853's: 7.
+    // carries, so at least 4; DOP853's and Vern7's: 7; Vern9's: 9 (measured 10.3 here, the
+    // leading term being small as in `VERN9_STEPS`).
     let mut reference = Solver::new(model(), 0.0, start(), T_END, SolverOptions::default()).unwrap();
     for (method, steps, expected) in [
         (Method::Rk4 { dt: 1.0 }, [0.02, 0.01, 0.005], 4.0),
         (Method::Dopri5, [0.02, 0.01, 0.005], 4.0),
         (Method::Dop853, [0.16, 0.12, 0.08], 7.0),
+        (Method::Vern7, [0.16, 0.12, 0.08], 7.0),
+        (Method::Vern9, [0.15, 0.12, 0.09], 9.0),
     ] {
         let points: Vec<_> = steps.iter().map(|&h| (h, dense_error(method, h, &mut reference))).collect();
         let p = slope(&points);
+        println!("{}: dense order {p:.2} ({points:?})", method.name());
         assert!(p > expected - ORDER_SLACK, "{}: dense order {p}, expected ≥ {expected} ({points:?})", method.name());
     }
 }
@@ -121,7 +147,7 @@ fn dense_output_has_the_expected_order() {
 #[test]
 fn adaptive_methods_meet_their_tolerance() {
     let exact = *fixed(Method::Dop853, REFERENCE_STEP).y();
-    for method in [Method::Dopri5, Method::Dop853] {
+    for method in [Method::Dopri5, Method::Dop853, Method::Vern7, Method::Vern9] {
         let mut errors = Vec::new();
         for tol in [1e-6, 1e-8, 1e-10] {
             let opts = SolverOptions { method, rtol: tol, atol: tol, ..Default::default() };

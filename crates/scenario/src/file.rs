@@ -131,11 +131,21 @@ pub enum IntegratorKind {
     /// Hairer's DOP853.
     #[default]
     Dop853,
+    /// Verner's "most efficient" 7(6) pair.
+    Vern7,
+    /// Verner's "most efficient" 9(8) pair.
+    Vern9,
 }
 
 impl IntegratorKind {
     /// Every integrator, in the order the help lists them.
-    pub const ALL: [IntegratorKind; 3] = [IntegratorKind::Rk4, IntegratorKind::Dopri5, IntegratorKind::Dop853];
+    pub const ALL: [IntegratorKind; 5] = [
+        IntegratorKind::Rk4,
+        IntegratorKind::Dopri5,
+        IntegratorKind::Dop853,
+        IntegratorKind::Vern7,
+        IntegratorKind::Vern9,
+    ];
 
     /// The name in files and on the command line.
     pub fn name(self) -> &'static str {
@@ -143,6 +153,8 @@ impl IntegratorKind {
             IntegratorKind::Rk4 => "rk4",
             IntegratorKind::Dopri5 => "dopri5",
             IntegratorKind::Dop853 => "dop853",
+            IntegratorKind::Vern7 => "vern7",
+            IntegratorKind::Vern9 => "vern9",
         }
     }
 }
@@ -188,7 +200,7 @@ pub struct SimulateSection {
     /// s.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub dt_out: Option<Num>,
-    /// `rk4`, `dopri5` or `dop853`.
+    /// `rk4`, `dopri5`, `dop853`, `vern7` or `vern9`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub integrator: Option<IntegratorKind>,
     #[serde(skip_serializing_if = "Option::is_none")]

@@ -89,6 +89,8 @@ fn resolve_spec(s: &SimulateSection) -> Result<RunSpec, KeyError> {
         IntegratorKind::Rk4 => Method::Rk4 { dt: value(s.dt, DEFAULT_RK4_STEP) },
         IntegratorKind::Dopri5 => Method::Dopri5,
         IntegratorKind::Dop853 => Method::Dop853,
+        IntegratorKind::Vern7 => Method::Vern7,
+        IntegratorKind::Vern9 => Method::Vern9,
     };
     if s.dt.is_some() && !matches!(method, Method::Rk4 { .. }) {
         return Err(KeyError::new("simulate.dt", "the fixed step is only used by integrator = \"rk4\""));
@@ -171,6 +173,8 @@ impl Scenario {
             Method::Rk4 { dt } => (IntegratorKind::Rk4, Some(Num(dt))),
             Method::Dopri5 => (IntegratorKind::Dopri5, None),
             Method::Dop853 => (IntegratorKind::Dop853, None),
+            Method::Vern7 => (IntegratorKind::Vern7, None),
+            Method::Vern9 => (IntegratorKind::Vern9, None),
         };
         ScenarioFile {
             name: Some(self.name.clone()),

@@ -32,6 +32,10 @@ impl StepController {
     pub const DOPRI5: Self = Self { alpha: 0.2, beta: 0.04, safety: 0.9, fac_min: 0.2, fac_max: 10.0 };
     /// `dop853.f`: α = 1/8, β = 0, safety 0.9, ratio in [0.333, 6].
     pub const DOP853: Self = Self { alpha: 0.125, beta: 0.0, safety: 0.9, fac_min: 0.333, fac_max: 6.0 };
+    /// Vern7 (estimator of order 6): α = 1/7, β = 0, safety 0.9, ratio in [0.2, 10].
+    pub const VERN7: Self = Self { alpha: 1.0 / 7.0, beta: 0.0, safety: 0.9, fac_min: 0.2, fac_max: 10.0 };
+    /// Vern9 (estimator of order 8): α = 1/9, β = 0, safety 0.9, ratio in [0.2, 10].
+    pub const VERN9: Self = Self { alpha: 1.0 / 9.0, beta: 0.0, safety: 0.9, fac_min: 0.2, fac_max: 10.0 };
 
     /// Step-size ratio after an accepted step with error `err`, the previous accepted step
     /// having had `err_prev`.

@@ -17,6 +17,10 @@ pub enum Method {
     Dopri5,
     /// Hairer's DOP853, 8(5,3), with error control and seventh-order dense output.
     Dop853,
+    /// Verner's "most efficient" 7(6) pair with its seventh-order interpolant (SciML's `Vern7`).
+    Vern7,
+    /// Verner's "most efficient" 9(8) pair with its ninth-order interpolant (SciML's `Vern9`).
+    Vern9,
 }
 
 impl Method {

@@ -13,6 +13,8 @@ use super::stages::Stages;
 pub mod dop853;
 pub mod dopri5;
 pub mod rk4;
+pub mod vern7;
+pub mod vern9;
 
 /// What the solver needs of a method. Everything is an associated constant or a static function,
 /// so that the stage loop of each method is compiled for it (fixed sizes, no dynamic dispatch).
@@ -56,7 +58,7 @@ pub(crate) trait Scheme {
 }
 
 /// Runs `$body` with `$m` the [`Scheme`] of the concrete method `$method`: the one place that
-/// maps `Method` variants to their files. `Method::Auto` must have been resolved before.
+/// maps `Method` variants to their files.
 macro_rules! with_scheme {
     ($method:expr, $m:ident => $body:expr) => {
         match $method {
@@ -70,6 +72,14 @@ macro_rules! with_scheme {
             }
             $crate::ode::Method::Dop853 => {
                 type $m = $crate::ode::methods::dop853::Dop853;
+                $body
+            }
+            $crate::ode::Method::Vern7 => {
+                type $m = $crate::ode::methods::vern7::Vern7;
+                $body
+            }
+            $crate::ode::Method::Vern9 => {
+                type $m = $crate::ode::methods::vern9::Vern9;
                 $body
             }
         }
@@ -132,6 +142,45 @@ pub(crate) mod tests {
         assert!(super::dop853::ERROR5.iter().sum::<f64>().abs() < CONDITION);
         let bhh_sum: f64 = super::dop853::BHH.iter().map(|(_, w)| w).sum();
         assert!((bhh_sum - 1.0).abs() < CONDITION);
+    }
+
+    /// Verner's pairs: rows (the interpolant's extra stages too) sum to their nodes; `b` and the
+    /// embedded `b̂ = b − (b − b̂)` satisfy the conditions to order 4; the interpolant is `y0` at
+    /// θ = 0 with slope `f(y0)`, and the propagated solution at θ = 1.
+    fn check_verner<const S: usize, const T: usize, const E: usize, const X: usize, const P: usize>(
+        name: &str,
+        tab: &ButcherTableau<S>,
+        error: &[f64; E],
+        extra: (&[[f64; T]; X], &[f64; X]),
+        interp: &[[f64; T]; P],
+    ) {
+        check_row_sums(name, tab);
+        check_order4(name, tab, tab.b());
+        let b_hat: Vec<f64> = (0..E).map(|i| tab.b()[i] - error[i]).collect();
+        check_order4(&format!("{name} embedded"), tab, &b_hat);
+        for (row, c) in extra.0.iter().zip(extra.1) {
+            let sum: f64 = row.iter().sum();
+            assert!((sum - c).abs() < CONDITION, "{name} extra stage: Σa = {sum}, c = {c}");
+        }
+        for i in 0..T {
+            // Vern9's interpolant weights reach ~4000 in size: round-off scales with them.
+            let at_one: f64 = interp.iter().map(|w| w[i]).sum();
+            let size: f64 = interp.iter().map(|w| w[i].abs()).sum::<f64>().max(1.0);
+            let b = if i < S { tab.b()[i] } else { 0.0 };
+            assert!(
+                (at_one - b).abs() < CONDITION * size,
+                "{name}: interpolant at θ = 1, stage {i}: {at_one} ≠ b = {b}"
+            );
+            let slope = if i == 0 { 1.0 } else { 0.0 };
+            assert!((interp[0][i] - slope).abs() < CONDITION, "{name}: slope at θ = 0, stage {i}");
+        }
+    }
+
+    #[test]
+    fn verner_pairs_are_consistent() {
+        use super::{vern7, vern9};
+        check_verner("vern7", &vern7::TABLEAU, &vern7::ERROR, (&vern7::EXTRA_A, &vern7::EXTRA_C), &vern7::INTERP);
+        check_verner("vern9", &vern9::TABLEAU, &vern9::ERROR, (&vern9::EXTRA_A, &vern9::EXTRA_C), &vern9::INTERP);
     }
 
     #[test]
