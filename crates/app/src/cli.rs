@@ -394,6 +394,8 @@ pub enum IntegratorArg {
     Vern7,
     /// Verner's "most efficient" 9(8) pair, adaptive.
     Vern9,
+    /// The fastest for the tolerance: vern9 up to --rtol 1e-5, dop853 above (see the README).
+    Auto,
 }
 
 impl From<IntegratorArg> for IntegratorKind {
@@ -404,6 +406,7 @@ impl From<IntegratorArg> for IntegratorKind {
             IntegratorArg::Dop853 => IntegratorKind::Dop853,
             IntegratorArg::Vern7 => IntegratorKind::Vern7,
             IntegratorArg::Vern9 => IntegratorKind::Vern9,
+            IntegratorArg::Auto => IntegratorKind::Auto,
         }
     }
 }

@@ -135,16 +135,19 @@ pub enum IntegratorKind {
     Vern7,
     /// Verner's "most efficient" 9(8) pair.
     Vern9,
+    /// The fastest method for the tolerance: vern9 up to rtol 1e-5, dop853 above (`Method::resolve`).
+    Auto,
 }
 
 impl IntegratorKind {
     /// Every integrator, in the order the help lists them.
-    pub const ALL: [IntegratorKind; 5] = [
+    pub const ALL: [IntegratorKind; 6] = [
         IntegratorKind::Rk4,
         IntegratorKind::Dopri5,
         IntegratorKind::Dop853,
         IntegratorKind::Vern7,
         IntegratorKind::Vern9,
+        IntegratorKind::Auto,
     ];
 
     /// The name in files and on the command line.
@@ -155,6 +158,7 @@ impl IntegratorKind {
             IntegratorKind::Dop853 => "dop853",
             IntegratorKind::Vern7 => "vern7",
             IntegratorKind::Vern9 => "vern9",
+            IntegratorKind::Auto => "auto",
         }
     }
 }
@@ -200,7 +204,7 @@ pub struct SimulateSection {
     /// s.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub dt_out: Option<Num>,
-    /// `rk4`, `dopri5`, `dop853`, `vern7` or `vern9`.
+    /// `rk4`, `dopri5`, `dop853`, `vern7`, `vern9` or `auto`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub integrator: Option<IntegratorKind>,
     #[serde(skip_serializing_if = "Option::is_none")]

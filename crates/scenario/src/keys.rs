@@ -96,7 +96,7 @@ pub const KEYS: &[Key] = &[
     number("initial.theta2_dot", "θ̇2(0), rad/s", |f| &mut f.initial.theta2_dot),
     number("simulate.t_end", "length of the run, s", |f| &mut f.simulate.t_end),
     number("simulate.dt_out", "sampling interval, s", |f| &mut f.simulate.dt_out),
-    Key { path: "simulate.integrator", doc: "rk4 | dopri5 | dop853 | vern7 | vern9", kind: KeyKind::Text },
+    Key { path: "simulate.integrator", doc: "rk4 | dopri5 | dop853 | vern7 | vern9 | auto", kind: KeyKind::Text },
     number("simulate.rtol", "relative tolerance", |f| &mut f.simulate.rtol),
     number("simulate.atol", "absolute tolerance", |f| &mut f.simulate.atol),
     number("simulate.dt", "RK4 step, s", |f| &mut f.simulate.dt),

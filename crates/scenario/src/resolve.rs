@@ -91,6 +91,7 @@ fn resolve_spec(s: &SimulateSection) -> Result<RunSpec, KeyError> {
         IntegratorKind::Dop853 => Method::Dop853,
         IntegratorKind::Vern7 => Method::Vern7,
         IntegratorKind::Vern9 => Method::Vern9,
+        IntegratorKind::Auto => Method::Auto,
     };
     if s.dt.is_some() && !matches!(method, Method::Rk4 { .. }) {
         return Err(KeyError::new("simulate.dt", "the fixed step is only used by integrator = \"rk4\""));
@@ -175,6 +176,7 @@ impl Scenario {
             Method::Dop853 => (IntegratorKind::Dop853, None),
             Method::Vern7 => (IntegratorKind::Vern7, None),
             Method::Vern9 => (IntegratorKind::Vern9, None),
+            Method::Auto => (IntegratorKind::Auto, None),
         };
         ScenarioFile {
             name: Some(self.name.clone()),

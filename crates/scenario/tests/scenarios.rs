@@ -141,3 +141,56 @@ fn errors_carry_origin_key_value_and_reason_as_data() {
     let e = load(&Source::File(missing), &[]).unwrap_err();
     assert!(std::error::Error::source(&e).is_some(), "the I/O error is chained");
 }
+
+/// `integrator = "auto"` keeps every preset's results within what its default DOP853 run
+/// achieves, up to this factor: the final state's error against a tight reference where the
+/// final state is determined at all, and the drift of the Jacobi integral everywhere.
+const AUTO_SLACK: f64 = 2.0;
+/// Two tight references (Vern9 and DOP853 at 1e-15) closer than this: the preset's final state
+/// after 20 s is determined (6 of the 10; the others lose their digits to chaos within 20 s).
+const DETERMINED: f64 = 1e-8;
+
+#[test]
+fn auto_integrator_keeps_every_preset_within_its_dop853_results() {
+    use rotpend_core::ode::{Method, Solver, SolverOptions};
+    use rotpend_core::simulate::{RunSpec, simulate};
+    let mut determined = 0;
+    for p in PRESETS {
+        let s = preset(p.number);
+        let model = s.params.validate().unwrap();
+        let tol = s.spec.solver.rtol;
+        let options = |method, tol| SolverOptions { method, rtol: tol, atol: tol, ..s.spec.solver };
+        let run = |method, tol| {
+            let mut solver =
+                Solver::new(&model, 0.0, s.initial.to_array(), s.spec.t_end, options(method, tol)).unwrap();
+            solver.advance_to(s.spec.t_end).unwrap()
+        };
+        let distance = |a: [f64; 4], b: [f64; 4]| a.iter().zip(&b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max);
+        let reference = run(Method::Vern9, 1e-15);
+        if distance(reference, run(Method::Dop853, 1e-15)) < DETERMINED {
+            determined += 1;
+            let auto = distance(run(Method::Auto, tol), reference);
+            let dop853 = distance(run(Method::Dop853, tol), reference);
+            assert!(auto <= AUTO_SLACK * dop853.max(1e-13), "preset {}: auto {auto:e}, dop853 {dop853:e}", p.number);
+        }
+        let drift = |method| {
+            let spec = RunSpec { solver: options(method, tol), ..s.spec };
+            simulate(&model, s.initial, &spec, |_| Ok::<_, ()>(())).unwrap().max_jacobi_drift
+        };
+        let (auto, dop853) = (drift(Method::Auto), drift(Method::Dop853));
+        assert!(
+            auto <= AUTO_SLACK * dop853.max(tol),
+            "preset {}: Jacobi drift auto {auto:e}, dop853 {dop853:e}",
+            p.number
+        );
+    }
+    assert!(determined >= 6, "only {determined} presets have a determined final state");
+}
+
+#[test]
+fn integrator_auto_reads_and_writes_back() {
+    let s = load(&Source::Preset(Preset::get(3).unwrap()), &[("simulate.integrator".into(), "auto".into())]).unwrap();
+    assert_eq!(s.spec.solver.method, rotpend_core::ode::Method::Auto);
+    let text = toml::to_string(&s.to_file()).unwrap();
+    assert!(text.contains("integrator = \"auto\""), "{text}");
+}

@@ -1,6 +1,7 @@
 //! What the user chooses about an integration.
 
 use super::SolveError;
+use super::controller::StepController;
 use super::methods::{Scheme, with_scheme};
 
 /// The integration method. Choices are data: an enum, not a trait object; each variant's
@@ -21,17 +22,43 @@ pub enum Method {
     Vern7,
     /// Verner's "most efficient" 9(8) pair with its ninth-order interpolant (SciML's `Vern9`).
     Vern9,
+    /// The fastest adaptive method for the tolerance, by [`Method::resolve`]'s rule (Vern9 up to
+    /// rtol 1e-5, DOP853 above; measured by `cargo bench --bench integrators`, see the README).
+    Auto,
 }
 
 impl Method {
     /// The lowercase name used on the command line and in files.
     pub fn name(&self) -> &'static str {
-        with_scheme!(self, M => M::NAME)
+        match self {
+            Method::Auto => "auto",
+            m => with_scheme!(m, M => M::NAME),
+        }
     }
 
-    /// Classical order of the propagating solution.
+    /// Classical order of the propagating solution; 0 for `Auto`, whose method (and order)
+    /// depends on the tolerance ([`Method::resolve`]).
     pub fn order(&self) -> u32 {
-        with_scheme!(self, M => M::ORDER)
+        match self {
+            Method::Auto => 0,
+            m => with_scheme!(m, M => M::ORDER),
+        }
+    }
+
+    /// The method run for relative tolerance `rtol`: `Auto` becomes Vern9 for
+    /// `rtol ≤` [`AUTO_VERN9_MAX_RTOL`] and DOP853 above; every other method is itself.
+    ///
+    /// The rule is `cargo bench --bench integrators`'s measurement (lines `# grid`): on the
+    /// chaotic preset 3 over 20 s, at every tolerance from 3.2e-6 to 1e-13 Vern9 run at that
+    /// tolerance is the fastest method whose final error is at most DOP853's (0.6–0.8× DOP853's
+    /// time); at 1e-5 Vern7, Vern9 and DOP853 tie within 2 %; from 3.2e-5 to 1e-3 DOP853 is
+    /// fastest, by up to 10 %. DOPRI5 and Vern7 never win by more than the noise.
+    pub fn resolve(self, rtol: f64) -> Method {
+        match self {
+            Method::Auto if rtol <= AUTO_VERN9_MAX_RTOL => Method::Vern9,
+            Method::Auto => Method::Dop853,
+            m => m,
+        }
     }
 
     /// The step of a fixed-step method, s.
@@ -42,6 +69,10 @@ impl Method {
         }
     }
 }
+
+/// `Method::Auto` runs Vern9 for relative tolerances up to this, DOP853 above
+/// ([`Method::resolve`]).
+pub const AUTO_VERN9_MAX_RTOL: f64 = 1e-5;
 
 /// Options of one integration, with defaults suited to the pendulum (DOP853 at 1e-10).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -58,6 +89,9 @@ pub struct SolverOptions {
     pub h_init: Option<f64>,
     /// Most steps (accepted plus rejected) one solver may take before it gives up.
     pub max_steps: u64,
+    /// Replaces the method's own step-size controller (for controller studies); `None` keeps it.
+    /// Ignored by the fixed-step RK4.
+    pub controller: Option<StepController>,
 }
 
 impl Default for SolverOptions {
@@ -69,6 +103,7 @@ impl Default for SolverOptions {
             h_max: f64::INFINITY,
             h_init: None,
             max_steps: 50_000_000,
+            controller: None,
         }
     }
 }
@@ -112,4 +147,21 @@ pub struct SolverStats {
     pub rejected: u64,
     /// Evaluations of the right-hand side.
     pub rhs_evals: u64,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn auto_resolves_by_tolerance_and_nothing_else_changes() {
+        assert_eq!(Method::Auto.resolve(1e-10), Method::Vern9);
+        assert_eq!(Method::Auto.resolve(AUTO_VERN9_MAX_RTOL), Method::Vern9);
+        assert_eq!(Method::Auto.resolve(2.0 * AUTO_VERN9_MAX_RTOL), Method::Dop853);
+        for m in [Method::Rk4 { dt: 1e-3 }, Method::Dopri5, Method::Dop853, Method::Vern7, Method::Vern9] {
+            assert_eq!(m.resolve(1e-10), m);
+            assert_eq!(m.resolve(1e-3), m);
+        }
+        assert_eq!(Method::Auto.name(), "auto");
+    }
 }

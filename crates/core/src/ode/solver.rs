@@ -67,9 +67,9 @@ impl<S: OdeSystem<N>, const N: usize> Solver<S, N> {
         if t_bound.is_nan() || t_bound < t0 {
             return Err(SolveError::OutOfRange { t: t_bound, t_min: t0, t_max: f64::INFINITY });
         }
-        let method = options.method;
+        let method = options.method.resolve(options.rtol);
         let rule = match (with_scheme!(method, M => M::CONTROLLER), method.fixed_step()) {
-            (Some(controller), None) => StepRule::Adaptive(controller),
+            (Some(controller), None) => StepRule::Adaptive(options.controller.unwrap_or(controller)),
             (None, Some(dt)) => StepRule::Fixed(dt),
             _ => {
                 return Err(SolveError::InvalidOptions {
@@ -129,6 +129,11 @@ impl<S: OdeSystem<N>, const N: usize> Solver<S, N> {
     /// The options this solver runs with.
     pub fn options(&self) -> &SolverOptions {
         &self.options
+    }
+
+    /// The method it runs: `options().method`, with `Method::Auto` resolved by the tolerance.
+    pub fn method(&self) -> Method {
+        self.method
     }
 
     /// The system being integrated.
@@ -385,5 +390,44 @@ impl<S: OdeSystem<N>, const N: usize> Solver<S, N> {
             (0.01 / d1.max(d2)).powf(1.0 / (order as f64 + 1.0))
         };
         (100.0 * h0).min(h1).min(self.options.h_max)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// y'' = −y from (1, 0).
+    struct Oscillator;
+    impl OdeSystem<2> for Oscillator {
+        fn rhs(&self, _t: f64, y: &[f64; 2]) -> [f64; 2] {
+            [y[1], -y[0]]
+        }
+    }
+
+    fn run(method: Method, tol: f64, controller: Option<StepController>) -> Solver<Oscillator, 2> {
+        let opts = SolverOptions { method, rtol: tol, atol: tol, controller, ..SolverOptions::default() };
+        let mut s = Solver::new(Oscillator, 0.0, [1.0, 0.0], 10.0, opts).unwrap_or_else(|e| panic!("{e}"));
+        s.advance_to(10.0).unwrap_or_else(|e| panic!("{e}"));
+        s
+    }
+
+    #[test]
+    fn auto_runs_the_method_it_resolves_to() {
+        for tol in [1e-4, 1e-10] {
+            let (auto, direct) = (run(Method::Auto, tol, None), run(Method::Auto.resolve(tol), tol, None));
+            assert_eq!(auto.method(), Method::Auto.resolve(tol));
+            assert_eq!(auto.options().method, Method::Auto);
+            assert_eq!((auto.stats(), auto.y()), (direct.stats(), direct.y()));
+        }
+    }
+
+    #[test]
+    fn a_controller_override_changes_the_steps_and_none_keeps_the_methods_own() {
+        let own = run(Method::Dop853, 1e-10, None);
+        let same = run(Method::Dop853, 1e-10, Some(StepController::DOP853));
+        let pi = run(Method::Dop853, 1e-10, Some(StepController { beta: 0.05, ..StepController::DOP853 }));
+        assert_eq!((own.stats(), own.y()), (same.stats(), same.y()));
+        assert_ne!(own.stats(), pi.stats());
     }
 }

@@ -168,7 +168,7 @@ def simulate(
     atol: Optional[Number] = None,
 ) -> Trajectory:
     """Runs ``scenario`` (with any of ``t_end`` and ``dt_out`` in s, ``integrator`` =
-    "rk4" | "dopri5" | "dop853" | "vern7" | "vern9", ``rtol``, ``atol`` overriding it, as ``rotpend run``'s flags)
+    "rk4" | "dopri5" | "dop853" | "vern7" | "vern9" | "auto", ``rtol``, ``atol`` overriding it, as ``rotpend run``'s flags)
     and returns its :class:`Trajectory`. The numbers equal ``rotpend run``'s trajectory.csv."""
     columns, summary, ran = _rotpend.simulate(scenario, t_end, dt_out, integrator, rtol, atol)
     return Trajectory(columns, summary, ran)

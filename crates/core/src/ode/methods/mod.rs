@@ -58,7 +58,7 @@ pub(crate) trait Scheme {
 }
 
 /// Runs `$body` with `$m` the [`Scheme`] of the concrete method `$method`: the one place that
-/// maps `Method` variants to their files.
+/// maps `Method` variants to their files (`Method::Auto` must have been resolved).
 macro_rules! with_scheme {
     ($method:expr, $m:ident => $body:expr) => {
         match $method {
@@ -82,6 +82,7 @@ macro_rules! with_scheme {
                 type $m = $crate::ode::methods::vern9::Vern9;
                 $body
             }
+            $crate::ode::Method::Auto => unreachable!("Method::Auto is resolved by tolerance before it is run"),
         }
     };
 }
