@@ -1,36 +1,78 @@
 //! Speed of the physics core: `cargo bench`.
 //!
-//! Before divan's timings, a comparison against the `ode_solvers` crate's DOP853 (the most used
-//! Rust ODE crate) on the same problem: preset 3 (Ω = π, no friction) over 20 s at
-//! rtol = atol = 1e-10, step output, with both final states checked against a tight reference.
+//! Before divan's timings, one run prints, on one machine, every figure of the README's
+//! integrator table as a `NAME: VALUE UNIT` line: preset 3 (Ω = π, no friction, start
+//! (π/3, π/2) at rest) over 20 s, final state only, for each method and tolerance 1e-6 … 1e-12,
+//! the time and the final error against a tight reference; the `ode_solvers` crate's DOP853 on
+//! the same problem; scipy's `solve_ivp` DOP853 with a numpy right-hand side
+//! (`benches/scipy_peer.py`) when `python3` with scipy is on the PATH; and the step-size
+//! controller study (β of the PI controller) on presets 3 and 7. Errors are the largest
+//! absolute difference over the four state components (rad and rad/s).
 
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use std::f64::consts::PI;
 use std::hint::black_box;
+use std::process::Command;
 use std::time::Instant;
 
 use divan::Bencher;
 use rotpend_core::model::{Model, ModelParams, State};
-use rotpend_core::ode::{Method, OdeSystem, Solver, SolverOptions};
+use rotpend_core::ode::controller::StepController;
+use rotpend_core::ode::{Method, OdeSystem, Solver, SolverOptions, SolverStats};
 use rotpend_core::simulate::{RunSpec, simulate};
 
 const T_END: f64 = 20.0;
 const TOL: f64 = 1e-10;
+/// The tolerances of the table (rtol = atol).
+const TOLS: [f64; 4] = [1e-6, 1e-8, 1e-10, 1e-12];
+/// The methods of the table.
+const METHODS: [Method; 5] = [Method::Dopri5, Method::Dop853, Method::Vern7, Method::Vern9, Method::Auto];
+/// The reference: Vern9 at this tolerance (its distance to DOP853 at the same tolerance is
+/// printed as `reference_spread`, the floor below which errors mean nothing).
+const REFERENCE_TOL: f64 = 1e-15;
+/// Timed runs per figure (the median is printed).
+const SAMPLES: usize = 31;
+/// The finer grid of tolerances, 1e-3 … 1e-13 in half decades, on which the comparisons at
+/// equal error look for the fastest of our runs (and `auto`'s rule is checked).
+const GRID: [f64; 21] = {
+    let mut g = [0.0; 21];
+    let mut k = 0;
+    while k < 21 {
+        g[k] = if k % 2 == 0 { 1.0 } else { 0.316_227_766_016_837_94 };
+        let mut e = 0;
+        while e < 3 + k / 2 {
+            g[k] /= 10.0;
+            e += 1;
+        }
+        k += 1;
+    }
+    g
+};
+/// The adaptive methods on the grid.
+const GRID_METHODS: [Method; 4] = [Method::Dopri5, Method::Dop853, Method::Vern7, Method::Vern9];
+
+fn model(pole_rate: f64) -> Model {
+    ModelParams { pole_rate, ..ModelParams::default() }.validate().unwrap()
+}
 
 fn preset3() -> Model {
-    ModelParams { pole_rate: PI, ..ModelParams::default() }.validate().unwrap()
+    model(PI)
 }
 
 fn start() -> [f64; 4] {
     State { theta1: PI / 3.0, theta2: PI / 2.0, theta1_dot: 0.0, theta2_dot: 0.0 }.to_array()
 }
 
-fn ours(tol: f64) -> ([f64; 4], rotpend_core::ode::SolverStats) {
-    let opts = SolverOptions { method: Method::Dop853, rtol: tol, atol: tol, ..Default::default() };
-    let mut s = Solver::new(preset3(), 0.0, start(), T_END, opts).unwrap();
+fn solve(model: &Model, method: Method, tol: f64, controller: Option<StepController>) -> ([f64; 4], SolverStats) {
+    let opts = SolverOptions { method, rtol: tol, atol: tol, controller, ..Default::default() };
+    let mut s = Solver::new(model, 0.0, start(), T_END, opts).unwrap();
     let y = s.advance_to(T_END).unwrap();
     (y, s.stats())
+}
+
+fn ours(tol: f64) -> ([f64; 4], SolverStats) {
+    solve(&preset3(), Method::Dop853, tol, None)
 }
 
 struct Peer(Model);
@@ -41,7 +83,8 @@ impl ode_solvers::System<f64, ode_solvers::Vector4<f64>> for Peer {
     }
 }
 
-fn peer() -> ([f64; 4], ode_solvers::dop_shared::Stats) {
+/// `ode_solvers`' DOP853 with Hairer's constants (safety 0.9, β = 0, ratio in [0.333, 6]).
+fn peer(tol: f64) -> ([f64; 4], ode_solvers::dop_shared::Stats) {
     let y0 = start();
     let mut s = ode_solvers::Dop853::from_param(
         Peer(preset3()),
@@ -49,8 +92,8 @@ fn peer() -> ([f64; 4], ode_solvers::dop_shared::Stats) {
         T_END,
         0.0,
         ode_solvers::Vector4::new(y0[0], y0[1], y0[2], y0[3]),
-        TOL,
-        TOL,
+        tol,
+        tol,
         0.9,
         0.0,
         0.333,
@@ -66,49 +109,265 @@ fn peer() -> ([f64; 4], ode_solvers::dop_shared::Stats) {
     ([y[0], y[1], y[2], y[3]], stats)
 }
 
-fn time_per_run(mut f: impl FnMut()) -> f64 {
-    let runs = 200;
-    f();
-    let t = Instant::now();
-    for _ in 0..runs {
-        f();
-    }
-    t.elapsed().as_secs_f64() / runs as f64
+/// Median wall time of one call, s.
+fn median_time(f: impl FnMut()) -> f64 {
+    median_time_of(SAMPLES, f)
 }
 
-fn compare_with_peer() {
-    let (reference, _) = ours(1e-14);
-    let err = |y: &[f64; 4]| y.iter().zip(&reference).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
-    let (y_ours, st) = ours(TOL);
-    let (y_peer, sp) = peer();
-    let t_ours = time_per_run(|| {
-        black_box(ours(TOL));
-    });
-    let t_peer = time_per_run(|| {
-        black_box(peer());
-    });
-    println!("preset 3, 20 s, DOP853 at rtol = atol = {TOL:e} (final state vs a 1e-14 reference):");
-    println!(
-        "  rotpend      {:8.3} ms  {:6} RHS evals  {:5} steps {:4} rejected  error {:.2e}",
-        t_ours * 1e3,
-        st.rhs_evals,
-        st.steps,
-        st.rejected,
-        err(&y_ours)
-    );
-    println!(
-        "  ode_solvers  {:8.3} ms  {:6} RHS evals  {:5} steps {:4} rejected  error {:.2e}",
-        t_peer * 1e3,
-        sp.num_eval,
-        sp.accepted_steps,
-        sp.rejected_steps,
-        err(&y_peer)
-    );
-    println!("  time ratio rotpend / ode_solvers = {:.2}\n", t_ours / t_peer);
+fn median_time_of(samples: usize, mut f: impl FnMut()) -> f64 {
+    f();
+    let mut times: Vec<f64> = (0..samples)
+        .map(|_| {
+            let t = Instant::now();
+            f();
+            t.elapsed().as_secs_f64()
+        })
+        .collect();
+    times.sort_by(f64::total_cmp);
+    times[samples / 2]
+}
+
+fn max_abs_diff(a: &[f64; 4], b: &[f64; 4]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max)
+}
+
+/// One timed configuration.
+struct Figure {
+    label: String,
+    time_s: f64,
+    error: f64,
+}
+
+fn print_run(prefix: &str, time_s: f64, error: f64, stats: Option<SolverStats>) {
+    println!("{prefix}_time: {:.1} us", time_s * 1e6);
+    println!("{prefix}_error: {error:.2e} state_maxabs");
+    if let Some(st) = stats {
+        println!("{prefix}_rhs_evals: {} evals", st.rhs_evals);
+        println!("{prefix}_rejected: {} of {} steps", st.rejected, st.steps + st.rejected);
+    }
+}
+
+/// The fastest of `ours` whose final error is at most `error`.
+fn fastest_within(ours: &[Figure], error: f64) -> Option<&Figure> {
+    ours.iter().filter(|f| f.error <= error).min_by(|a, b| a.time_s.total_cmp(&b.time_s))
+}
+
+fn compare() {
+    let m3 = preset3();
+    let (reference, _) = solve(&m3, Method::Vern9, REFERENCE_TOL, None);
+    let (dop_ref, _) = solve(&m3, Method::Dop853, REFERENCE_TOL, None);
+    println!("# preset 3 (Ω = π), 20 s, final state; reference Vern9 at rtol = atol = {REFERENCE_TOL:e}");
+    println!("reference_spread: {:.2e} state_maxabs", max_abs_diff(&reference, &dop_ref));
+
+    let mut figures = Vec::new();
+    for method in METHODS {
+        for tol in TOLS {
+            let (y, st) = solve(&m3, method, tol, None);
+            let time_s = median_time(|| {
+                black_box(solve(&m3, method, tol, None));
+            });
+            let error = max_abs_diff(&y, &reference);
+            let resolved = method.resolve(tol).name();
+            let name = if method == Method::Auto { format!("auto({resolved})") } else { resolved.to_string() };
+            print_run(&format!("preset3_20s_{}_{tol:.0e}", method.name()), time_s, error, Some(st));
+            figures.push((name, tol, time_s, error, st));
+        }
+    }
+    let ours = grid(&m3, &reference);
+
+    println!("# ode_solvers 0.6 DOP853 on the same problem");
+    let mut peer_rows = Vec::new();
+    for tol in TOLS {
+        let (y, sp) = peer(tol);
+        let time_s = median_time(|| {
+            black_box(peer(tol));
+        });
+        let error = max_abs_diff(&y, &reference);
+        print_run(&format!("preset3_20s_ode_solvers_dop853_{tol:.0e}"), time_s, error, None);
+        println!("preset3_20s_ode_solvers_dop853_{tol:.0e}_rhs_evals: {} evals", sp.num_eval);
+        let same = figures.iter().find(|f| f.0 == "dop853" && f.1 == tol).unwrap();
+        println!("preset3_20s_dop853_over_ode_solvers_{tol:.0e}_ratio: {:.2} x", same.2 / time_s);
+        if let Some(best) = fastest_within(&ours, error) {
+            println!("preset3_20s_best_over_ode_solvers_{tol:.0e}_ratio: {:.2} x", best.time_s / time_s);
+            println!(
+                "# ode_solvers at {tol:.0e}: error {error:.2e}; fastest of ours with error ≤ that: {}",
+                best.label
+            );
+            peer_rows.push((tol, time_s, error, best.label.clone(), best.time_s / time_s));
+        }
+    }
+
+    let scipy = scipy_peer(&m3);
+    print_table(&figures, &peer_rows, &scipy, &ours);
+    controller_study();
+}
+
+/// Every adaptive method at every tolerance of [`GRID`] (median of 11 runs each), and, for each
+/// tolerance, which method run at that tolerance is fastest among those whose final error is at
+/// most DOP853's there: the measurement behind `Method::Auto`'s rule.
+fn grid(m: &Model, reference: &[f64; 4]) -> Vec<Figure> {
+    let mut ours = Vec::new();
+    for method in GRID_METHODS {
+        for tol in GRID {
+            let (y, _) = solve(m, method, tol, None);
+            let time_s = median_time_of(11, || {
+                black_box(solve(m, method, tol, None));
+            });
+            let error = max_abs_diff(&y, reference);
+            ours.push(Figure { label: format!("{} at {tol:.1e}", method.name()), time_s, error });
+        }
+    }
+    println!("# grid: at each tolerance, the fastest method whose final error is at most DOP853's there");
+    println!("# (auto's rule: {})", auto_rule());
+    let n = GRID.len();
+    for (i, tol) in GRID.iter().enumerate() {
+        let at_tol: Vec<&Figure> = (0..GRID_METHODS.len()).map(|m| &ours[m * n + i]).collect();
+        let target = ours[n + i].error;
+        let best = at_tol.iter().filter(|f| f.error <= target).min_by(|a, b| a.time_s.total_cmp(&b.time_s)).unwrap();
+        let row: Vec<String> =
+            at_tol.iter().map(|f| format!("{} {:.0} µs {:.1e}", f.label, f.time_s * 1e6, f.error)).collect();
+        println!(
+            "# {tol:.1e}: fastest {}; auto runs {}; [{}]",
+            best.label,
+            Method::Auto.resolve(*tol).name(),
+            row.join(", ")
+        );
+    }
+    ours
+}
+
+fn auto_rule() -> String {
+    format!("vern9 up to rtol {:e}, dop853 above", rotpend_core::ode::AUTO_VERN9_MAX_RTOL)
+}
+
+/// Runs `benches/scipy_peer.py` and returns `(tol, seconds, error)` per tolerance, or `None`
+/// (with a line saying why) when python3 with scipy is not available.
+fn scipy_peer(m: &Model) -> Option<Vec<(f64, f64, f64)>> {
+    let has_scipy = Command::new("python3").args(["-c", "import scipy"]).output().is_ok_and(|o| o.status.success());
+    if !has_scipy {
+        println!("scipy_dop853: skipped (python3 with scipy not found)");
+        return None;
+    }
+    let (reference, _) = solve(m, Method::Vern9, REFERENCE_TOL, None);
+    let p = m.params();
+    let (l1, l2) = (p.link1, p.link2);
+    // The model's constants (PHYSICS.md §4), as `Model::from_valid` computes them.
+    let constants = [
+        l1.m * l1.a * l1.a + l2.m * l1.l * l1.l + l1.j,
+        l2.m * l2.a * l2.a + l2.j,
+        l2.m * l1.l * l2.a,
+        (l1.m * l1.a + l2.m * l1.l) * p.g,
+        l2.m * l2.a * p.g,
+        l1.axial,
+        l2.axial,
+        p.pole_rate * p.pole_rate,
+    ];
+    let mut cmd = Command::new("python3");
+    cmd.arg(concat!(env!("CARGO_MANIFEST_DIR"), "/benches/scipy_peer.py")).arg("--constants");
+    cmd.args(constants.iter().map(|c| format!("{c:e}")));
+    cmd.arg("--y0").args(start().iter().map(|v| format!("{v:e}")));
+    cmd.args(["--t-end", &T_END.to_string(), "--repeats", "3", "--tols"]);
+    cmd.args(TOLS.iter().map(|t| format!("{t:e}")));
+    let out = cmd.output().expect("python3 runs");
+    if !out.status.success() {
+        println!("scipy_dop853: failed ({})", String::from_utf8_lossy(&out.stderr).trim());
+        return None;
+    }
+    println!("# scipy solve_ivp DOP853, numpy right-hand side, best of 3 runs");
+    let mut rows = Vec::new();
+    for line in String::from_utf8_lossy(&out.stdout).lines() {
+        let v: Vec<f64> = line.split_whitespace().map(|x| x.parse().unwrap()).collect();
+        let (tol, secs, nfev) = (v[0], v[1], v[2]);
+        let error = max_abs_diff(&[v[3], v[4], v[5], v[6]], &reference);
+        print_run(&format!("scipy_dop853_{tol:.0e}"), secs, error, None);
+        println!("scipy_dop853_{tol:.0e}_rhs_evals: {nfev} evals");
+        rows.push((tol, secs, error));
+    }
+    Some(rows)
+}
+
+fn print_table(
+    figures: &[(String, f64, f64, f64, SolverStats)],
+    peer_rows: &[(f64, f64, f64, String, f64)],
+    scipy: &Option<Vec<(f64, f64, f64)>>,
+    ours: &[Figure],
+) {
+    println!("# table (markdown)");
+    println!("# | method | tol | time (µs) | final error | RHS evals | rejected/all steps |");
+    println!("# |---|---|---|---|---|---|");
+    for (name, tol, time_s, error, st) in figures {
+        println!(
+            "# | {name} | {tol:.0e} | {:.0} | {error:.1e} | {} | {}/{} |",
+            time_s * 1e6,
+            st.rhs_evals,
+            st.rejected,
+            st.steps + st.rejected
+        );
+    }
+    for (tol, time_s, error, best, ratio) in peer_rows {
+        println!(
+            "# | ode_solvers dop853 | {tol:.0e} | {:.0} | {error:.1e} | fastest of ours at ≤ that error: {best}, {ratio:.2}× the time | |",
+            time_s * 1e6
+        );
+    }
+    if let Some(rows) = scipy {
+        for (tol, secs, error) in rows {
+            let line = match fastest_within(ours, *error) {
+                Some(best) => {
+                    let speedup = secs / best.time_s;
+                    println!("scipy_dop853_{tol:.0e}_over_best_speedup: {speedup:.0} x");
+                    format!("fastest of ours at ≤ that error: {}, {speedup:.0}× faster", best.label)
+                }
+                None => "none of ours reaches that error".to_string(),
+            };
+            println!("# | scipy DOP853 (numpy RHS) | {tol:.0e} | {:.0} | {error:.1e} | {line} | |", secs * 1e6);
+        }
+    }
+}
+
+/// Accepted and rejected steps, time and error of the I controller (β = 0) against the PI
+/// controller (Gustafsson 1991; Söderlind 2002) on the chaotic presets 3 (Ω = π) and 7 (Ω = 2π)
+/// at rtol = atol = 1e-8 and 1e-10. In `StepController`'s (Hairer's) form the exponent of the
+/// error is `α − 0.75 β` and that of the previous error `β`; Gustafsson's gains
+/// `k_I = 0.3/k, k_P = 0.4/k` (k = estimator order + 1 = 1/α) are β = 0.4 α. β must stay below
+/// α/1.75, or a run of tiny errors shrinks the step. Since the errors differ, each run's time is
+/// also given at the error of the β = 0 run, scaled by `(error/error₀)^(1/order)` (the work of a
+/// method of order p grows as error^(−1/p)).
+fn controller_study() {
+    println!("# step-size controller: β of the PI controller (0 = I controller)");
+    let methods = [
+        (Method::Dopri5, StepController::DOPRI5),
+        (Method::Dop853, StepController::DOP853),
+        (Method::Vern7, StepController::VERN7),
+        (Method::Vern9, StepController::VERN9),
+    ];
+    for (preset, pole_rate) in [(3, PI), (7, 2.0 * PI)] {
+        let m = model(pole_rate);
+        let (reference, _) = solve(&m, Method::Vern9, REFERENCE_TOL, None);
+        for (method, default) in methods {
+            for tol in [1e-8, 1e-10] {
+                let mut base = None;
+                for beta in [0.0, 0.04, 0.4 * default.alpha] {
+                    let c = Some(StepController { beta, ..default });
+                    let (y, st) = solve(&m, method, tol, c);
+                    let time_s = median_time(|| {
+                        black_box(solve(&m, method, tol, c));
+                    });
+                    let error = max_abs_diff(&y, &reference);
+                    let tag = if (beta - default.beta).abs() < 1e-12 { "_default" } else { "" };
+                    let prefix = format!("controller_preset{preset}_{}_{tol:.0e}_beta{beta:.3}{tag}", method.name());
+                    print_run(&prefix, time_s, error, Some(st));
+                    let (t0, e0) = *base.get_or_insert((time_s, error));
+                    let at_equal = time_s * (error / e0).powf(1.0 / method.order() as f64);
+                    println!("{prefix}_time_at_beta0_error: {:.1} us ({:.2} x beta0)", at_equal * 1e6, at_equal / t0);
+                }
+            }
+        }
+    }
 }
 
 fn main() {
-    compare_with_peer();
+    compare();
     divan::main();
 }
 
@@ -132,6 +391,12 @@ fn rk4_step(bencher: Bencher) {
 #[divan::bench]
 fn dop853_preset3_20s() -> [f64; 4] {
     ours(TOL).0
+}
+
+/// Preset 3 over 20 s with Vern9 at 1e-10, final state only.
+#[divan::bench]
+fn vern9_preset3_20s() -> [f64; 4] {
+    solve(&preset3(), Method::Vern9, TOL, None).0
 }
 
 /// The same run with the motor/dissipation integrals and 2001 dense samples with every
