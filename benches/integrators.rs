@@ -237,7 +237,8 @@ fn grid(m: &Model, reference: &[f64; 4]) -> Vec<Figure> {
 }
 
 fn auto_rule() -> String {
-    format!("vern9 up to rtol {:e}, dop853 above", rotpend_core::ode::AUTO_VERN9_MAX_RTOL)
+    use rotpend_core::ode::{AUTO_VERN7_MAX_RTOL, AUTO_VERN9_MAX_RTOL};
+    format!("vern9 up to rtol {AUTO_VERN9_MAX_RTOL:e}, vern7 up to {AUTO_VERN7_MAX_RTOL:e}, dop853 above")
 }
 
 /// Runs `benches/scipy_peer.py` and returns `(tol, seconds, error)` per tolerance, or `None`

@@ -394,7 +394,7 @@ pub enum IntegratorArg {
     Vern7,
     /// Verner's "most efficient" 9(8) pair, adaptive.
     Vern9,
-    /// The fastest for the tolerance: vern9 up to --rtol 1e-5, dop853 above (see the README).
+    /// The fastest for the tolerance: vern9 up to --rtol 1e-6, vern7 up to 1e-4, dop853 above.
     Auto,
 }
 

@@ -135,7 +135,8 @@ pub enum IntegratorKind {
     Vern7,
     /// Verner's "most efficient" 9(8) pair.
     Vern9,
-    /// The fastest method for the tolerance: vern9 up to rtol 1e-5, dop853 above (`Method::resolve`).
+    /// The fastest method for the tolerance: vern9 up to rtol 1e-6, vern7 up to 1e-4, dop853
+    /// above (`Method::resolve`).
     Auto,
 }
 

@@ -23,7 +23,8 @@ pub enum Method {
     /// Verner's "most efficient" 9(8) pair with its ninth-order interpolant (SciML's `Vern9`).
     Vern9,
     /// The fastest adaptive method for the tolerance, by [`Method::resolve`]'s rule (Vern9 up to
-    /// rtol 1e-5, DOP853 above; measured by `cargo bench --bench integrators`, see the README).
+    /// rtol 1e-6, Vern7 up to 1e-4, DOP853 above; measured by `cargo bench --bench integrators`,
+    /// see the README).
     Auto,
 }
 
@@ -46,16 +47,18 @@ impl Method {
     }
 
     /// The method run for relative tolerance `rtol`: `Auto` becomes Vern9 for
-    /// `rtol ≤` [`AUTO_VERN9_MAX_RTOL`] and DOP853 above; every other method is itself.
+    /// `rtol ≤` [`AUTO_VERN9_MAX_RTOL`], Vern7 up to [`AUTO_VERN7_MAX_RTOL`] and DOP853 above;
+    /// every other method is itself.
     ///
-    /// The rule is `cargo bench --bench integrators`'s measurement (lines `# grid`): on the
-    /// chaotic preset 3 over 20 s, at every tolerance from 3.2e-6 to 1e-13 Vern9 run at that
-    /// tolerance is the fastest method whose final error is at most DOP853's (0.6–0.8× DOP853's
-    /// time); at 1e-5 Vern7, Vern9 and DOP853 tie within 2 %; from 3.2e-5 to 1e-3 DOP853 is
-    /// fastest, by up to 10 %. DOPRI5 and Vern7 never win by more than the noise.
+    /// The rule is `cargo bench --bench integrators`'s measurement (lines `# grid`, the fastest
+    /// method run at the requested tolerance whose final error is at most DOP853's there), on the
+    /// chaotic preset 3 over 20 s: from 1e-6 to 1e-13 Vern9, at 0.6–0.8× DOP853's time; from
+    /// 3.2e-6 to 1e-4 Vern7, Vern9 and DOP853 lie within 10 % of each other, Vern7 mostly first
+    /// and with a tenth of DOP853's error; above 1e-4 DOP853, by about 5 %. DOPRI5 never wins.
     pub fn resolve(self, rtol: f64) -> Method {
         match self {
             Method::Auto if rtol <= AUTO_VERN9_MAX_RTOL => Method::Vern9,
+            Method::Auto if rtol <= AUTO_VERN7_MAX_RTOL => Method::Vern7,
             Method::Auto => Method::Dop853,
             m => m,
         }
@@ -70,9 +73,11 @@ impl Method {
     }
 }
 
-/// `Method::Auto` runs Vern9 for relative tolerances up to this, DOP853 above
-/// ([`Method::resolve`]).
-pub const AUTO_VERN9_MAX_RTOL: f64 = 1e-5;
+/// `Method::Auto` runs Vern9 for relative tolerances up to this ([`Method::resolve`]).
+pub const AUTO_VERN9_MAX_RTOL: f64 = 1e-6;
+/// `Method::Auto` runs Vern7 for relative tolerances above [`AUTO_VERN9_MAX_RTOL`] up to this,
+/// DOP853 above.
+pub const AUTO_VERN7_MAX_RTOL: f64 = 1e-4;
 
 /// Options of one integration, with defaults suited to the pendulum (DOP853 at 1e-10).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -157,7 +162,9 @@ mod tests {
     fn auto_resolves_by_tolerance_and_nothing_else_changes() {
         assert_eq!(Method::Auto.resolve(1e-10), Method::Vern9);
         assert_eq!(Method::Auto.resolve(AUTO_VERN9_MAX_RTOL), Method::Vern9);
-        assert_eq!(Method::Auto.resolve(2.0 * AUTO_VERN9_MAX_RTOL), Method::Dop853);
+        assert_eq!(Method::Auto.resolve(2.0 * AUTO_VERN9_MAX_RTOL), Method::Vern7);
+        assert_eq!(Method::Auto.resolve(AUTO_VERN7_MAX_RTOL), Method::Vern7);
+        assert_eq!(Method::Auto.resolve(2.0 * AUTO_VERN7_MAX_RTOL), Method::Dop853);
         for m in [Method::Rk4 { dt: 1e-3 }, Method::Dopri5, Method::Dop853, Method::Vern7, Method::Vern9] {
             assert_eq!(m.resolve(1e-10), m);
             assert_eq!(m.resolve(1e-3), m);
