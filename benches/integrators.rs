@@ -134,8 +134,26 @@ fn max_abs_diff(a: &[f64; 4], b: &[f64; 4]) -> f64 {
 /// One timed configuration.
 struct Figure {
     label: String,
+    method: Method,
+    tol: f64,
     time_s: f64,
     error: f64,
+}
+
+/// Median wall times of two calls timed alternately, s: a ratio of the two stays fair when the
+/// machine's load changes during the run.
+fn median_times_interleaved(mut a: impl FnMut(), mut b: impl FnMut()) -> (f64, f64) {
+    a();
+    b();
+    let time = |f: &mut dyn FnMut()| {
+        let t = Instant::now();
+        f();
+        t.elapsed().as_secs_f64()
+    };
+    let (mut ta, mut tb): (Vec<f64>, Vec<f64>) = (0..SAMPLES).map(|_| (time(&mut a), time(&mut b))).unzip();
+    ta.sort_by(f64::total_cmp);
+    tb.sort_by(f64::total_cmp);
+    (ta[SAMPLES / 2], tb[SAMPLES / 2])
 }
 
 fn print_run(prefix: &str, time_s: f64, error: f64, stats: Option<SolverStats>) {
@@ -179,21 +197,34 @@ fn compare() {
     let mut peer_rows = Vec::new();
     for tol in TOLS {
         let (y, sp) = peer(tol);
-        let time_s = median_time(|| {
+        let run_peer = || {
             black_box(peer(tol));
-        });
+        };
+        let (t_ours, time_s) = median_times_interleaved(
+            || {
+                black_box(solve(&m3, Method::Dop853, tol, None));
+            },
+            run_peer,
+        );
         let error = max_abs_diff(&y, &reference);
         print_run(&format!("preset3_20s_ode_solvers_dop853_{tol:.0e}"), time_s, error, None);
         println!("preset3_20s_ode_solvers_dop853_{tol:.0e}_rhs_evals: {} evals", sp.num_eval);
-        let same = figures.iter().find(|f| f.0 == "dop853" && f.1 == tol).unwrap();
-        println!("preset3_20s_dop853_over_ode_solvers_{tol:.0e}_ratio: {:.2} x", same.2 / time_s);
+        println!("preset3_20s_dop853_over_ode_solvers_{tol:.0e}_ratio: {:.2} x", t_ours / time_s);
         if let Some(best) = fastest_within(&ours, error) {
-            println!("preset3_20s_best_over_ode_solvers_{tol:.0e}_ratio: {:.2} x", best.time_s / time_s);
-            println!(
-                "# ode_solvers at {tol:.0e}: error {error:.2e}; fastest of ours with error ≤ that: {}",
-                best.label
+            // Timed again, alternating with the peer.
+            let (method, best_tol) = (best.method, best.tol);
+            let (t_best, t_peer) = median_times_interleaved(
+                || {
+                    black_box(solve(&m3, method, best_tol, None));
+                },
+                run_peer,
             );
-            peer_rows.push((tol, time_s, error, best.label.clone(), best.time_s / time_s));
+            println!("preset3_20s_best_over_ode_solvers_{tol:.0e}_ratio: {:.2} x", t_best / t_peer);
+            println!(
+                "# ode_solvers at {tol:.0e}: error {error:.2e}; fastest of ours with error ≤ that: {} ({:.2e})",
+                best.label, best.error
+            );
+            peer_rows.push((tol, t_peer, error, best.label.clone(), t_best / t_peer));
         }
     }
 
@@ -214,7 +245,7 @@ fn grid(m: &Model, reference: &[f64; 4]) -> Vec<Figure> {
                 black_box(solve(m, method, tol, None));
             });
             let error = max_abs_diff(&y, reference);
-            ours.push(Figure { label: format!("{} at {tol:.1e}", method.name()), time_s, error });
+            ours.push(Figure { label: format!("{} at {tol:.1e}", method.name()), method, tol, time_s, error });
         }
     }
     println!("# grid: at each tolerance, the fastest method whose final error is at most DOP853's there");
@@ -315,7 +346,12 @@ fn print_table(
         for (tol, secs, error) in rows {
             let line = match fastest_within(ours, *error) {
                 Some(best) => {
-                    let speedup = secs / best.time_s;
+                    // Timed again, right after scipy's runs.
+                    let m3 = preset3();
+                    let t_best = median_time(|| {
+                        black_box(solve(&m3, best.method, best.tol, None));
+                    });
+                    let speedup = secs / t_best;
                     println!("scipy_dop853_{tol:.0e}_over_best_speedup: {speedup:.0} x");
                     format!("fastest of ours at ≤ that error: {}, {speedup:.0}× faster", best.label)
                 }
