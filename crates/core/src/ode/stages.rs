@@ -25,15 +25,16 @@ pub(crate) fn run_stages<Sys: OdeSystem<N>, const N: usize, const S: usize>(
     k: &mut Stages<N>,
     closing: bool,
 ) -> [f64; N] {
-    for i in 1..S - 1 {
+    // The closing stage runs in the same loop (its row is `b`, its node exactly 1): evaluated
+    // after the loop, its right-hand side was compiled with scalar instead of two-lane trig,
+    // and an RK4 step took ~1.2–1.5× as long.
+    let last = if closing { S } else { S - 1 };
+    for i in 1..last {
         let y_stage = combine(y, h, &tab.a[i], k);
         k[i] = sys.rhs(t + tab.c[i] * h, &y_stage);
     }
-    let y_new = combine(y, h, &tab.a[S - 1], k);
-    if closing {
-        k[S - 1] = sys.rhs(t + h, &y_new);
-    }
-    y_new
+    // Row S − 1 has no weight on stage S − 1, so this is the closing stage's argument exactly.
+    combine(y, h, &tab.a[S - 1], k)
 }
 
 /// `y + h Σ_j w_j k_j` over the first `W` stages, skipping zero weights.

@@ -96,8 +96,10 @@ pub(crate) mod tests {
     /// (coefficients of size up to ~10³ in Vern9's interpolant lose a few digits in f64 sums).
     pub(crate) const CONDITION: f64 = 1e-13;
 
-    /// `Σ_j a_ij = c_i` for every row of a tableau.
+    /// `Σ_j a_ij = c_i` for every row of a tableau, and the closing stage's node is exactly 1
+    /// (the stage loop evaluates it at `t + c h`, which must be `t + h`).
     pub(crate) fn check_row_sums<const S: usize>(name: &str, tab: &ButcherTableau<S>) {
+        assert_eq!(tab.c[S - 1], 1.0, "{name}: closing node");
         for i in 0..S {
             let sum: f64 = tab.a[i].iter().sum();
             assert!((sum - tab.c[i]).abs() < CONDITION, "{name} row {i}: Σa = {sum}, c = {}", tab.c[i]);
