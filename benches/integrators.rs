@@ -35,20 +35,10 @@ const REFERENCE_TOL: f64 = 1e-15;
 const SAMPLES: usize = 31;
 /// The finer grid of tolerances, 1e-3 … 1e-13 in half decades, on which the comparisons at
 /// equal error look for the fastest of our runs (and `auto`'s rule is checked).
-const GRID: [f64; 21] = {
-    let mut g = [0.0; 21];
-    let mut k = 0;
-    while k < 21 {
-        g[k] = if k % 2 == 0 { 1.0 } else { 0.316_227_766_016_837_94 };
-        let mut e = 0;
-        while e < 3 + k / 2 {
-            g[k] /= 10.0;
-            e += 1;
-        }
-        k += 1;
-    }
-    g
-};
+const GRID: [f64; 21] = [
+    1e-3, 3.16e-4, 1e-4, 3.16e-5, 1e-5, 3.16e-6, 1e-6, 3.16e-7, 1e-7, 3.16e-8, 1e-8, 3.16e-9, 1e-9, 3.16e-10, 1e-10,
+    3.16e-11, 1e-11, 3.16e-12, 1e-12, 3.16e-13, 1e-13,
+];
 /// The adaptive methods on the grid.
 const GRID_METHODS: [Method; 4] = [Method::Dopri5, Method::Dop853, Method::Vern7, Method::Vern9];
 
