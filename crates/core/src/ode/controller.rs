@@ -42,7 +42,7 @@ impl StepController {
     /// Söderlind 2002, Numer. Algorithms 31) is β = 0.4 α. β must stay below α/1.75, or a run of
     /// tiny errors shrinks the step. On the chaotic presets 3 and 7 (at 1e-8 and 1e-10) it removes
     /// nearly all rejections of the I controller (β = 0: 7–19 % of the steps rejected) and takes
-    /// 0.61–1.05× its time at equal error (`cargo bench --bench integrators`, lines
+    /// 0.6–1.1× its time at equal error (`cargo bench --bench integrators`, lines
     /// `controller_*`). DOP853 keeps Hairer's β = 0,
     /// which its existing outputs depend on.
     pub const VERN9: Self = Self { alpha: 1.0 / 9.0, beta: 0.4 / 9.0, safety: 0.9, fac_min: 0.2, fac_max: 10.0 };
