@@ -1,8 +1,12 @@
 //! What the user chooses about an integration.
 
 use super::SolveError;
+use super::controller::StepController;
+use super::methods::{Scheme, with_scheme};
 
-/// The integration method. Choices are data: an enum, not a trait object.
+/// The integration method. Choices are data: an enum, not a trait object; each variant's
+/// tableau, error estimate, dense output and step-size controller live in its own file in
+/// `ode/methods/`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Method {
     /// Classical fixed-step fourth-order Runge–Kutta with step `dt` (s); cubic Hermite dense output.
@@ -14,27 +18,66 @@ pub enum Method {
     Dopri5,
     /// Hairer's DOP853, 8(5,3), with error control and seventh-order dense output.
     Dop853,
+    /// Verner's "most efficient" 7(6) pair with its seventh-order interpolant (SciML's `Vern7`).
+    Vern7,
+    /// Verner's "most efficient" 9(8) pair with its ninth-order interpolant (SciML's `Vern9`).
+    Vern9,
+    /// The fastest adaptive method for the tolerance, by [`Method::resolve`]'s rule (Vern9 up to
+    /// rtol 1e-6, Vern7 up to 1e-4, DOP853 above; measured by `cargo bench --bench integrators`,
+    /// see the README).
+    Auto,
 }
 
 impl Method {
     /// The lowercase name used on the command line and in files.
     pub fn name(&self) -> &'static str {
         match self {
-            Method::Rk4 { .. } => "rk4",
-            Method::Dopri5 => "dopri5",
-            Method::Dop853 => "dop853",
+            Method::Auto => "auto",
+            m => with_scheme!(m, M => M::NAME),
         }
     }
 
-    /// Classical order of the propagating solution.
+    /// Classical order of the propagating solution; 0 for `Auto`, whose method (and order)
+    /// depends on the tolerance ([`Method::resolve`]).
     pub fn order(&self) -> u32 {
         match self {
-            Method::Rk4 { .. } => 4,
-            Method::Dopri5 => 5,
-            Method::Dop853 => 8,
+            Method::Auto => 0,
+            m => with_scheme!(m, M => M::ORDER),
+        }
+    }
+
+    /// The method run for relative tolerance `rtol`: `Auto` becomes Vern9 for
+    /// `rtol ≤` [`AUTO_VERN9_MAX_RTOL`], Vern7 up to [`AUTO_VERN7_MAX_RTOL`] and DOP853 above;
+    /// every other method is itself.
+    ///
+    /// The rule is `cargo bench --bench integrators`'s measurement (lines `# grid`, the fastest
+    /// method run at the requested tolerance whose final error is at most DOP853's there), on the
+    /// chaotic preset 3 over 20 s: from 1e-6 to 1e-13 Vern9, at 0.6–0.8× DOP853's time; from
+    /// 3.2e-6 to 1e-4 Vern7, Vern9 and DOP853 lie within 10 % of each other, Vern7 mostly first
+    /// and with a tenth of DOP853's error; above 1e-4 DOP853, by about 5 %. DOPRI5 never wins.
+    pub fn resolve(self, rtol: f64) -> Method {
+        match self {
+            Method::Auto if rtol <= AUTO_VERN9_MAX_RTOL => Method::Vern9,
+            Method::Auto if rtol <= AUTO_VERN7_MAX_RTOL => Method::Vern7,
+            Method::Auto => Method::Dop853,
+            m => m,
+        }
+    }
+
+    /// The step of a fixed-step method, s.
+    pub fn fixed_step(&self) -> Option<f64> {
+        match self {
+            Method::Rk4 { dt } => Some(*dt),
+            _ => None,
         }
     }
 }
+
+/// `Method::Auto` runs Vern9 for relative tolerances up to this ([`Method::resolve`]).
+pub const AUTO_VERN9_MAX_RTOL: f64 = 1e-6;
+/// `Method::Auto` runs Vern7 for relative tolerances above [`AUTO_VERN9_MAX_RTOL`] up to this,
+/// DOP853 above.
+pub const AUTO_VERN7_MAX_RTOL: f64 = 1e-4;
 
 /// Options of one integration, with defaults suited to the pendulum (DOP853 at 1e-10).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -51,6 +94,9 @@ pub struct SolverOptions {
     pub h_init: Option<f64>,
     /// Most steps (accepted plus rejected) one solver may take before it gives up.
     pub max_steps: u64,
+    /// Replaces the method's own step-size controller (for controller studies); `None` keeps it.
+    /// Ignored by the fixed-step RK4.
+    pub controller: Option<StepController>,
 }
 
 impl Default for SolverOptions {
@@ -62,6 +108,7 @@ impl Default for SolverOptions {
             h_max: f64::INFINITY,
             h_init: None,
             max_steps: 50_000_000,
+            controller: None,
         }
     }
 }
@@ -105,4 +152,23 @@ pub struct SolverStats {
     pub rejected: u64,
     /// Evaluations of the right-hand side.
     pub rhs_evals: u64,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn auto_resolves_by_tolerance_and_nothing_else_changes() {
+        assert_eq!(Method::Auto.resolve(1e-10), Method::Vern9);
+        assert_eq!(Method::Auto.resolve(AUTO_VERN9_MAX_RTOL), Method::Vern9);
+        assert_eq!(Method::Auto.resolve(2.0 * AUTO_VERN9_MAX_RTOL), Method::Vern7);
+        assert_eq!(Method::Auto.resolve(AUTO_VERN7_MAX_RTOL), Method::Vern7);
+        assert_eq!(Method::Auto.resolve(2.0 * AUTO_VERN7_MAX_RTOL), Method::Dop853);
+        for m in [Method::Rk4 { dt: 1e-3 }, Method::Dopri5, Method::Dop853, Method::Vern7, Method::Vern9] {
+            assert_eq!(m.resolve(1e-10), m);
+            assert_eq!(m.resolve(1e-3), m);
+        }
+        assert_eq!(Method::Auto.name(), "auto");
+    }
 }
