@@ -241,7 +241,7 @@ fn dry_friction_from_the_command_line_sticks_and_says_when() {
     let n = c["t"].len() - 1;
     assert_eq!((c["hinge1_stuck"][n], c["hinge2_stuck"][n]), (1.0, 1.0));
     assert_eq!((c["theta1_dot"][n], c["theta2_dot"][n]), (0.0, 0.0));
-    assert!(c["hinge1_stuck"].iter().any(|&v| v == 0.0), "it slipped first");
+    assert!(c["hinge1_stuck"].contains(&0.0), "it slipped first");
     let s = summary(&dir.path().join("d"));
     let dry = &s["dry_friction"];
     assert!(dry["at_rest_from"].as_f64().unwrap() > 0.5, "{dry}");
