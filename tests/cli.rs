@@ -5,7 +5,7 @@
 use std::path::Path;
 use std::process::{Command, Output};
 
-const HEADER: &str = "t,theta1,theta2,theta1_dot,theta2_dot,theta1_ddot,theta2_ddot,kinetic,potential,energy,jacobi,motor_torque,motor_power,motor_work,dissipated_work,pole_angle,pole_rate,angular_momentum";
+const HEADER: &str = "t,theta1,theta2,theta1_dot,theta2_dot,theta1_ddot,theta2_ddot,kinetic,potential,energy,jacobi,motor_torque,motor_power,motor_work,dissipated_work,pole_angle,pole_rate,angular_momentum,hinge1_stuck,hinge2_stuck";
 
 fn rotpend(dir: &Path, args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_rotpend")).current_dir(dir).args(args).output().expect("the binary runs")
@@ -51,7 +51,7 @@ fn preset_run_writes_every_output_with_the_exact_header() {
     let rows: Vec<Vec<f64>> = lines.map(|l| l.split(',').map(|v| v.parse().unwrap()).collect()).collect();
     assert_eq!(rows.len(), 101, "one row per 0.01 s from 0 to 1 inclusive");
     assert_eq!(rows[100][0], 1.0);
-    assert!(rows.iter().all(|r| r.len() == 18));
+    assert!(rows.iter().all(|r| r.len() == 20));
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.path().join("r3/summary.json")).unwrap()).unwrap();
     for key in [

@@ -243,7 +243,7 @@ pub struct RunArgs {
     #[arg(long, value_name = "SECONDS", allow_hyphen_values = true)]
     pub dt_out: Option<String>,
 
-    /// Integrator [default: dop853, or the file's].
+    /// Integrator [default: auto (the fastest for the tolerance), or the file's; the presets name dop853].
     #[arg(long, value_enum)]
     pub integrator: Option<IntegratorArg>,
 

@@ -15,7 +15,8 @@ def test_named_examples_open_and_run_like_the_cli(cli, tmp_path):
     run = rotpend.simulate(rotpend.Scenario.preset("motor"), t_end=3)
     lines = (tmp_path / "m" / "trajectory.csv").read_text().splitlines()
     header = lines[0].split(",")
-    assert header[-3:] == ["pole_angle", "pole_rate", "angular_momentum"] == list(rotpend.COLUMNS)[-3:]
+    assert header == list(rotpend.COLUMNS)
+    assert header[15:] == ["pole_angle", "pole_rate", "angular_momentum", "hinge1_stuck", "hinge2_stuck"]
     last = [float(x) if x else math.nan for x in lines[-1].split(",")]
     for name, value in zip(header, last):
         got = getattr(run, name)[-1]
@@ -58,3 +59,21 @@ def test_an_offset_gives_folds_and_every_new_key_is_a_sweep_axis():
         t_end=2,
     )
     assert table.shape == (2, 2)
+
+
+def test_dry_friction_sticks_exactly_and_the_stuck_flags_say_when():
+    sc = rotpend.Scenario.preset(1).with_({
+        "model.dry_friction.hinge1": 1.5,
+        "model.dry_friction.hinge2": 0.8,
+        "initial.theta1": 1.2,
+        "initial.theta2": 0.4,
+    })
+    run = rotpend.simulate(sc, t_end=15)
+    stuck = (run.hinge1_stuck == 1) & (run.hinge2_stuck == 1)
+    assert stuck[-1] and not stuck[0]
+    rest = np.argmax(stuck & np.flip(np.cumprod(np.flip(stuck)).astype(bool)))
+    assert (run.theta1_dot[rest:] == 0).all() and (run.theta2_dot[rest:] == 0).all()
+    assert run.summary["dry_friction"]["at_rest_from"] > 0.5
+    assert run.summary["energy_balance_residual"] < 1e-7
+    with pytest.raises(rotpend.ScenarioError, match="model.dry_friction.hinge1"):
+        rotpend.Scenario.preset(1).with_({"model.dry_friction.hinge1": -1})

@@ -406,15 +406,15 @@ pub enum IntegratorKind {
     Rk4,
     /// Dormand–Prince 5(4).
     Dopri5,
-    /// Hairer's DOP853.
-    #[default]
+    /// Hairer's DOP853 (what the report's presets name).
     Dop853,
     /// Verner's "most efficient" 7(6) pair.
     Vern7,
     /// Verner's "most efficient" 9(8) pair.
     Vern9,
     /// The fastest method for the tolerance: vern9 up to rtol 1e-6, vern7 up to 1e-4, dop853
-    /// above (`Method::resolve`).
+    /// above (`Method::resolve`); the default when a file names none.
+    #[default]
     Auto,
 }
 

@@ -36,6 +36,9 @@ pub enum Action {
     SetParams(ModelParams),
     /// A change to the pole's drive or the hub offset, at once, through the scenario's keys.
     SetPole(PoleChange),
+    /// A numeric scenario key (`model.dry_friction.hinge1`, …) set to a value in its unit, at
+    /// once; a refused value leaves the run alone and says why in the status line.
+    SetNumber(&'static str, f64),
     /// Write the current setup as a scenario file.
     Save(PathBuf),
     /// Start recording frames for a GIF.

@@ -106,6 +106,10 @@ impl ViewerApp {
                 Ok(p) => self.set_params(p),
                 Err(e) => self.status = format!("not applied: {e}"),
             },
+            Action::SetNumber(key, value) => match drive::set_number(&self.base, self.sim.params(), key, value) {
+                Ok(p) => self.set_params(p),
+                Err(e) => self.status = format!("not applied: {e}"),
+            },
             Action::Save(path) => self.status = files::save(&self.sim, &self.base, &path),
             Action::Record => {
                 self.recording = Some(Vec::new());
@@ -265,6 +269,35 @@ mod tests {
         app.apply(Action::SetPole(PoleChange::Kind(PoleKind::Ramp)));
         app.apply(Action::SetPole(PoleChange::Number("model.pole.end", -5.0)));
         assert!(app.status().contains("model.pole.end"), "{}", app.status());
+    }
+
+    #[test]
+    fn a_dry_friction_change_through_its_key_keeps_the_state() {
+        let mut app = app(3);
+        steps(&mut app, 40);
+        let before = (app.sim().t(), app.sim().state(), app.sim().pole_angle());
+        assert_eq!(app.sim().contact(), None, "no dry friction in preset 3");
+        app.apply(Action::SetNumber("model.dry_friction.hinge1", 1.5));
+        assert!(app.status().starts_with("parameters changed"), "{}", app.status());
+        app.apply(Action::SetNumber("model.dry_friction.hinge2", 0.8));
+        assert_eq!((app.sim().t(), app.sim().state(), app.sim().pole_angle()), before);
+        assert_eq!((app.sim().params().dry_friction.hinge1, app.sim().params().dry_friction.hinge2), (1.5, 0.8));
+        assert!(app.sim().model().has_dry_friction());
+        // The moving links slip in both hinges; friction then brings them to rest.
+        assert_eq!(app.sim().contact_text().unwrap(), "hinge 1 slipping, hinge 2 slipping");
+        steps(&mut app, 60 * 60);
+        assert!(app.sim().at_rest_since().is_some(), "{:?}", app.sim().contact_text());
+        let held = app.sim().state();
+        // A change while at rest keeps it at rest, exactly, and keeps the time it stopped.
+        let since = app.sim().at_rest_since();
+        app.apply(Action::SetNumber("model.dry_friction.hinge2", 0.9));
+        steps(&mut app, 30);
+        assert_eq!((app.sim().state(), app.sim().at_rest_since()), (held, since));
+        // A negative torque is refused with its key, and the run goes on unchanged.
+        let params = app.sim().params().clone();
+        app.apply(Action::SetNumber("model.dry_friction.hinge1", -1.0));
+        assert!(app.status().starts_with("not applied: model.dry_friction.hinge1"), "{}", app.status());
+        assert_eq!(app.sim().params(), &params);
     }
 
     #[test]

@@ -59,7 +59,7 @@ impl Controls {
         ui.separator();
         self.pole.ui(ui, sim, &mut actions);
         ui.separator();
-        if let Some(p) = model_ui(ui, sim.params()) {
+        if let Some(p) = model_ui(ui, sim, &mut actions) {
             actions.push(Action::SetParams(p));
         }
         ui.separator();
@@ -202,12 +202,22 @@ pub(crate) fn number(
     .inner
 }
 
-/// The model's parameters, edited in a copy: the new parameters when any changed.
-fn model_ui(ui: &mut egui::Ui, params: &ModelParams) -> Option<ModelParams> {
+/// Largest dry friction torque a field offers, N·m.
+const MAX_DRY_FRICTION: f64 = 1000.0;
+
+/// The model's parameters, edited in a copy: the new parameters when any changed (dry friction
+/// goes through its scenario keys, as actions).
+fn model_ui(ui: &mut egui::Ui, sim: &LiveSim, actions: &mut Vec<Action>) -> Option<ModelParams> {
     ui.label("model (changes apply at once)");
+    let params = sim.params();
     let mut p = params.clone();
     number(ui, "g", &mut p.g, 0.01, 0.0..=100.0, " m/s²");
     p.damping = damping_ui(ui, p.damping);
+    actions.extend(dry_friction_ui(ui, params));
+    // What the hinges do now, under their friction fields.
+    if let Some(text) = sim.contact_text() {
+        ui.label(text);
+    }
     link_ui(ui, "link 1", &mut p.link1);
     link_ui(ui, "link 2", &mut p.link2);
     (p != *params).then_some(p)
@@ -280,6 +290,21 @@ fn damping_ui(ui: &mut egui::Ui, mut damping: Damping) -> Damping {
         }
     }
     damping
+}
+
+/// The Coulomb friction torques of the hinges (PHYSICS §11), each a change of its scenario key.
+fn dry_friction_ui(ui: &mut egui::Ui, params: &ModelParams) -> Vec<Action> {
+    let mut actions = Vec::new();
+    let fields = [
+        ("dry friction hinge 1", "model.dry_friction.hinge1", params.dry_friction.hinge1),
+        ("dry friction hinge 2", "model.dry_friction.hinge2", params.dry_friction.hinge2),
+    ];
+    for (label, key, mut value) in fields {
+        if number(ui, label, &mut value, 0.01, 0.0..=MAX_DRY_FRICTION, " N·m") {
+            actions.push(Action::SetNumber(key, value));
+        }
+    }
+    actions
 }
 
 fn link_ui(ui: &mut egui::Ui, name: &str, link: &mut Link) {

@@ -1,6 +1,6 @@
-//! Changes to the pole's drive and the hub offset, made through the scenario's keys (so that a bad
-//! value is refused with the key's name, as a file's would be), and the time shift that makes a
-//! saved segment reproducible from t = 0.
+//! Changes to the pole's drive, the hub offset and other numeric keys (the hinges' dry friction),
+//! made through the scenario's keys (so that a bad value is refused with the key's name, as a
+//! file's would be), and the time shift that makes a saved segment reproducible from t = 0.
 
 use std::f64::consts::TAU;
 
@@ -128,13 +128,17 @@ pub fn apply(base: &Scenario, params: &ModelParams, now: &Pose, change: &PoleCha
             let p = pole(&mut file)?;
             (p.rate, p.rate_expression) = (None, Some(text.clone()));
         }
-        PoleChange::Number(path, value) => {
-            let mut s = resolve(file, &base.name)?;
-            s.set_number(path, *value)?;
-            return Ok(s.params);
-        }
+        PoleChange::Number(path, value) => return set_number(base, params, path, *value),
     }
     Ok(resolve(file, &base.name)?.params)
+}
+
+/// The parameters with the numeric key `path` (`model.dry_friction.hinge1`, `model.pole.to`,
+/// …) set to `value` in its unit, checked as a file's value would be: errors name the key.
+pub fn set_number(base: &Scenario, params: &ModelParams, path: &str, value: f64) -> Result<ModelParams, KeyError> {
+    let mut s = resolve(file_of(base, params), &base.name)?;
+    s.set_number(path, value)?;
+    Ok(s.params)
 }
 
 /// `text` with every `t` (a name, as the expression reader reads names) replaced by

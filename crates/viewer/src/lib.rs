@@ -4,10 +4,11 @@
 //! adjustable while it runs. It is its own crate on the physics core, the scenario crate and
 //! the render crate (whose scene it paints with egui, [`paint_egui`]); nothing depends on it.
 //!
-//! - [`simulation::LiveSim`]: the live simulation; it owns no GUI types and is tested without
-//!   a window.
-//! - [`drive`]: changes to the pole's drive and the hub offset, made through the scenario's
-//!   keys.
+//! - [`simulation::LiveSim`]: the live simulation (event-driven stick–slip when the hinges have
+//!   dry friction, with the hinges' contact mode recorded); it owns no GUI types and is tested
+//!   without a window.
+//! - [`drive`]: changes to the pole's drive, the hub offset and other numeric keys (the hinges'
+//!   dry friction), made through the scenario's keys.
 //! - [`app::ViewerApp`]: the window. Its panels (controls, plots, the 3-D view) are structs with
 //!   a `ui` function that returns [`action::Action`]s; the window applies them.
 //!

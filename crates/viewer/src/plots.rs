@@ -1,9 +1,12 @@
 //! The right panel: linked live plots with a time cursor, parameter changes marked: the angles,
 //! the rates, the energies, the pole (Ω, τ and L_z, shown for every drive: at a constant rate τ
 //! is the motor's torque that holds it), the ghost's distance when one runs, and a phase portrait.
+//! With dry friction the rates plot shades the intervals where each hinge stuck.
 
-use eframe::egui::{self, Color32};
-use egui_plot::{Legend, Line, LineStyle, Plot, PlotPoints, Points, VLine};
+use std::collections::VecDeque;
+
+use eframe::egui::{self, Color32, Stroke};
+use egui_plot::{Legend, Line, LineStyle, Plot, PlotPoints, Points, Polygon, VLine};
 use rotpend_core::analysis::equilibria::{Equilibrium, EquilibriumKind};
 use rotpend_core::model::State;
 
@@ -35,6 +38,57 @@ const C1: Color32 = Color32::from_rgb(31, 119, 180);
 const C2: Color32 = Color32::from_rgb(255, 127, 14);
 const C3: Color32 = Color32::from_rgb(44, 160, 44);
 const C4: Color32 = Color32::from_rgb(214, 39, 40);
+
+/// Shading of the intervals where hinge 1 and hinge 2 stuck (translucent, so both read where
+/// they overlap), and the colour of their edges and legend marks.
+const STUCK_SHADE: [Color32; 2] =
+    [Color32::from_rgba_unmultiplied_const(220, 50, 32, 48), Color32::from_rgba_unmultiplied_const(110, 70, 200, 48)];
+const STUCK_EDGE: [Color32; 2] = [Color32::from_rgb(220, 50, 32), Color32::from_rgb(110, 70, 200)];
+
+/// The intervals `[from, to]` of simulated time, s, in which hinge `k` stuck: from the first
+/// stuck sample of a run to the first sample after it that slips (or the last sample).
+pub fn stuck_intervals(h: &VecDeque<HistorySample>, k: usize) -> Vec<[f64; 2]> {
+    let mut out = Vec::new();
+    let mut from: Option<f64> = None;
+    for s in h {
+        match (s.stuck[k], from) {
+            (true, None) => from = Some(s.t),
+            (false, Some(a)) => {
+                out.push([a, s.t]);
+                from = None;
+            }
+            _ => {}
+        }
+    }
+    if let (Some(a), Some(last)) = (from, h.back()) {
+        out.push([a, last.t]);
+    }
+    out
+}
+
+/// Shades the stuck intervals of both hinges over the rates' range `[lo, hi]`.
+fn shade_stuck(p: &mut egui_plot::PlotUi, h: &VecDeque<HistorySample>, [lo, hi]: [f64; 2]) {
+    for (k, name) in [(0, "hinge 1 stuck"), (1, "hinge 2 stuck")] {
+        for [a, b] in stuck_intervals(h, k) {
+            let corners = vec![[a, lo], [b, lo], [b, hi], [a, hi]];
+            p.polygon(
+                Polygon::new(name, PlotPoints::from(corners))
+                    .fill_color(STUCK_SHADE[k])
+                    .stroke(Stroke::new(0.5, STUCK_EDGE[k])),
+            );
+        }
+    }
+}
+
+/// The range of the links' rates in the history, a little widened (±1 rad/s when they never move).
+fn rate_range(h: &VecDeque<HistorySample>) -> [f64; 2] {
+    let (lo, hi) = h
+        .iter()
+        .flat_map(|s| [s.state.theta1_dot, s.state.theta2_dot])
+        .fold((0.0_f64, 0.0_f64), |(lo, hi), r| (lo.min(r), hi.max(r)));
+    let pad = 0.05 * (hi - lo);
+    if pad > 0.0 { [lo - pad, hi + pad] } else { [-1.0, 1.0] }
+}
 
 fn wrap(x: f64) -> f64 {
     rotpend_core::analysis::equilibria::wrap_angle(x)
@@ -96,6 +150,9 @@ fn time_plots(ui: &mut egui::Ui, sim: &LiveSim, height: f32) {
         marks(p);
     });
     time_plot("rates").y_axis_label("rate (rad/s)").show(ui, |p| {
+        if sim.contact().is_some() {
+            shade_stuck(p, h, rate_range(h));
+        }
         p.line(Line::new("dθ₁/dt", series(&|s| s.state.theta1_dot)).color(C1));
         p.line(Line::new("dθ₂/dt", series(&|s| s.state.theta2_dot)).color(C2));
         marks(p);
@@ -166,4 +223,38 @@ fn phase_plot(ui: &mut egui::Ui, sim: &LiveSim, phase: Phase, height: f32) {
         p.points(Points::new(format!("stable equilibria{of}"), stable).radius(5.0).filled(true).color(C3));
         p.points(Points::new(format!("unstable equilibria{of}"), unstable).radius(5.0).filled(false).color(C4));
     });
+}
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used)]
+    use super::*;
+    use crate::simulation::LiveSim;
+    use rotpend_scenario::{Preset, Source, load};
+
+    #[test]
+    fn the_stuck_intervals_are_the_runs_of_stuck_samples() {
+        let mut s = load(&Source::Preset(Preset::get(3).unwrap()), &[]).unwrap();
+        s.set_number("model.dry_friction.hinge1", 1.5).unwrap();
+        s.set_number("model.dry_friction.hinge2", 0.8).unwrap();
+        s.initial = State { theta1: 1.2, theta2: 0.4, theta1_dot: 0.0, theta2_dot: 0.0 };
+        let mut live = LiveSim::new(&s).unwrap();
+        live.advance_by(30.0).unwrap();
+        let h = live.history();
+        for k in 0..2 {
+            let intervals = stuck_intervals(h, k);
+            assert!(!intervals.is_empty(), "hinge {} sticks at some time", k + 1);
+            assert!(intervals.windows(2).all(|w| w[0][1] <= w[1][0]), "in order, apart");
+            // Every sample inside an interval (short of its closing sample) sticks, every other
+            // one slips.
+            for s in h {
+                let inside = intervals.iter().any(|[a, b]| s.t >= *a && (s.t < *b || *b == h.back().unwrap().t));
+                assert_eq!(s.stuck[k], inside, "hinge {} at t = {}", k + 1, s.t);
+            }
+        }
+        // At rest at the end: the last interval of each hinge runs to the last sample.
+        let last = h.back().unwrap().t;
+        assert!(live.at_rest_since().is_some());
+        assert_eq!(stuck_intervals(h, 0).last().unwrap()[1], last);
+    }
 }

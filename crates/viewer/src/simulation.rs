@@ -4,13 +4,15 @@
 //! The integrator steps on its own schedule (never shortened for frames); the state shown at a
 //! frame is read from the dense output at the frame's time, so a slow frame never makes the
 //! physics coarser. A constant pole rate integrates the links alone; any other drive integrates
-//! the links with the pole's angle φ and rate Ω (`WithPole`, in `integrator.rs`).
+//! the links with the pole's angle φ and rate Ω (`WithPole`, in `integrator.rs`). A model with
+//! dry friction in its hinges is integrated stick–slip (PHYSICS §11), and the contact mode of its
+//! hinges is part of what is shown and recorded.
 
 use std::collections::VecDeque;
 
 use rotpend_core::analysis::end_state::{EndState, Motion, classify_end};
 use rotpend_core::analysis::equilibria::{Equilibrium, find_all};
-use rotpend_core::model::{Energies, Model, ModelParams, State};
+use rotpend_core::model::{Contact, Energies, Model, ModelParams, State, describe_contact};
 use rotpend_core::ode::{SolveError, SolverOptions};
 use rotpend_render::video::Pose;
 use rotpend_scenario::{KeyError, Scenario};
@@ -49,6 +51,9 @@ pub struct HistorySample {
     pub angular_momentum: f64,
     /// Distance of the ghost in state space, if a ghost runs.
     pub ghost_distance: Option<f64>,
+    /// Whether hinge 1 and hinge 2 stick (dry friction holds them); both `false` without dry
+    /// friction.
+    pub stuck: [bool; 2],
 }
 
 /// Where the current run started: what a saved scenario reproduces.
@@ -85,6 +90,8 @@ pub struct LiveSim {
     /// a varying drive the rig frozen at Ω = `frozen_rate`.
     frozen: Model,
     frozen_rate: f64,
+    /// With dry friction: since when both hinges have stuck, s (`None` while either slips).
+    rest_since: Option<f64>,
 }
 
 impl LiveSim {
@@ -110,9 +117,11 @@ impl LiveSim {
             history: VecDeque::new(),
             next_sample: 0,
             changes: Vec::new(),
+            rest_since: None,
         };
         sim.refresh_equilibria(true);
-        sim.record(&pose);
+        sim.note_contact();
+        sim.record(&pose, None);
         sim.next_sample = 1;
         Ok(sim)
     }
@@ -150,6 +159,42 @@ impl LiveSim {
     /// L_z, kg·m²/s: the angular momentum about the pole axis now.
     pub fn angular_momentum(&self) -> f64 {
         self.model.angular_momentum(&self.pose.state, self.pose.pole_rate)
+    }
+
+    /// The contact mode of the hinges now; `None` without dry friction.
+    pub fn contact(&self) -> Option<Contact> {
+        self.solver.contact()
+    }
+
+    /// With dry friction, since when both hinges have stuck (the pendulum at rest relative to
+    /// the pole), s; `None` while either slips or without dry friction. A parameter change that
+    /// leaves both stuck keeps the time.
+    pub fn at_rest_since(&self) -> Option<f64> {
+        self.rest_since
+    }
+
+    /// The hinges in words for the status line, `None` without dry friction: "hinge 1 stuck,
+    /// hinge 2 slipping", and "at rest (stuck) since t = … s" when both stick.
+    pub fn contact_text(&self) -> Option<String> {
+        let c = self.contact()?;
+        Some(match self.rest_since {
+            Some(t) if c.all_stuck() => format!("{}: at rest (stuck) since t = {t:.3} s", describe_contact(&c)),
+            _ => describe_contact(&c),
+        })
+    }
+
+    /// Updates [`LiveSim::at_rest_since`] from the solver's contact mode at the time just reached.
+    fn note_contact(&mut self) {
+        self.rest_since = match self.solver.contact() {
+            Some(c) if c.all_stuck() => match self.solver.switched_at() {
+                // The current (all-stuck) mode began at that switch.
+                Some(t) => Some(t),
+                // Stuck since the solver was built (at the segment's start): since earlier, if
+                // it was at rest already before a parameter change.
+                None => self.rest_since.or(Some(self.segment.t0)),
+            },
+            _ => None,
+        };
     }
 
     /// The state at t = 0 of this run, where [`LiveSim::restart`] returns to.
@@ -255,49 +300,49 @@ impl LiveSim {
         }
     }
 
-    /// Moves the shown time forward by `dt` (s of simulated time).
+    /// Moves the shown time forward by `dt` (s of simulated time). The integrator steps on its
+    /// own schedule; the history's samples and the shown pose are read from its dense output.
     pub fn advance_by(&mut self, dt: f64) -> Result<(), SolveError> {
         if !(dt > 0.0) {
             return Ok(());
         }
         let target = self.pose.t + dt;
-        while self.solver.t() < target {
-            // Samples left in the current step, before it is replaced by the next.
-            self.sample_through(self.solver.t())?;
-            self.solver.step()?;
+        loop {
+            // The sample index counts on (k · (1/120) is inexact: never re-derived from t).
+            let ts = self.next_sample as f64 * HISTORY_DT;
+            if ts > target {
+                break;
+            }
+            self.next_sample += 1;
+            if ts < self.pose.t {
+                // A sample time already passed (a solver restarted after it): skip it.
+                continue;
+            }
+            let pose = self.solver.advance_to(ts)?;
+            let ghost = match self.ghost.as_mut() {
+                Some(g) => Some(g.advance_to(ts)?),
+                None => None,
+            };
+            self.note_contact();
+            self.record(&pose, ghost.as_ref());
         }
-        self.sample_through(target)?;
-        self.pose = self.solver.interpolate(target)?;
+        self.pose = self.solver.advance_to(target)?;
         if let Some(g) = self.ghost.as_mut() {
             self.ghost_pose = Some(g.advance_to(target)?);
         }
+        self.note_contact();
         self.refresh_equilibria(false);
         Ok(())
     }
 
-    /// Records history samples on the grid up to `t_end` (inside the solver's last step).
-    fn sample_through(&mut self, t_end: f64) -> Result<(), SolveError> {
-        loop {
-            let ts = self.next_sample as f64 * HISTORY_DT;
-            if ts > t_end || ts < self.solver.t_prev() {
-                if ts < self.solver.t_prev() {
-                    // Past samples of an earlier step (after a restart): skip ahead.
-                    self.next_sample += 1;
-                    continue;
-                }
-                return Ok(());
-            }
-            let pose = self.solver.interpolate(ts)?;
-            self.record(&pose);
-            self.next_sample += 1;
-        }
-    }
-
-    fn record(&mut self, p: &Pose) {
-        let ghost_distance = self.ghost.as_ref().map(|g| {
-            let (gs, a) = (g.links().to_array(), p.state.to_array());
+    /// Records the sample at `p`, with the ghost at `ghost` (the same time) if one runs.
+    fn record(&mut self, p: &Pose, ghost: Option<&Pose>) {
+        let ghost_distance = ghost.map(|g| {
+            let (gs, a) = (g.state.to_array(), p.state.to_array());
             (0..4).map(|k| (gs[k] - a[k]).powi(2)).sum::<f64>().sqrt()
         });
+        let contact = self.solver.contact();
+        let stuck = [0, 1].map(|k| contact.is_some_and(|c| c.is_stuck(k)));
         let (s, omega) = (&p.state, p.pole_rate);
         self.history.push_back(HistorySample {
             t: p.t,
@@ -308,6 +353,7 @@ impl LiveSim {
             torque: self.model.drive_torque(p.t, s, omega),
             angular_momentum: self.model.angular_momentum(s, omega),
             ghost_distance,
+            stuck,
         });
         while self.history.len() > (HISTORY_SECS / HISTORY_DT) as usize {
             self.history.pop_front();
@@ -315,12 +361,14 @@ impl LiveSim {
     }
 
     /// Changes the parameters at once, keeping the state and the pole's angle (and a free pole's
-    /// rate; a prescribed drive's rate is its own Ω(t)); a new segment starts here.
+    /// rate; a prescribed drive's rate is its own Ω(t)); a new segment starts here. With dry
+    /// friction the run goes on in the contact mode the state is consistent with under the new
+    /// parameters.
     pub fn set_params(&mut self, params: ModelParams) -> Result<(), ViewerError> {
         let model = params.validate()?;
         let mut solver = LiveSolver::new(&model, &self.pose, self.options)?;
         let t = self.pose.t;
-        let pose = solver.interpolate(t)?;
+        let pose = solver.advance_to(t)?;
         let ghost = match self.ghost_pose {
             Some(g) => Some(LiveSolver::new(&model, &g, self.options)?),
             None => None,
@@ -333,6 +381,7 @@ impl LiveSim {
         self.refresh_equilibria(true);
         self.segment = Segment { t0: t, start: pose.state, pole_angle: pose.pole_angle, pole_rate: pose.pole_rate };
         self.changes.push(t);
+        self.note_contact();
         Ok(())
     }
 
@@ -357,7 +406,10 @@ impl LiveSim {
             self.enable_ghost(GHOST_OFFSET);
         }
         self.refresh_equilibria(true);
-        self.record(&pose);
+        self.rest_since = None;
+        self.note_contact();
+        let ghost = self.ghost_pose;
+        self.record(&pose, ghost.as_ref());
         self.next_sample = 1;
     }
 
@@ -401,7 +453,7 @@ impl LiveSim {
 mod tests {
     #![allow(clippy::unwrap_used)]
     use super::*;
-    use rotpend_core::model::{Damping, PoleDrive, WithPole};
+    use rotpend_core::model::{Damping, PoleDrive, StickSlip, WithPole};
     use rotpend_core::ode::Solver;
     use rotpend_scenario::{Preset, Source, load};
 
@@ -632,6 +684,145 @@ mod tests {
         live.advance_by(0.5).unwrap();
         live.restart();
         assert_eq!((live.t(), live.state(), live.start()), (0.0, other, other));
+    }
+
+    /// `s` with dry friction `mu` (N·m) in the hinges, set through the scenario keys, starting
+    /// from `start`.
+    fn with_dry_friction(mut s: Scenario, mu: [f64; 2], start: State) -> Scenario {
+        s.set_number("model.dry_friction.hinge1", mu[0]).unwrap();
+        s.set_number("model.dry_friction.hinge2", mu[1]).unwrap();
+        s.initial = start;
+        s
+    }
+
+    /// At rest off equilibrium: θ = (1.2, 0.4) rad.
+    const OFF_EQUILIBRIUM: State = State { theta1: 1.2, theta2: 0.4, theta1_dot: 0.0, theta2_dot: 0.0 };
+
+    #[test]
+    fn at_rest_off_equilibrium_with_large_dry_friction_it_stays_exactly_still() {
+        // A constant rate (the links alone) and a ramp of Ω with its corners (links and pole):
+        // friction of 200 N·m holds the links against gravity and the pole's spin in both.
+        for name in ["report-03", "spin-up"] {
+            let s = with_dry_friction(named(name), [200.0, 200.0], OFF_EQUILIBRIUM);
+            let mut live = LiveSim::new(&s).unwrap();
+            assert!(live.model().has_dry_friction());
+            assert!(live.contact().unwrap().all_stuck(), "{name}: {:?}", live.contact());
+            // A ghost beside it is held too: its distance stays the offset it started with.
+            live.enable_ghost(GHOST_OFFSET);
+            run_frames(&mut live, 12.0);
+            let ghost = State { theta1: OFF_EQUILIBRIUM.theta1 + GHOST_OFFSET, ..OFF_EQUILIBRIUM };
+            assert_eq!(live.ghost_state(), Some(ghost), "{name}");
+            let d = live.history().back().unwrap().ghost_distance.unwrap();
+            assert!((d - GHOST_OFFSET).abs() < 1e-15, "{name}: ghost distance {d}");
+            assert!(live.history().len() > 1000);
+            for h in live.history() {
+                assert_eq!(h.state, OFF_EQUILIBRIUM, "{name}, t = {}: it moved", h.t);
+                assert_eq!(h.stuck, [true, true], "{name}, t = {}", h.t);
+            }
+            assert_eq!(live.state(), OFF_EQUILIBRIUM, "{name}: bit-identical, rates exactly 0");
+            assert_eq!(live.at_rest_since(), Some(0.0), "{name}");
+            let text = live.contact_text().unwrap();
+            assert_eq!(text, "hinge 1 stuck, hinge 2 stuck: at rest (stuck) since t = 0.000 s", "{name}");
+            if name == "spin-up" {
+                // The pole still turns under the held links.
+                assert!(live.pole_rate() > 1.0 && live.pole_angle() > 1.0, "{name}: Ω = {}", live.pole_rate());
+            }
+        }
+    }
+
+    #[test]
+    fn a_swing_with_dry_friction_comes_to_rest_and_stays() {
+        let s = with_dry_friction(preset(3), [1.5, 0.8], OFF_EQUILIBRIUM);
+        let mut live = LiveSim::new(&s).unwrap();
+        assert_eq!(live.contact_text().unwrap(), "hinge 1 slipping, hinge 2 slipping", "released off equilibrium");
+        let mut rest = None;
+        let mut frames = 0usize;
+        while live.t() < 60.0 {
+            live.advance_by([1.0 / 60.0, 1.0 / 57.0, 1.0 / 90.0, 1.0 / 30.0][frames % 4]).unwrap();
+            frames += 1;
+            if let Some(t) = live.at_rest_since() {
+                rest = Some((t, live.t()));
+                break;
+            }
+        }
+        let (since, seen) = rest.expect("the swing stops within 60 s");
+        assert!(since > 0.5 && since <= seen, "at rest since {since} s, seen at {seen} s");
+        assert!(live.history().iter().any(|h| h.state.theta1_dot != 0.0 && h.stuck != [true, true]), "it swung");
+        let held = live.state();
+        assert_eq!((held.theta1_dot, held.theta2_dot), (0.0, 0.0));
+        // And it stays: exactly, for many more uneven frames.
+        for k in 0..600 {
+            live.advance_by([1.0 / 60.0, 1.0 / 57.0, 1.0 / 90.0, 1.0 / 30.0][k % 4]).unwrap();
+            assert_eq!(live.state(), held, "t = {}", live.t());
+            assert_eq!(live.at_rest_since(), Some(since));
+        }
+        let after: Vec<&HistorySample> = live.history().iter().filter(|h| h.t >= since).collect();
+        assert!(after.len() > 100);
+        assert!(after.iter().all(|h| h.stuck == [true, true] && h.state == held));
+        assert!(live.contact_text().unwrap().ends_with(&format!("since t = {since:.3} s")));
+    }
+
+    #[test]
+    fn stepping_dry_friction_by_wall_time_equals_a_direct_stick_slip_run() {
+        /// The same steps and switches are taken; only the dense output's rounding differs.
+        const SAME_STICK_SLIP: f64 = 1e-9;
+        // The links alone at a constant rate, and the links with the pole on a ramp (corners).
+        for name in ["report-03", "spin-up"] {
+            let s = with_dry_friction(named(name), [0.6, 0.3], OFF_EQUILIBRIUM);
+            let mut live = LiveSim::new(&s).unwrap();
+            run_frames(&mut live, 8.0);
+            let model = live.model().clone();
+            let (y, contact, switches) = if model.has_constant_rate() {
+                let mut run =
+                    StickSlip::new(model, 0.0, s.initial.to_array(), f64::INFINITY, s.spec.solver, &[]).unwrap();
+                let y = run.advance_to(live.t()).unwrap();
+                (y.to_vec(), run.contact(), run.switches().len())
+            } else {
+                let corners = match model.drive() {
+                    PoleDrive::Profile(p) => p.corners(),
+                    _ => Vec::new(),
+                };
+                assert!(!corners.is_empty(), "{name}: a ramp has corners");
+                let system = WithPole(model);
+                let y0 = system.initial(&s.initial);
+                let mut run = StickSlip::new(system, 0.0, y0, f64::INFINITY, s.spec.solver, &corners).unwrap();
+                let y = run.advance_to(live.t()).unwrap();
+                (y.to_vec(), run.contact(), run.switches().len())
+            };
+            assert!(switches > 2, "{name}: the run sticks and slips ({switches} modes)");
+            assert_eq!(live.contact(), Some(contact), "{name}");
+            let p = live.pose();
+            let mut got = p.state.to_array().to_vec();
+            if y.len() == 6 {
+                got.push(p.pole_angle);
+            }
+            for i in 0..got.len() {
+                assert!((got[i] - y[i]).abs() < SAME_STICK_SLIP, "{name}, component {i}: {} vs {}", got[i], y[i]);
+            }
+        }
+    }
+
+    #[test]
+    fn a_dry_friction_change_keeps_the_state_and_picks_the_contact_there() {
+        let s = with_dry_friction(preset(3), [1.5, 0.8], OFF_EQUILIBRIUM);
+        let mut live = LiveSim::new(&s).unwrap();
+        run_frames(&mut live, 0.4);
+        let before = live.state();
+        assert!(before.theta1_dot != 0.0);
+        // Raising μ while it moves keeps the state; a slipping hinge keeps slipping.
+        let mut p = live.params().clone();
+        p.dry_friction.hinge1 = 3.0;
+        live.set_params(p).unwrap();
+        assert_eq!(live.state(), before);
+        assert!(!live.contact().unwrap().is_stuck(0));
+        // Without friction the plain solver takes over, from the same state.
+        let mut p = live.params().clone();
+        p.dry_friction = Default::default();
+        live.set_params(p).unwrap();
+        assert_eq!((live.state(), live.contact()), (before, None));
+        assert_eq!(live.contact_text(), None);
+        run_frames(&mut live, 1.0);
+        assert!(live.history().iter().all(|h| h.stuck == [false, false]));
     }
 
     #[test]

@@ -1,11 +1,12 @@
 //! The 3-D view: the animation's scene ([`rotpend_render::scene::Scene`], built once per frame)
-//! painted with egui, the ghost and a "paused" note added. Drag to orbit, scroll to zoom; while
-//! paused, drag a joint to set the start.
+//! painted with egui, the ghost and a "paused" note added, and with dry friction a ring around
+//! each hinge that sticks. Drag to orbit, scroll to zoom; while paused, drag a joint to set the
+//! start.
 
-use eframe::egui::{self, Pos2};
-use rotpend_core::model::{Point3, State};
+use eframe::egui::{self, Color32, Pos2, Stroke};
+use rotpend_core::model::{Contact, Point3, State};
 use rotpend_render::camera::Camera;
-use rotpend_render::scene::{FrameContent, Overlay, Scene, ViewFrame, ViewSpec};
+use rotpend_render::scene::{FrameContent, Geometry, Overlay, Scene, ViewFrame, ViewSpec};
 
 use crate::action::{Action, Session};
 use crate::simulation::LiveSim;
@@ -20,6 +21,11 @@ const ORBIT_PER_PX: f64 = 0.01;
 const MAX_ELEVATION: f64 = 1.4;
 /// The note shown while paused.
 const PAUSED_NOTE: &str = "paused: drag a joint to set the start";
+/// Colour of the ring around a stuck hinge (hinge 1's stuck shading in the rates plot, opaque).
+pub const STUCK_COLOR: Color32 = Color32::from_rgb(220, 50, 32);
+/// The ring's radius over the joint ball's, and its width, px.
+const STUCK_RING_SCALE: f64 = 1.7;
+const STUCK_RING_WIDTH: f32 = 2.5;
 
 /// Which link a drag is setting.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -61,6 +67,31 @@ fn angle_under_pointer(scene: &Scene, origin: Pos2, pole_angle: f64, s: &State, 
         .map(|k| -std::f64::consts::PI + std::f64::consts::TAU * k as f64 / 720.0)
         .min_by(|a, b| distance(*a).total_cmp(&distance(*b)))
         .unwrap_or(0.0)
+}
+
+/// Screen centre and radius, px, of a ring around each stuck hinge of `contact`: hinge 1 (pole–
+/// link 1) at the top joint, hinge 2 (link 1–link 2) at the middle one; a little wider than the
+/// joint's ball at its depth.
+fn stuck_rings(
+    scene: &Scene,
+    model: &rotpend_core::model::Model,
+    origin: Pos2,
+    pole_angle: f64,
+    s: &State,
+    contact: Contact,
+) -> Vec<(Pos2, f32)> {
+    let pos = scene.view_positions(pole_angle, s);
+    let joint = Geometry::of(model).joint_radius;
+    [pos.hinge1, pos.hinge2]
+        .into_iter()
+        .enumerate()
+        .filter(|(k, _)| contact.is_stuck(*k))
+        .map(|(_, p)| {
+            let depth = scene.camera().project(p).depth;
+            let radius = STUCK_RING_SCALE * scene.camera().scale(joint, depth);
+            (to_screen(origin, scene.camera(), p), radius as f32)
+        })
+        .collect()
 }
 
 impl View3d {
@@ -122,6 +153,19 @@ impl View3d {
             ..FrameContent::new(sim.state(), overlay, &trail)
         };
         crate::paint_egui::paint(&painter, rect.min, rect.width(), &scene.build(&content));
+        if let Some(contact) = sim.contact() {
+            for (centre, radius) in stuck_rings(&scene, sim.model(), rect.min, sim.pole_angle(), &sim.state(), contact)
+            {
+                painter.circle_stroke(centre, radius, Stroke::new(STUCK_RING_WIDTH, STUCK_COLOR));
+                painter.text(
+                    centre + egui::vec2(radius + 3.0, 0.0),
+                    egui::Align2::LEFT_CENTER,
+                    "stuck",
+                    egui::FontId::proportional(12.0),
+                    STUCK_COLOR,
+                );
+            }
+        }
         actions
     }
 

@@ -358,7 +358,16 @@ impl Summary {
         Self {
             program: Program { name: env!("CARGO_PKG_NAME").into(), version: env!("CARGO_PKG_VERSION").into() },
             scenario: scenario.to_file(),
-            integrator: Integrator { method: solver.method.name().into(), rtol, atol, dt },
+            integrator: Integrator {
+                // `auto` says which method it ran.
+                method: match solver.method {
+                    Method::Auto => format!("auto ({})", solver.method.resolve(solver.rtol).name()),
+                    m => m.name().into(),
+                },
+                rtol,
+                atol,
+                dt,
+            },
             statistics: Statistics {
                 steps: report.stats.steps,
                 rejected_steps: report.stats.rejected,

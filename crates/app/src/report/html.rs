@@ -70,6 +70,12 @@ fn damping_text(d: &Damping) -> String {
 
 fn ending(r: &RunRecord) -> String {
     let f = &r.summary.r#final;
+    if let Some(d) = &r.summary.dry_friction
+        && let (Some(t), Some([a, b])) = (d.at_rest_from, d.stuck_at)
+    {
+        // Dry friction holds it where it stopped: not an equilibrium of U.
+        return format!("stuck at rest by dry friction from t = {t:.4} s at ({a:.4}, {b:.4}) rad");
+    }
     match &r.summary.final_equilibrium {
         Some(eq) if eq.at_rest() => {
             format!("at rest on the {} equilibrium ({:.4}, {:.4}) rad", eq.kind.name(), eq.theta1, eq.theta2)
@@ -210,6 +216,16 @@ fn run_section(h: &mut String, r: &RunRecord, page_dir: &Path) {
         ),
         ("g", format!("{} m/s²", p.g)),
         ("damping", damping_text(&p.damping)),
+        (
+            "dry friction",
+            match &sum.dry_friction {
+                Some(d) => format!(
+                    "μ = ({}, {}) N·m in hinges 1, 2; {} stick–slip switches",
+                    p.dry_friction.hinge1, p.dry_friction.hinge2, d.switches
+                ),
+                None => "none".to_string(),
+            },
+        ),
         (
             "start",
             format!(
