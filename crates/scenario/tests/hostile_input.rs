@@ -9,6 +9,7 @@ use std::time::{Duration, Instant};
 
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngSeed};
+use rotpend_scenario::rate_expr::RateExpression;
 use rotpend_scenario::{PRESETS, Source, apply_override, expr, keys, load};
 
 /// Cases per property: enough to reach the odd corners, few enough for a fast CI run.
@@ -66,7 +67,7 @@ fn scenario_text() -> impl Strategy<Value = String> {
 }
 
 /// Longest message a reader may give: errors quote their input briefly (the longest, an
-/// unknown key with no near match, lists all 29 keys: about 700 characters).
+/// unknown key with no near match, lists the tables: about 200 characters).
 const MAX_MESSAGE: usize = 1000;
 
 fn one_line(e: &impl std::fmt::Display) -> bool {
@@ -74,8 +75,32 @@ fn one_line(e: &impl std::fmt::Display) -> bool {
     !text.contains('\n') && text.chars().count() < MAX_MESSAGE
 }
 
+/// Text in the rate grammar's alphabet: `t`, functions, powers, commas.
+fn rate_text() -> impl Strategy<Value = String> {
+    prop_oneof![
+        "[-+*/^(),. 0-9etpi]{0,120}",
+        "((sin|cos|tan|exp|ln|sqrt|abs|tanh|min|max|t|pi|tau|2|0\\.5|[-+*/^(),]) ?){0,40}",
+        "\\PC{0,60}",
+        (1usize..3000).prop_map(|n| format!("{}t{}", "sin(".repeat(n), ")".repeat(n))),
+        (1usize..3000).prop_map(|n| format!("t{}", "^t".repeat(n))),
+    ]
+}
+
 proptest! {
     #![proptest_config(config())]
+
+    #[test]
+    fn rate_expressions_compile_or_say_why_in_one_line(text in rate_text()) {
+        let start = Instant::now();
+        match RateExpression::parse(&text) {
+            Ok(rate) => {
+                // Evaluation never panics (it may be non-finite: resolving checks that).
+                let _ = (rate.rate(0.0), rate.rate(1.5), rate.rate(-2.0));
+            }
+            Err(e) => prop_assert!(one_line(&e), "{e}"),
+        }
+        prop_assert!(start.elapsed() < TIME_LIMIT);
+    }
 
     #[test]
     fn expressions_evaluate_or_say_why(text in expression_text()) {
