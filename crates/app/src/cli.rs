@@ -74,7 +74,7 @@ pub struct ScenarioSource {
     pub file: Option<PathBuf>,
 
     /// A preset: one of the report's scenarios, 1 to 10, or a named example (spin-up, motor,
-    /// free-pole, hub-offset; `rotpend presets` lists them).
+    /// free-pole, hub-offset, dry-friction; `rotpend presets` lists them).
     #[arg(long, value_name = "N|NAME")]
     pub preset: Option<String>,
 
@@ -223,7 +223,7 @@ pub struct RunArgs {
     pub file: Option<PathBuf>,
 
     /// Run the report's scenario N (1 to 10, the report's §7.2 numbering; output out/report-NN) or
-    /// a named example (spin-up, motor, free-pole, hub-offset; output out/NAME).
+    /// a named example (spin-up, motor, free-pole, hub-offset, dry-friction; output out/NAME).
     #[arg(long, value_name = "N|NAME", conflicts_with = "all")]
     pub preset: Option<String>,
 

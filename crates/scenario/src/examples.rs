@@ -1,5 +1,6 @@
-//! Named example rigs beyond the report's ten (PHYSICS §10): a spin-up, a motor, a free pole and
-//! a hub offset, each runnable with `--preset NAME` and printable with `presets --toml NAME`.
+//! Named example rigs beyond the report's ten (PHYSICS §10, §11): a spin-up, a motor, a free
+//! pole, a hub offset and dry friction, each runnable with `--preset NAME` and printable with
+//! `presets --toml NAME`.
 
 /// One named example.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -13,7 +14,7 @@ pub struct Example {
 }
 
 /// Every example, in the order `rotpend presets` lists them.
-pub const EXAMPLES: [Example; 4] = [
+pub const EXAMPLES: [Example; 5] = [
     Example {
         name: "spin-up",
         summary: "scenario 3's rods spun up smoothly from rest to 2π rad/s over 5 s",
@@ -148,6 +149,38 @@ l = 1.0                  # m
 kind = "absolute"
 c1 = 2.0                 # N·m·s/rad
 c2 = 2.0                 # N·m·s/rad
+
+[initial]
+theta1 = "pi/3"          # rad from straight down
+theta2 = "pi/2"          # rad
+
+[simulate]
+t_end = 20.0             # s
+dt_out = 0.01            # s
+"#,
+    },
+    Example {
+        name: "dry-friction",
+        summary: "scenario 3 (Ω = π) with dry friction in the hinges (0.6, 0.4 N·m): it sticks near a tilted equilibrium in finite time",
+        toml: r#"# The report's scenario 3 with Coulomb friction in the hinges: the pendulum comes to rest in
+# finite time, stuck near the tilted equilibrium (−0.686, −0.852) rad, not on it.
+name = "dry-friction"
+
+[model]
+g = 9.81                 # m/s²
+pole_rate = "pi"         # Ω, rad/s
+
+[model.link1]
+m = 1.0                  # kg
+l = 1.0                  # m
+
+[model.link2]
+m = 1.0                  # kg
+l = 1.0                  # m
+
+[model.dry_friction]     # friction torque magnitudes, N·m (static = kinetic)
+hinge1 = 0.6             # pole–link 1 hinge
+hinge2 = 0.4             # link 1–link 2 hinge
 
 [initial]
 theta1 = "pi/3"          # rad from straight down
