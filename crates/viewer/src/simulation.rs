@@ -10,7 +10,7 @@
 
 use std::collections::VecDeque;
 
-use rotpend_core::analysis::end_state::{EndState, Motion, classify_end};
+use rotpend_core::analysis::end_state::{EndState, Motion, classify_end_at};
 use rotpend_core::analysis::equilibria::{Equilibrium, find_all};
 use rotpend_core::model::{Contact, Energies, Model, ModelParams, State, describe_contact};
 use rotpend_core::ode::{SolveError, SolverOptions};
@@ -208,9 +208,9 @@ impl LiveSim {
     }
 
     /// How the pendulum stands now, by the core's end-state classifier (against the rig frozen
-    /// at the current Ω when Ω varies).
+    /// at the current Ω when Ω varies; at fixed L_z for a free pole without torque).
     pub fn end_state(&self) -> EndState {
-        classify_end(&self.frozen, &self.state())
+        classify_end_at(&self.model, &self.state(), self.frozen.pole_rate())
     }
 
     /// How the pendulum stands now, for the status line: at rest on, settling onto, or moving

@@ -1,6 +1,6 @@
 //! `summary.json`: the resolved scenario, the integrator, the statistics and the diagnostics.
 
-use rotpend_core::analysis::end_state::{Motion, classify_end};
+use rotpend_core::analysis::end_state::{Motion, classify_end_at};
 use rotpend_core::analysis::equilibria::EquilibriumKind;
 use rotpend_core::analysis::linear_stability::EquilibriumStart;
 use rotpend_core::model::{Energies, Model, State};
@@ -277,14 +277,7 @@ impl FinalEquilibrium {
 
 /// The relative equilibrium at the end; with a varying Ω, those of the pole's final rate.
 fn final_equilibrium(model: &Model, s: &State, final_rate: f64) -> Option<FinalEquilibrium> {
-    let frozen;
-    let model = if model.has_constant_rate() {
-        model
-    } else {
-        frozen = model.frozen_at(final_rate);
-        &frozen
-    };
-    let end = classify_end(model, s);
+    let end = classify_end_at(model, s, final_rate);
     let near = end.near?;
     Some(FinalEquilibrium {
         motion: end.motion,

@@ -81,6 +81,25 @@ pub fn classify_end(model: &Model, s: &State) -> EndState {
     EndState { motion, max_rate, near: Some(NearEquilibrium { equilibrium, turns, distance }) }
 }
 
+/// The end of a run of `model` with the pole at `final_rate` (rad/s): against `model` itself for
+/// a constant Ω, otherwise against the relative equilibria of that rate held fixed; for a free pole
+/// without torque their kinds are those at fixed L_z
+/// ([`super::equilibria::classify_at_fixed_momentum`]).
+pub fn classify_end_at(model: &Model, s: &State, final_rate: f64) -> EndState {
+    if model.has_constant_rate() {
+        return classify_end(model, s);
+    }
+    let frozen = model.frozen_at(final_rate);
+    let mut end = classify_end(&frozen, s);
+    if let crate::model::PoleDrive::Free { inertia, torque: crate::model::TorqueLaw::None } = model.drive()
+        && let Some(near) = &mut end.near
+    {
+        let eq = &mut near.equilibrium;
+        eq.kind = super::equilibria::classify_at_fixed_momentum(&frozen, eq.theta1, eq.theta2, *inertia);
+    }
+    end
+}
+
 #[cfg(test)]
 mod tests {
     use std::f64::consts::PI;

@@ -64,7 +64,28 @@ pub fn symmetric_eigenvalues(k: [[f64; 2]; 2]) -> [f64; 2] {
 
 /// The kind of the equilibrium at `(theta1, theta2)`.
 pub fn classify(model: &Model, theta1: f64, theta2: f64) -> EquilibriumKind {
-    let [lo, hi] = symmetric_eigenvalues(model.effective_potential_hessian(theta1, theta2));
+    kind_of(model, model.effective_potential_hessian(theta1, theta2))
+}
+
+/// The kind of a relative equilibrium `(theta1, theta2)` of `model`'s rate Ω when the pole turns
+/// freely without torque, with inertia `pole_inertia` (kg·m²): then L_z, not Ω, is fixed, and
+/// stability is that of `U_L = V + L_z²/(2 (Ip + Izz))`, whose Hessian at the equilibrium is
+/// `K + Ω²/(Ip + Izz) ∇Izz ∇Izzᵀ` (PHYSICS §10): a saddle of U may be stable here.
+pub fn classify_at_fixed_momentum(model: &Model, theta1: f64, theta2: f64, pole_inertia: f64) -> EquilibriumKind {
+    let mut k = model.effective_potential_hessian(theta1, theta2);
+    let s = State { theta1, theta2, theta1_dot: 1.0, theta2_dot: 0.0 };
+    let gradient = [model.izz_rate(&s), model.izz_rate(&State { theta1_dot: 0.0, theta2_dot: 1.0, ..s })];
+    let weight = model.pole_rate() * model.pole_rate() / (pole_inertia + model.izz(theta1, theta2));
+    for i in 0..2 {
+        for j in 0..2 {
+            k[i][j] += weight * gradient[i] * gradient[j];
+        }
+    }
+    kind_of(model, k)
+}
+
+fn kind_of(model: &Model, k: [[f64; 2]; 2]) -> EquilibriumKind {
+    let [lo, hi] = symmetric_eigenvalues(k);
     let tol = DEGENERACY_TOLERANCE * model.torque_scale();
     if lo.abs() <= tol || hi.abs() <= tol {
         EquilibriumKind::Degenerate

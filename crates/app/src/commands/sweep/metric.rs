@@ -3,7 +3,7 @@
 use std::ops::ControlFlow;
 
 use anyhow::{Result, anyhow};
-use rotpend_core::analysis::end_state::classify_end;
+use rotpend_core::analysis::end_state::classify_end_at;
 use rotpend_core::analysis::lyapunov::{LyapunovOptions, spectrum};
 use rotpend_core::model::{Model, State, StickSlip, WithPole};
 use rotpend_core::ode::events::{EventFn, first_crossing};
@@ -115,12 +115,7 @@ impl Metric {
                     let y = run.advance_to(t_end)?;
                     (State::from_array(&y), model.prescribed_rate(t_end).0, run.contact().all_stuck())
                 };
-                if stuck {
-                    stuck_state(&end)
-                } else {
-                    let at_end = if model.has_constant_rate() { model } else { model.frozen_at(omega) };
-                    final_state(&at_end, &end)
-                }
+                if stuck { stuck_state(&end) } else { final_state(&model, &end, omega) }
             }
             Metric::FinalState => {
                 let (end, omega) = if free {
@@ -133,8 +128,7 @@ impl Metric {
                     (State::from_array(&y), model.prescribed_rate(t_end).0)
                 };
                 // The end is classified against the relative equilibria at the pole's final rate.
-                let at_end = if model.has_constant_rate() { model } else { model.frozen_at(omega) };
-                final_state(&at_end, &end)
+                final_state(&model, &end, omega)
             }
             Metric::FlipTime => {
                 let found = if free {
@@ -184,8 +178,8 @@ fn stuck_state(f: &State) -> String {
 
 /// The final-state columns: the state, then the equilibrium it is at rest on or settling onto
 /// (the core's end-state classifier), or empty columns and `moving`.
-fn final_state(model: &Model, f: &State) -> String {
-    let end = classify_end(model, f);
+fn final_state(model: &Model, f: &State, final_rate: f64) -> String {
+    let end = classify_end_at(model, f, final_rate);
     let state = format!("{},{},{},{}", f.theta1, f.theta2, f.theta1_dot, f.theta2_dot);
     match end.near {
         Some(near) => {
