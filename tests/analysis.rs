@@ -157,6 +157,42 @@ fn sweeps_do_not_depend_on_threads_and_shards_merge_back() {
 }
 
 #[test]
+fn sweeps_on_simd_lanes_do_not_depend_on_threads_or_shards() {
+    // Vern9 at 1e-8 on the constant-drive rig: final-state runs go on SIMD lanes, in batches.
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let base = [
+        "sweep",
+        "--preset",
+        "3",
+        "--grid",
+        "initial.theta1=-pi:pi:23",
+        "--grid",
+        "initial.theta2=-pi:pi:13",
+        "--metric",
+        "final-state",
+        "--t-end",
+        "4",
+        "--set",
+        "simulate.integrator=auto",
+        "--set",
+        "simulate.rtol=1e-8",
+        "--set",
+        "simulate.atol=1e-8",
+    ];
+    let run = |extra: &[&str]| ok(&rotpend(d, &[&base[..], extra].concat()));
+    run(&["--threads", "1", "--out", "one"]);
+    run(&["--threads", "2", "--out", "two"]);
+    run(&["--shard", "1/3", "--out", "s1"]);
+    run(&["--shard", "2/3", "--out", "s2"]);
+    run(&["--shard", "3/3", "--out", "s3"]);
+    ok(&rotpend(d, &["merge", "s1", "s2", "s3", "--out", "merged"]));
+    assert_eq!(csv(d, "one"), csv(d, "two"));
+    assert_eq!(csv(d, "merged"), csv(d, "one"));
+    assert_eq!(csv(d, "one").lines().count(), 1 + 23 * 13);
+}
+
+#[test]
 fn other_metrics_give_numbers() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();

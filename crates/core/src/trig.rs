@@ -48,6 +48,25 @@ pub fn sin_cos2(a: f64, b: f64) -> ((f64, f64), (f64, f64)) {
     ((sa, ca), (sb, cb))
 }
 
+/// [`sin_cos2`] of `L` pairs of angles at once, lane `j` bit for bit `sin_cos2(a[j], b[j])`:
+/// `(sin a, cos a, sin b, cos b)`. The kernel runs branch-free on all lanes; a lane with an angle
+/// outside the inline range (rare: a trajectory gone non-finite or spun up a million turns) is
+/// then redone by the scalar pair, which sends both of its angles to the standard library.
+#[inline(always)]
+pub(crate) fn sin_cos2_lanes<const L: usize>(a: [f64; L], b: [f64; L]) -> [[f64; L]; 4] {
+    let inline = |v: f64| v.abs() < INLINE_LIMIT;
+    let (mut sa, mut ca) = kernel_lanes(a);
+    let (mut sb, mut cb) = kernel_lanes(b);
+    if !(a.iter().all(|v| inline(*v)) && b.iter().all(|v| inline(*v))) {
+        for j in 0..L {
+            if !(inline(a[j]) && inline(b[j])) {
+                ((sa[j], ca[j]), (sb[j], cb[j])) = sin_cos2(a[j], b[j]);
+            }
+        }
+    }
+    [sa, ca, sb, cb]
+}
+
 /// The kernel on `L` independent lanes, branch-free inside the inline range.
 #[inline(always)]
 fn sin_cos_lanes<const L: usize>(x: [f64; L]) -> ([f64; L], [f64; L]) {
@@ -59,6 +78,12 @@ fn sin_cos_lanes<const L: usize>(x: [f64; L]) -> ([f64; L], [f64; L]) {
         }
         return (s, c);
     }
+    kernel_lanes(x)
+}
+
+/// The inline kernel on `L` lanes, with no range check: valid for |x| < [`INLINE_LIMIT`].
+#[inline(always)]
+fn kernel_lanes<const L: usize>(x: [f64; L]) -> ([f64; L], [f64; L]) {
     let mut s = [0.0; L];
     let mut c = [0.0; L];
     for i in 0..L {
@@ -150,6 +175,19 @@ mod tests {
             let (ra, rb) = (sin_cos(a), sin_cos(b));
             assert!(sa.to_bits() == ra.0.to_bits() && ca.to_bits() == ra.1.to_bits());
             assert!(sb.to_bits() == rb.0.to_bits() && cb.to_bits() == rb.1.to_bits());
+        }
+    }
+
+    #[test]
+    fn many_pairs_equal_one_pair_bit_for_bit() {
+        // Out-of-range and non-finite angles in some lanes only: each lane as the scalar pair.
+        let a = [0.3, 1e5, 1e9, f64::NAN, -2.5, 7.0, 1.6e6, -1e-300];
+        let b = [-2.0, 3.0, 0.1, 1.0, 1e7, f64::INFINITY, 0.5, 4.0];
+        let [sa, ca, sb, cb] = super::sin_cos2_lanes(a, b);
+        for j in 0..8 {
+            let ((ra, rca), (rb, rcb)) = super::sin_cos2(a[j], b[j]);
+            let got = [sa[j], ca[j], sb[j], cb[j]].map(f64::to_bits);
+            assert_eq!(got, [ra, rca, rb, rcb].map(f64::to_bits), "lane {j}");
         }
     }
 

@@ -12,6 +12,7 @@ mod energy;
 mod error;
 mod jacobian;
 mod kinematics;
+mod lanes;
 mod link;
 mod params;
 mod state;

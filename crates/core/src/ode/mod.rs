@@ -8,6 +8,7 @@
 
 pub mod controller;
 pub mod dense;
+pub mod ensemble;
 mod error;
 pub mod events;
 pub mod methods;

@@ -176,6 +176,15 @@ impl<S: OdeSystem<N>, const N: usize> Solver<S, N> {
         self.dense = None;
     }
 
+    /// Where the ensemble's lanes start a trajectory from (before any step): the step-size
+    /// controller, the first step's size and `f(t0, y0)`; `None` for a fixed-step method.
+    pub(crate) fn adaptive_start(&self) -> Option<(StepController, f64, [f64; N])> {
+        match self.rule {
+            StepRule::Adaptive(controller) => Some((controller, self.h_next, self.f)),
+            StepRule::Fixed(_) => None,
+        }
+    }
+
     /// Time of the start of the last accepted step, s.
     pub fn t_prev(&self) -> f64 {
         self.t_prev

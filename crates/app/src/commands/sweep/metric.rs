@@ -6,6 +6,7 @@ use anyhow::{Result, anyhow};
 use rotpend_core::analysis::end_state::classify_end;
 use rotpend_core::analysis::lyapunov::{LyapunovOptions, spectrum};
 use rotpend_core::model::{Model, State, StickSlip, WithPole};
+use rotpend_core::ode::ensemble::LaneSystem;
 use rotpend_core::ode::events::{EventFn, first_crossing};
 use rotpend_core::ode::{OdeSystem, SolveError, Solver};
 use rotpend_scenario::Scenario;
@@ -89,6 +90,20 @@ impl Metric {
             ));
         }
         Ok(())
+    }
+
+    /// The model a grid point's run can be integrated with on SIMD lanes
+    /// ([`rotpend_core::ode::ensemble`]), with [`Metric::final_state_columns`] formatting the
+    /// end: final-state runs of the four-state model with a constant drive and no dry friction.
+    /// The lanes give every run's end state bit for bit, so the columns are [`Metric::evaluate`]'s.
+    pub fn lanes_model(self, s: &Scenario) -> Option<Model> {
+        let model = s.params.validate().ok()?;
+        (self == Metric::FinalState && !model.has_free_pole() && model.has_lanes()).then_some(model)
+    }
+
+    /// The final-state columns of a run of `model` (one of [`Metric::lanes_model`]'s) ending in `y`.
+    pub fn final_state_columns(model: &Model, y: &[f64; 4]) -> String {
+        final_state(model, &State::from_array(y))
     }
 
     /// Runs the scenario and formats its columns (comma-separated, empty where there is none).

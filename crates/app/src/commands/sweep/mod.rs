@@ -12,8 +12,10 @@ pub mod output;
 use std::fmt::Write as _;
 
 use anyhow::{Context, Result, anyhow, bail};
-use indicatif::ParallelProgressIterator;
+use indicatif::{ParallelProgressIterator, ProgressBar};
 use rayon::prelude::*;
+use rotpend_core::model::Model;
+use rotpend_core::ode::ensemble::{Trajectory, solve_ensemble};
 use rotpend_scenario::Scenario;
 
 use super::common::{load, out_dir, parse_set, positive};
@@ -23,20 +25,76 @@ pub use merge::merge;
 use metric::Metric;
 use output::{SweepMeta, write_sweep};
 
-/// The CSV row of grid point `index`: index, axis values, metric columns.
-fn row(base: &Scenario, grid: &Grid, metric: Metric, index: u64) -> Result<String> {
+/// Grid points integrated together on SIMD lanes (a lane that finishes takes the next point of
+/// the batch); rayon spreads the batches over the threads. The rows do not depend on it.
+const LANE_BATCH: usize = 256;
+
+/// Grid point `index`: the start of its CSV row (index and axis values) and its scenario.
+fn point(base: &Scenario, grid: &Grid, index: u64) -> Result<(String, Scenario)> {
     let point = grid.point(index);
     let mut line = index.to_string();
     for (_, v) in &point {
         // Round-trip formatting: the value is exactly the grid value.
         let _ = write!(line, ",{v:?}");
     }
-    let at = || format!("grid point {index} ({})", line.split_once(',').map_or("", |(_, v)| v).replace(',', ", "));
-    let s = base.with_numbers(&point).map_err(|e| anyhow!("{}: {e}", at()))?;
-    let m = metric.evaluate(&s).map_err(|e| anyhow!("{}: {e}", at()))?;
+    let s = base.with_numbers(&point).map_err(|e| anyhow!("{}: {e}", at(index, &line)))?;
+    Ok((line, s))
+}
+
+/// "grid point N (values)" for errors, from the row's start.
+fn at(index: u64, line: &str) -> String {
+    format!("grid point {index} ({})", line.split_once(',').map_or("", |(_, v)| v).replace(',', ", "))
+}
+
+/// The CSV row of grid point `index`: index, axis values, metric columns.
+fn row(base: &Scenario, grid: &Grid, metric: Metric, index: u64) -> Result<String> {
+    let (mut line, s) = point(base, grid, index)?;
+    let m = metric.evaluate(&s).map_err(|e| anyhow!("{}: {e}", at(index, &line)))?;
     line.push(',');
     line.push_str(&m);
     Ok(line)
+}
+
+/// The rows of a batch of grid points, those that run the base's model with its solver options
+/// integrated together on SIMD lanes ([`Metric::lanes_model`]), the others by [`row`]: the same
+/// rows, bit for bit, as [`row`] gives each.
+fn rows_on_lanes(base: &Scenario, grid: &Grid, metric: Metric, model: &Model, batch: &[u64]) -> Result<Vec<String>> {
+    let mut rows = Vec::with_capacity(batch.len());
+    let mut on_lanes = Vec::new();
+    let mut trajectories = Vec::new();
+    for &index in batch {
+        let (line, s) = point(base, grid, index)?;
+        if s.params == base.params && s.spec.solver == base.spec.solver {
+            on_lanes.push((rows.len(), index));
+            trajectories.push(Trajectory { t0: 0.0, y0: s.initial.to_array(), t_end: s.spec.t_end });
+            rows.push(line);
+        } else {
+            rows.push(row(base, grid, metric, index)?);
+        }
+    }
+    for ((slot, index), end) in on_lanes.into_iter().zip(solve_ensemble(model, &trajectories, base.spec.solver)) {
+        let y = end.map_err(|e| anyhow!("{}: {e}", at(index, &rows[slot])))?;
+        rows[slot].push(',');
+        rows[slot].push_str(&Metric::final_state_columns(model, &y));
+    }
+    Ok(rows)
+}
+
+/// Every row, in the order of `indices`: on lanes in batches where the metric and the base's model
+/// allow it, point by point otherwise.
+fn rows(base: &Scenario, grid: &Grid, metric: Metric, indices: &[u64], bar: &ProgressBar) -> Result<Vec<String>> {
+    let Some(model) = metric.lanes_model(base) else {
+        return indices.par_iter().progress_with(bar.clone()).map(|&i| row(base, grid, metric, i)).collect();
+    };
+    let batches: Result<Vec<Vec<String>>> = indices
+        .par_chunks(LANE_BATCH)
+        .map(|batch| {
+            let rows = rows_on_lanes(base, grid, metric, &model, batch);
+            bar.inc(batch.len() as u64);
+            rows
+        })
+        .collect();
+    Ok(batches?.into_iter().flatten().collect())
 }
 
 /// The base scenario (with `--t-end`) and the grid, every corner checked up front so a bad
@@ -74,9 +132,7 @@ pub fn sweep(args: &SweepArgs) -> Result<()> {
         .build()
         .context("cannot start worker threads")?;
     let bar = super::common::progress_bar(indices.len() as u64, "runs", args.out.quiet);
-    let rows: Result<Vec<String>> = pool.install(|| {
-        indices.par_iter().progress_with(bar.clone()).map(|&i| row(&base, &grid, args.metric, i)).collect()
-    });
+    let rows = pool.install(|| rows(&base, &grid, args.metric, &indices, &bar));
     bar.finish_and_clear();
     let rows = rows?;
     let meta = SweepMeta {
@@ -104,4 +160,54 @@ pub fn sweep(args: &SweepArgs) -> Result<()> {
         );
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Preset 3 at the given tolerance with `integrator = "auto"` (Vern9 at 1e-8: on lanes).
+    fn preset3(tol: &str) -> Scenario {
+        let source = rotpend_scenario::Source::preset("3").unwrap_or_else(|e| panic!("{e}"));
+        let set = |k: &str, v: &str| (k.to_string(), v.to_string());
+        let overrides = [
+            set("simulate.integrator", "auto"),
+            set("simulate.rtol", tol),
+            set("simulate.atol", tol),
+            set("simulate.t_end", "6"),
+        ];
+        rotpend_scenario::load(&source, &overrides).unwrap_or_else(|e| panic!("{e}"))
+    }
+
+    fn grid(axes: &[&str]) -> Grid {
+        Grid::new(axes.iter().map(|a| Axis::parse(a).unwrap_or_else(|e| panic!("{e}"))).collect())
+            .unwrap_or_else(|e| panic!("{e}"))
+    }
+
+    /// The rows on lanes are, byte for byte, the rows computed point by point.
+    fn lanes_match_points(base: &Scenario, grid: &Grid, batch: &[u64]) {
+        let metric = Metric::FinalState;
+        let model = metric.lanes_model(base).unwrap_or_else(|| panic!("preset 3 runs on lanes"));
+        let on_lanes = rows_on_lanes(base, grid, metric, &model, batch).unwrap_or_else(|e| panic!("{e}"));
+        for (&i, got) in batch.iter().zip(&on_lanes) {
+            assert_eq!(got, &row(base, grid, metric, i).unwrap_or_else(|e| panic!("{e}")), "point {i}");
+        }
+    }
+
+    #[test]
+    fn final_state_rows_on_lanes_are_the_rows_point_by_point() {
+        let torus = grid(&["initial.theta1=-pi:pi:12", "initial.theta2=-pi:pi:11"]);
+        let all: Vec<u64> = (0..torus.total()).collect();
+        lanes_match_points(&preset3("1e-8"), &torus, &all);
+        // Rates too, a shard's order, and a tolerance where auto runs Vern7 (no lanes).
+        let rates = grid(&["initial.theta1_dot=-6:6:9", "initial.theta2=-3:3:5"]);
+        lanes_match_points(&preset3("1e-7"), &rates, &[44, 3, 17, 0, 9, 30, 31, 2]);
+        lanes_match_points(&preset3("1e-5"), &rates, &[1, 2, 3]);
+        // Points whose model differs from the base's (Ω = 1.5 and 3.5 rad/s, not 2.5) run point
+        // by point, beside those on lanes.
+        let omega = grid(&["model.pole_rate=1.5:3.5:3", "initial.theta1=0:2:3"]);
+        let rate = rotpend_scenario::keys::find_number("model.pole_rate").unwrap_or_else(|e| panic!("{e}"));
+        let base = preset3("1e-8").with_numbers(&[(rate, 2.5)]).unwrap_or_else(|e| panic!("{e}"));
+        lanes_match_points(&base, &omega, &(0..9).collect::<Vec<_>>());
+    }
 }

@@ -1,0 +1,90 @@
+//! Ensemble throughput: `cargo bench --bench ensemble`.
+//!
+//! Preset 3 (Ω = π, no friction) over 20 s at rtol = atol = 1e-8 (`auto`, which runs Vern9 there)
+//! from starts at rest over the whole torus (a 16 × 16 grid of θ1, θ2 in [−π, π)), on one thread:
+//! the scalar solver trajectory by trajectory, then `solve_ensemble` on SIMD lanes (and each lane
+//! width by name). Prints `NAME: VALUE UNIT` lines; the results are checked to be bit for bit
+//! the same first.
+
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+use std::f64::consts::PI;
+use std::hint::black_box;
+use std::time::Instant;
+
+use rotpend_core::model::{Model, ModelParams};
+use rotpend_core::ode::ensemble::{Trajectory, lane_width, solve_ensemble, solve_ensemble_with};
+use rotpend_core::ode::{Method, SolveError, Solver, SolverOptions};
+
+const T_END: f64 = 20.0;
+const TOL: f64 = 1e-8;
+/// Starts per axis of the torus grid.
+const SIDE: usize = 16;
+/// Timed repetitions of each figure (the median is printed).
+const SAMPLES: usize = 5;
+
+type Results = Vec<Result<[f64; 4], SolveError>>;
+
+fn preset3() -> Model {
+    ModelParams { pole_rate: PI, ..ModelParams::default() }.validate().unwrap()
+}
+
+fn options() -> SolverOptions {
+    SolverOptions { method: Method::Auto, rtol: TOL, atol: TOL, ..SolverOptions::default() }
+}
+
+fn torus() -> Vec<Trajectory<4>> {
+    let angle = |i: usize| -PI + 2.0 * PI * i as f64 / SIDE as f64;
+    (0..SIDE * SIDE)
+        .map(|i| Trajectory { t0: 0.0, y0: [angle(i % SIDE), angle(i / SIDE), 0.0, 0.0], t_end: T_END })
+        .collect()
+}
+
+fn scalar(model: &Model, trs: &[Trajectory<4>]) -> Results {
+    trs.iter().map(|tr| Solver::new(model, tr.t0, tr.y0, tr.t_end, options())?.advance_to(tr.t_end)).collect()
+}
+
+/// Trajectories per second (median of [`SAMPLES`] runs) and the last run's results.
+fn throughput(run: impl Fn() -> Results, count: usize) -> (f64, Results) {
+    let mut rates = Vec::new();
+    let mut last = Vec::new();
+    for _ in 0..SAMPLES {
+        let t = Instant::now();
+        last = black_box(run());
+        rates.push(count as f64 / t.elapsed().as_secs_f64());
+    }
+    rates.sort_by(f64::total_cmp);
+    (rates[SAMPLES / 2], last)
+}
+
+fn bits(r: &Results) -> Vec<Option<[u64; 4]>> {
+    r.iter().map(|y| y.as_ref().ok().map(|y| y.map(f64::to_bits))).collect()
+}
+
+fn main() {
+    let (model, trs) = (preset3(), torus());
+    let n = trs.len();
+    let name = "ensemble_preset3_20s_1e-8";
+    println!("# preset 3, 20 s, rtol = atol = 1e-8 ({}), {n} starts at rest over the torus, one thread", {
+        Method::Auto.resolve(TOL).name()
+    });
+    let (scalar_rate, want) = throughput(|| scalar(&model, &trs), n);
+    let (lanes_rate, got) = throughput(|| solve_ensemble(&model, &trs, options()), n);
+    assert_eq!(bits(&got), bits(&want), "the lanes must give the scalar solver's bits");
+    assert!(want.iter().all(|r| r.is_ok()));
+    println!("{name}_scalar: {scalar_rate:.0} traj/s/core");
+    println!("{name}_lanes: {lanes_rate:.0} traj/s/core");
+    println!("{name}_lanes_over_scalar: {:.2} x", lanes_rate / scalar_rate);
+    println!("ensemble_lane_width: {} lanes", lane_width());
+    for (lanes, rate) in [
+        (2, throughput(|| solve_ensemble_with::<_, 4, 2>(&model, &trs, options()), n)),
+        (4, throughput(|| solve_ensemble_with::<_, 4, 4>(&model, &trs, options()), n)),
+        (8, throughput(|| solve_ensemble_with::<_, 4, 8>(&model, &trs, options()), n)),
+    ]
+    .map(|(l, (rate, got))| {
+        assert_eq!(bits(&got), bits(&want));
+        (l, rate)
+    }) {
+        println!("{name}_lanes{lanes}: {rate:.0} traj/s/core");
+    }
+}
