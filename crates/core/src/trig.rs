@@ -57,7 +57,12 @@ pub(crate) fn sin_cos2_lanes<const L: usize>(a: [f64; L], b: [f64; L]) -> [[f64;
     let inline = |v: f64| v.abs() < INLINE_LIMIT;
     let (mut sa, mut ca) = kernel_lanes(a);
     let (mut sb, mut cb) = kernel_lanes(b);
-    if !(a.iter().all(|v| inline(*v)) && b.iter().all(|v| inline(*v))) {
+    // Every lane tested, without short-circuit, so that the test is a vector compare.
+    let mut all_inline = true;
+    for j in 0..L {
+        all_inline &= inline(a[j]) & inline(b[j]);
+    }
+    if !all_inline {
         for j in 0..L {
             if !(inline(a[j]) && inline(b[j])) {
                 ((sa[j], ca[j]), (sb[j], cb[j])) = sin_cos2(a[j], b[j]);
