@@ -16,6 +16,9 @@ use crate::scenario::Scenario;
 /// Most grid points one sweep may have (as `rotpend sweep`).
 const MAX_POINTS: usize = 100_000_000;
 
+/// Grid points integrated together on SIMD lanes (as `rotpend sweep`).
+const LANE_BATCH: usize = 256;
+
 /// Part `k` of `n` of a sweep (or all of it): the values of the grid points it ran.
 #[pyclass(module = "rotpend", frozen)]
 #[derive(Debug, Clone)]
@@ -199,22 +202,34 @@ pub fn sweep(
     let indices: Vec<u64> =
         (0..total as u64).filter(|i| shard.is_none_or(|(k, n)| (*i as usize) % n == k - 1)).collect();
     let pool = rayon::ThreadPoolBuilder::new().num_threads(threads.unwrap_or(0)).build().map_err(failed)?;
-    let values: Result<Vec<Value>, Option<String>> = interruptible(py, |cancel| {
+    // Points in batches on SIMD lanes where the metric and the scenario allow it (the same
+    // values, bit for bit), one by one otherwise; a batch checks for Ctrl-C before it starts.
+    let batch = if metric.lanes_model(&base).is_some() { LANE_BATCH } else { 1 };
+    let values: Result<Vec<Vec<Value>>, Option<String>> = interruptible(py, |cancel| {
         pool.install(|| {
             indices
-                .par_iter()
-                .map(|&i| {
+                .par_chunks(batch)
+                .map(|batch| {
                     if cancel.requested() {
                         return Err(None);
                     }
-                    let p = point(&axes, i);
-                    let s = base.with_numbers(&p).map_err(|e| Some(format!("grid point {i}: {e}")))?;
-                    let columns = metric.evaluate(&s).map_err(|e| Some(format!("grid point {i}: {e:#}")))?;
-                    Ok(value_of(metric, &columns))
+                    let scenarios = batch
+                        .iter()
+                        .map(|&i| base.with_numbers(&point(&axes, i)).map_err(|e| Some(format!("grid point {i}: {e}"))))
+                        .collect::<Result<Vec<_>, _>>()?;
+                    batch
+                        .iter()
+                        .zip(metric.evaluate_batch(&base, &scenarios))
+                        .map(|(i, columns)| {
+                            let columns = columns.map_err(|e| Some(format!("grid point {i}: {e:#}")))?;
+                            Ok(value_of(metric, &columns))
+                        })
+                        .collect()
                 })
                 .collect()
         })
     })?;
+    let values = values.map(|v| v.into_iter().flatten().collect::<Vec<_>>());
     let values = match values {
         Ok(v) => v,
         Err(None) => return Err(failed(anyhow::anyhow!("interrupted"))),

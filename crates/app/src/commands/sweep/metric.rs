@@ -6,7 +6,7 @@ use anyhow::{Result, anyhow};
 use rotpend_core::analysis::end_state::classify_end_at;
 use rotpend_core::analysis::lyapunov::{LyapunovOptions, spectrum};
 use rotpend_core::model::{Model, State, StickSlip, WithPole};
-use rotpend_core::ode::ensemble::LaneSystem;
+use rotpend_core::ode::ensemble::{LaneSystem, Trajectory, solve_ensemble};
 use rotpend_core::ode::events::{EventFn, first_crossing};
 use rotpend_core::ode::{OdeSystem, SolveError, Solver};
 use rotpend_scenario::Scenario;
@@ -101,9 +101,34 @@ impl Metric {
         (self == Metric::FinalState && !model.has_free_pole() && model.has_lanes()).then_some(model)
     }
 
-    /// The final-state columns of a run of `model` (one of [`Metric::lanes_model`]'s) ending in `y`.
-    pub fn final_state_columns(model: &Model, y: &[f64; 4]) -> String {
-        final_state(model, &State::from_array(y))
+    /// The final-state columns of a run of `model` (one of [`Metric::lanes_model`]'s) ending in `y`
+    /// at `t_end`.
+    fn final_state_columns(model: &Model, y: &[f64; 4], t_end: f64) -> String {
+        final_state(model, &State::from_array(y), model.prescribed_rate(t_end).0)
+    }
+
+    /// The columns of every scenario of `batch` (grid points of one sweep over `base`), each
+    /// exactly as [`Metric::evaluate`] gives it: where the metric and `base` allow
+    /// ([`Metric::lanes_model`]), the points that run `base`'s model with its solver options are
+    /// integrated together on SIMD lanes, the others one by one.
+    pub fn evaluate_batch(self, base: &Scenario, batch: &[Scenario]) -> Vec<Result<String>> {
+        let Some(model) = self.lanes_model(base) else {
+            return batch.iter().map(|s| self.evaluate(s)).collect();
+        };
+        let on_lanes = |s: &Scenario| s.params == base.params && s.spec.solver == base.spec.solver;
+        let trajectories: Vec<Trajectory<4>> = batch
+            .iter()
+            .filter(|s| on_lanes(s))
+            .map(|s| Trajectory { t0: 0.0, y0: s.initial.to_array(), t_end: s.spec.t_end })
+            .collect();
+        let mut ends = solve_ensemble(&model, &trajectories, base.spec.solver).into_iter();
+        batch
+            .iter()
+            .map(|s| match on_lanes(s).then(|| ends.next()).flatten() {
+                Some(end) => end.map(|y| Self::final_state_columns(&model, &y, s.spec.t_end)).map_err(|e| anyhow!(e)),
+                None => self.evaluate(s),
+            })
+            .collect()
     }
 
     /// Runs the scenario and formats its columns (comma-separated, empty where there is none).

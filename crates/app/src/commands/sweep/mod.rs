@@ -12,10 +12,8 @@ pub mod output;
 use std::fmt::Write as _;
 
 use anyhow::{Context, Result, anyhow, bail};
-use indicatif::{ParallelProgressIterator, ProgressBar};
+use indicatif::ProgressBar;
 use rayon::prelude::*;
-use rotpend_core::model::Model;
-use rotpend_core::ode::ensemble::{Trajectory, solve_ensemble};
 use rotpend_scenario::Scenario;
 
 use super::common::{load, out_dir, parse_set, positive};
@@ -46,7 +44,8 @@ fn at(index: u64, line: &str) -> String {
     format!("grid point {index} ({})", line.split_once(',').map_or("", |(_, v)| v).replace(',', ", "))
 }
 
-/// The CSV row of grid point `index`: index, axis values, metric columns.
+/// The CSV row of grid point `index`, point by point: index, axis values, metric columns.
+#[cfg(test)]
 fn row(base: &Scenario, grid: &Grid, metric: Metric, index: u64) -> Result<String> {
     let (mut line, s) = point(base, grid, index)?;
     let m = metric.evaluate(&s).map_err(|e| anyhow!("{}: {e}", at(index, &line)))?;
@@ -55,41 +54,27 @@ fn row(base: &Scenario, grid: &Grid, metric: Metric, index: u64) -> Result<Strin
     Ok(line)
 }
 
-/// The rows of a batch of grid points, those that run the base's model with its solver options
-/// integrated together on SIMD lanes ([`Metric::lanes_model`]), the others by [`row`]: the same
-/// rows, bit for bit, as [`row`] gives each.
-fn rows_on_lanes(base: &Scenario, grid: &Grid, metric: Metric, model: &Model, batch: &[u64]) -> Result<Vec<String>> {
-    let mut rows = Vec::with_capacity(batch.len());
-    let mut on_lanes = Vec::new();
-    let mut trajectories = Vec::new();
-    for &index in batch {
-        let (line, s) = point(base, grid, index)?;
-        if s.params == base.params && s.spec.solver == base.spec.solver {
-            on_lanes.push((rows.len(), index));
-            trajectories.push(Trajectory { t0: 0.0, y0: s.initial.to_array(), t_end: s.spec.t_end });
-            rows.push(line);
-        } else {
-            rows.push(row(base, grid, metric, index)?);
-        }
-    }
-    for ((slot, index), end) in on_lanes.into_iter().zip(solve_ensemble(model, &trajectories, base.spec.solver)) {
-        let y = end.map_err(|e| anyhow!("{}: {e}", at(index, &rows[slot])))?;
-        rows[slot].push(',');
-        rows[slot].push_str(&Metric::final_state_columns(model, &y));
-    }
-    Ok(rows)
-}
-
-/// Every row, in the order of `indices`: on lanes in batches where the metric and the base's model
-/// allow it, point by point otherwise.
+/// Every row, in the order of `indices`: in batches of [`LANE_BATCH`] points where the metric and
+/// the base run on SIMD lanes ([`Metric::evaluate_batch`]), point by point otherwise.
 fn rows(base: &Scenario, grid: &Grid, metric: Metric, indices: &[u64], bar: &ProgressBar) -> Result<Vec<String>> {
-    let Some(model) = metric.lanes_model(base) else {
-        return indices.par_iter().progress_with(bar.clone()).map(|&i| row(base, grid, metric, i)).collect();
-    };
+    let batch = if metric.lanes_model(base).is_some() { LANE_BATCH } else { 1 };
     let batches: Result<Vec<Vec<String>>> = indices
-        .par_chunks(LANE_BATCH)
+        .par_chunks(batch)
         .map(|batch| {
-            let rows = rows_on_lanes(base, grid, metric, &model, batch);
+            let points = batch.iter().map(|&i| point(base, grid, i)).collect::<Result<Vec<_>>>()?;
+            let scenarios: Vec<Scenario> = points.iter().map(|(_, s)| s.clone()).collect();
+            let columns = metric.evaluate_batch(base, &scenarios);
+            let rows = points
+                .into_iter()
+                .zip(batch)
+                .zip(columns)
+                .map(|(((mut line, _), &index), m)| {
+                    let m = m.map_err(|e| anyhow!("{}: {e}", at(index, &line)))?;
+                    line.push(',');
+                    line.push_str(&m);
+                    Ok(line)
+                })
+                .collect();
             bar.inc(batch.len() as u64);
             rows
         })
@@ -187,8 +172,9 @@ mod tests {
     /// The rows on lanes are, byte for byte, the rows computed point by point.
     fn lanes_match_points(base: &Scenario, grid: &Grid, batch: &[u64]) {
         let metric = Metric::FinalState;
-        let model = metric.lanes_model(base).unwrap_or_else(|| panic!("preset 3 runs on lanes"));
-        let on_lanes = rows_on_lanes(base, grid, metric, &model, batch).unwrap_or_else(|e| panic!("{e}"));
+        assert!(metric.lanes_model(base).is_some(), "preset 3 runs on lanes");
+        let on_lanes = rows(base, grid, metric, batch, &ProgressBar::hidden()).unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(on_lanes.len(), batch.len());
         for (&i, got) in batch.iter().zip(&on_lanes) {
             assert_eq!(got, &row(base, grid, metric, i).unwrap_or_else(|e| panic!("{e}")), "point {i}");
         }

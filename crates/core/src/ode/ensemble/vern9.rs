@@ -192,15 +192,12 @@ fn trial<S: LaneSystem<N>, const N: usize, const L: usize>(
     let mut k: LaneStages<N, L> = [[Lanes::splat(0.0); N]; STAGES];
     k[0] = *f;
     // `run_stages` without the closing stage: stages 1 … 15, then the solution from row 16.
-    // Written out stage by stage, so that each row's zero weights are skipped at compile time.
-    macro_rules! stages {
-        ($($i:literal)*) => {$(
-            let y_stage = combine(y, h, &TABLEAU.a[$i], &k);
-            k[$i] = sys.rhs_lanes(&y_stage);
-        )*};
+    // A loop, not the stages written out: unrolled, the 15 stages × lane widths × instruction
+    // sets took the compiler over 15 minutes per crate that uses the ensemble.
+    for i in 1..STAGES - 1 {
+        let y_stage = combine(y, h, &TABLEAU.a[i], &k);
+        k[i] = sys.rhs_lanes(&y_stage);
     }
-    stages!(1 2 3 4 5 6 7 8 9 10 11 12 13 14 15);
-    const _: () = assert!(STAGES == 17, "the stages written out above are Vern9's");
     let y_new = combine(y, h, &TABLEAU.a[STAGES - 1], &k);
     let err = rms_error(h, y, &y_new, &k, rtol, atol);
     let f_new = sys.rhs_lanes(&y_new);
