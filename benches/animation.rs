@@ -1,11 +1,14 @@
 //! Speed of the animation pipeline: `cargo bench --bench animation`.
 //!
 //! Renders preset 3 (2 s, 61 frames at 30 fps) at 640×640 into a GIF, the whole pipeline:
-//! dense sampling, the 3-D scene, the palette, frame differencing and LZW encoding. The target
-//! is at least 60 frames per second on a 2-core machine.
+//! dense sampling, the 3-D scene, the palette, frame differencing and LZW encoding (target: at
+//! least 60 frames per second on a 2-core machine); then times `rotpend run --all` (the ten
+//! presets with plots and GIFs, the release binary) into a temporary folder. Prints
+//! `NAME: VALUE UNIT` lines.
 
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
+use std::process::Command;
 use std::time::Instant;
 
 use rotpend_render::scene::ViewFrame;
@@ -31,9 +34,22 @@ fn main() {
             frames += render(view);
         }
         let secs = t.elapsed().as_secs_f64();
-        println!("{view:?} view, 640x640 GIF: {:.0} frames/s ({frames} frames in {secs:.2} s)", frames as f64 / secs);
+        let name = format!("{view:?}").to_lowercase();
+        println!("gif_640px_{name}_view: {:.0} frames/s ({frames} frames in {secs:.2} s)", frames as f64 / secs);
     }
+    let best = (0..2).map(|_| run_all_secs()).fold(f64::INFINITY, f64::min);
+    println!("run_all_with_gifs_wall: {best:.1} s (best of 2; ten 20 s runs, 6010 frames)");
     divan::main();
+}
+
+/// Wall time of `rotpend run --all --quiet` into a fresh folder, s.
+fn run_all_secs() -> f64 {
+    let dir = tempfile::tempdir().unwrap();
+    let t = Instant::now();
+    let status =
+        Command::new(env!("CARGO_BIN_EXE_rotpend")).args(["run", "--all", "--quiet", "--out"]).arg(dir.path()).status();
+    assert!(status.unwrap().success(), "rotpend run --all failed");
+    t.elapsed().as_secs_f64()
 }
 
 /// The whole pipeline for 61 frames, world view.

@@ -7,6 +7,8 @@
 //!   the overlay) built once as a [`primitive::DisplayList`] of screen-space primitives;
 //! - [`paint_skia`]: the tiny-skia painter of that list, for the animation's frames (the desktop
 //!   viewer has an egui painter of the same list);
+//! - [`pixel_box`]: boxes of pixels, for what a frame changes;
+//! - [`lzw`]: GIF's LZW compression with a dense table;
 //! - [`text`], [`palette`], [`video`]: the bundled font, the GIF palette, and the animation
 //!   writers (GIF with a fixed palette, MP4 through ffmpeg).
 //!
@@ -29,8 +31,10 @@
 //! ```
 
 pub mod camera;
+pub mod lzw;
 pub mod paint_skia;
 pub mod palette;
+pub mod pixel_box;
 pub mod primitive;
 pub mod scene;
 pub mod text;

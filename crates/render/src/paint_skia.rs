@@ -1,5 +1,11 @@
 //! The tiny-skia painter: a [`DisplayList`] into an RGBA pixmap, for the GIF and MP4 frames.
 //! [`SceneRenderer`] puts the scene and this painter together for one run.
+//!
+//! Frame after frame on a [`Canvas`], the painter restores only the pixels the previous frame's
+//! foreground covered (from the kept backdrop) and says which pixels may have changed, so that
+//! the animation quantizes and compares those alone.
+
+use std::sync::atomic::{AtomicU64, Ordering};
 
 use rotpend_core::model::{Model, Point3, Positions, State};
 use tiny_skia::{
@@ -8,6 +14,7 @@ use tiny_skia::{
 };
 
 use crate::camera::Camera;
+use crate::pixel_box::{PixelBox, PixelBoxes, bounds};
 use crate::primitive::{DisplayList, Fill, Primitive, Pt, Rgba, Stop, TextBlock, pixel_rect};
 use crate::scene::{FrameContent, Overlay, Scene, ViewSpec};
 use crate::text::TextRenderer;
@@ -70,14 +77,43 @@ fn round_stroke(width: f32) -> Stroke {
     Stroke { width, line_cap: tiny_skia::LineCap::Round, line_join: tiny_skia::LineJoin::Round, ..Stroke::default() }
 }
 
+/// A picture painted frame after frame by one [`SkiaPainter`], with a record of what it holds.
+pub struct Canvas {
+    pixmap: Pixmap,
+    painted: Option<Painted>,
+}
+
+/// What a canvas holds: the kept backdrop `layer` with a foreground within `foreground`.
+#[derive(Debug, Clone, PartialEq)]
+struct Painted {
+    layer: u64,
+    foreground: PixelBoxes,
+}
+
+impl Canvas {
+    /// A transparent canvas of `width` × `height` px (`None` for a zero size).
+    pub fn new(width: u32, height: u32) -> Option<Self> {
+        Some(Self { pixmap: Pixmap::new(width, height)?, painted: None })
+    }
+
+    /// The pixels of the last frame painted.
+    pub fn pixmap(&self) -> &Pixmap {
+        &self.pixmap
+    }
+}
+
+/// Identities of kept backdrops, unique in the process (a canvas records which one it holds).
+static NEXT_LAYER: AtomicU64 = AtomicU64::new(1);
+
 /// Paints display lists; keeps the last backdrop painted, for frames whose backdrop is the same
 /// (the world view's sky and floor do not move).
 #[derive(Default)]
 pub struct SkiaPainter {
     /// Glyphs of the last text size used.
     text: Option<(f32, TextRenderer)>,
-    /// The last backdrop painted, and its pixels once it was painted twice in a row.
-    backdrop: Option<(Vec<Primitive>, Option<Pixmap>)>,
+    /// The last backdrop painted, and its pixels (with their identity) once it was painted twice
+    /// in a row.
+    backdrop: Option<(Vec<Primitive>, Option<(u64, Pixmap)>)>,
 }
 
 impl SkiaPainter {
@@ -98,10 +134,45 @@ impl SkiaPainter {
 
     /// Paints `list` over the whole of `pixmap`.
     pub fn paint(&mut self, pixmap: &mut Pixmap, list: &DisplayList) {
+        self.paint_over(pixmap, None, list);
+    }
+
+    /// Paints `list` on `canvas`, whatever it held, and returns the pixels that may differ from
+    /// what it held (every pixel outside them is unchanged): with the backdrop kept, the previous
+    /// frame's foreground and this one's.
+    pub fn paint_canvas(&mut self, canvas: &mut Canvas, list: &DisplayList) -> PixelBoxes {
+        let before = canvas.painted.take();
+        let (changed, painted) = self.paint_over(&mut canvas.pixmap, before, list);
+        canvas.painted = painted;
+        changed
+    }
+
+    /// Paints `list` over `pixmap`, which holds `before` (or anything, when `None`): the pixels
+    /// that may have changed, and what the pixmap holds now.
+    fn paint_over(
+        &mut self,
+        pixmap: &mut Pixmap,
+        before: Option<Painted>,
+        list: &DisplayList,
+    ) -> (PixelBoxes, Option<Painted>) {
+        let full = PixelBoxes::full(pixmap.width(), pixmap.height());
         let same = self.backdrop.as_ref().is_some_and(|(b, _)| b.as_slice() == list.backdrop());
-        match self.backdrop.as_mut() {
-            Some((_, Some(layer))) if same && layer.data().len() == pixmap.data().len() => {
-                pixmap.data_mut().copy_from_slice(layer.data());
+        let (changed, layer) = match self.backdrop.as_mut() {
+            Some((_, Some((id, layer)))) if same && layer.data().len() == pixmap.data().len() => {
+                match before {
+                    // Only the previous foreground differs from the backdrop.
+                    Some(b) if b.layer == *id => {
+                        let stride = pixmap.width() as usize;
+                        for row in b.foreground.boxes().iter().flat_map(|area| area.rows(stride, 4)) {
+                            pixmap.data_mut()[row.clone()].copy_from_slice(&layer.data()[row]);
+                        }
+                        (b.foreground, Some(*id))
+                    }
+                    _ => {
+                        pixmap.data_mut().copy_from_slice(layer.data());
+                        (full, Some(*id))
+                    }
+                }
             }
             _ => {
                 for p in list.backdrop() {
@@ -109,17 +180,29 @@ impl SkiaPainter {
                 }
                 // Keep the pixels once the backdrop repeats: a moving one (the pole view) is
                 // never copied.
-                let layer = same.then(|| pixmap.clone());
+                let layer = same.then(|| (NEXT_LAYER.fetch_add(1, Ordering::Relaxed), pixmap.clone()));
+                let id = layer.as_ref().map(|(id, _)| *id);
                 self.backdrop = Some((list.backdrop().to_vec(), layer));
+                (full, id)
             }
-        }
+        };
+        let mut foreground = PixelBoxes::default();
         for p in list.foreground() {
-            self.primitive(pixmap, p);
+            foreground.add(self.primitive(pixmap, p));
         }
+        let mut changed = changed;
+        changed.add_all(&foreground);
+        (changed, layer.map(|layer| Painted { layer, foreground }))
     }
 
-    fn primitive(&mut self, pixmap: &mut Pixmap, p: &Primitive) {
+    /// Paints one primitive; returns the pixels it may have touched.
+    fn primitive(&mut self, pixmap: &mut Pixmap, p: &Primitive) -> PixelBox {
         let id = Transform::identity();
+        let (w, h) = (pixmap.width(), pixmap.height());
+        // Antialiasing reaches a pixel beyond a shape's edge; two are allowed.
+        let covering = |points: &mut dyn Iterator<Item = (f32, f32)>, reach: f32| {
+            bounds(points).map_or(PixelBox::EMPTY, |(min, max)| PixelBox::covering(min, max, reach + 2.0, w, h))
+        };
         match p {
             Primitive::Polygon { points, fill } => {
                 if let Some(rect) = pixel_rect(points).and_then(|(a, b)| Rect::from_ltrb(a.x, a.y, b.x, b.y)) {
@@ -128,16 +211,23 @@ impl SkiaPainter {
                 } else if let Some(path) = polyline(points, true) {
                     pixmap.fill_path(&path, &paint_of(fill), FillRule::Winding, id, None);
                 }
+                covering(&mut points.iter().map(|p| (p.x, p.y)), 0.0)
             }
             Primitive::Disc { centre, radius, fill } => {
                 if let Some(path) = PathBuilder::from_circle(centre.x, centre.y, *radius) {
                     pixmap.fill_path(&path, &paint_of(fill), FillRule::Winding, id, None);
                 }
+                covering(
+                    &mut [(centre.x - radius, centre.y - radius), (centre.x + radius, centre.y + radius)].into_iter(),
+                    0.0,
+                )
             }
             Primitive::Polyline { points, width, color: c } => {
                 if let Some(path) = polyline(points, false) {
                     pixmap.stroke_path(&path, &paint_of(&Fill::Solid(*c)), &round_stroke(*width), id, None);
                 }
+                // Round caps and joins reach half the width from the points.
+                covering(&mut points.iter().map(|p| (p.x, p.y)), 0.5 * width)
             }
             Primitive::Segments { segments, width, color: c } => {
                 let mut pb = PathBuilder::new();
@@ -149,17 +239,21 @@ impl SkiaPainter {
                     let stroke = Stroke { width: *width, ..Stroke::default() };
                     pixmap.stroke_path(&path, &paint_of(&Fill::Solid(*c)), &stroke, id, None);
                 }
+                // Flat ends of separate segments reach half the width across them.
+                covering(&mut segments.iter().flatten().map(|p| (p.x, p.y)), 0.5 * width)
             }
             Primitive::Text(block) => self.text_block(pixmap, block),
         }
     }
 
-    /// Text in the bundled font.
-    fn text_block(&mut self, pixmap: &mut Pixmap, block: &TextBlock) {
+    /// Text in the bundled font; returns the pixels it may have touched.
+    fn text_block(&mut self, pixmap: &mut Pixmap, block: &TextBlock) -> PixelBox {
+        let (w, h) = (pixmap.width(), pixmap.height());
         let text = self.text(block.size_px);
         let lh = text.line_height();
         let width = block.lines.iter().map(|l| text.width(l)).fold(0.0f32, f32::max);
         let layout = block.layout(pixmap.width() as f32, lh, width);
+        let mut touched = PixelBox::EMPTY;
         if let Some(backing) = block.backing
             && let Some(rect) = Rect::from_xywh(
                 layout.backing_min.x,
@@ -169,11 +263,14 @@ impl SkiaPainter {
             )
         {
             pixmap.fill_rect(rect, &paint_of(&Fill::Solid(backing)), Transform::identity(), None);
+            touched = PixelBox::covering((rect.left(), rect.top()), (rect.right(), rect.bottom()), 2.0, w, h);
         }
         let ink = [block.color[0], block.color[1], block.color[2]];
         for (i, line) in block.lines.iter().enumerate() {
-            text.draw(pixmap, line, layout.origin.x, layout.origin.y + lh * i as f32, ink);
+            let glyphs = text.draw(pixmap, line, layout.origin.x, layout.origin.y + lh * i as f32, ink);
+            touched = touched.union(glyphs);
         }
+        touched
     }
 }
 
@@ -199,6 +296,15 @@ impl SceneRenderer {
         &self.scene
     }
 
+    /// A canvas of the frame's size, for [`SceneRenderer::render_canvas`].
+    pub fn new_canvas(&self) -> Canvas {
+        let view = self.scene.view();
+        match Canvas::new(view.width, view.height) {
+            Some(c) => c,
+            None => unreachable!("the size was validated to be non-zero"),
+        }
+    }
+
     /// A pixmap of the frame's size.
     pub fn new_pixmap(&self) -> Pixmap {
         let view = self.scene.view();
@@ -218,6 +324,13 @@ impl SceneRenderer {
     pub fn render(&mut self, pixmap: &mut Pixmap, s: &State, overlay: Overlay, trail: &[Point3]) {
         let list = self.scene.build(&FrameContent::new(*s, overlay, trail));
         self.painter.paint(pixmap, &list);
+    }
+
+    /// [`SceneRenderer::render`] on a canvas: returns the pixels that may differ from what the
+    /// canvas held (see [`SkiaPainter::paint_canvas`]).
+    pub fn render_canvas(&mut self, canvas: &mut Canvas, s: &State, overlay: Overlay, trail: &[Point3]) -> PixelBoxes {
+        let list = self.scene.build(&FrameContent::new(*s, overlay, trail));
+        self.painter.paint_canvas(canvas, &list)
     }
 }
 
@@ -303,5 +416,46 @@ mod tests {
         let mut q = cold.new_pixmap();
         cold.render(&mut q, &s, Overlay::constant_rate(&m, 0.3, &s), &[]);
         assert!(p.data() == q.data());
+    }
+
+    /// A canvas painted frame after frame (only the changed pixels restored) holds exactly the
+    /// frame painted afresh, and every pixel outside the box it reports is unchanged.
+    fn canvas_frames_are_fresh_frames(frame: ViewFrame) {
+        let m = model(2.0);
+        let view = spec(frame, 15.0);
+        let mut warm = SceneRenderer::new(m.clone(), view, "test");
+        let mut canvas = warm.new_canvas();
+        let mut trail = Vec::new();
+        let mut restored_part = false;
+        for k in 0..24 {
+            let t = 0.09 * k as f64;
+            // A swing that goes round, with the trail and the text changing.
+            let s = State { theta1: 3.0 * (1.3 * t).sin(), theta2: 2.0 * t, ..State::default() };
+            trail.push(warm.view_positions(2.0 * t, &s).tip);
+            let before = canvas.pixmap().clone();
+            let changed = warm.render_canvas(&mut canvas, &s, Overlay::constant_rate(&m, t, &s), &trail);
+            let mut cold = SceneRenderer::new(m.clone(), view, "test");
+            let mut fresh = cold.new_pixmap();
+            cold.render(&mut fresh, &s, Overlay::constant_rate(&m, t, &s), &trail);
+            assert!(canvas.pixmap().data() == fresh.data(), "frame {k}");
+            let (w, h) = (view.width, view.height);
+            restored_part |= changed != PixelBoxes::full(w, h);
+            for y in 0..h {
+                for x in 0..w {
+                    let i = 4 * (y * w + x) as usize;
+                    if !changed.contains(x, y) {
+                        assert_eq!(before.data()[i..i + 4], fresh.data()[i..i + 4], "frame {k}: ({x}, {y}) changed");
+                    }
+                }
+            }
+        }
+        // The world view's backdrop is kept, so its frames change in part only.
+        assert_eq!(restored_part, frame == ViewFrame::World);
+    }
+
+    #[test]
+    fn canvas_frames_are_fresh_frames_in_both_views() {
+        canvas_frames_are_fresh_frames(ViewFrame::World);
+        canvas_frames_are_fresh_frames(ViewFrame::Pole);
     }
 }

@@ -3,6 +3,8 @@
 
 use tiny_skia::Pixmap;
 
+use crate::pixel_box::PixelBoxes;
+
 /// Palette index reserved for pixels that did not change since the previous frame.
 pub const TRANSPARENT: u8 = 255;
 
@@ -72,5 +74,21 @@ impl Quantizer {
     pub fn indices(&self, pixmap: &Pixmap, out: &mut Vec<u8>) {
         out.clear();
         out.extend(pixmap.data().chunks_exact(4).map(|p| self.lut[key(p[0], p[1], p[2])]));
+    }
+
+    /// Updates `out`, the palette indices of an earlier picture of the same size, to those of
+    /// `pixmap` where `area` says pixels may have changed (all of them when `out` is of another
+    /// size).
+    pub fn update_indices(&self, pixmap: &Pixmap, area: &PixelBoxes, out: &mut Vec<u8>) {
+        if out.len() != pixmap.data().len() / 4 {
+            return self.indices(pixmap, out);
+        }
+        let stride = pixmap.width() as usize;
+        let rows = area.boxes().iter().flat_map(|b| b.rows(stride, 1).zip(b.rows(stride, 4)));
+        for (row, rgba) in rows {
+            for (i, p) in out[row].iter_mut().zip(pixmap.data()[rgba].chunks_exact(4)) {
+                *i = self.lut[key(p[0], p[1], p[2])];
+            }
+        }
     }
 }

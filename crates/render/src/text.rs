@@ -5,6 +5,8 @@ use std::collections::HashMap;
 use ab_glyph::{Font, FontRef, PxScale, ScaleFont, point};
 use tiny_skia::Pixmap;
 
+use crate::pixel_box::PixelBox;
+
 /// DejaVu Sans (see `assets/fonts/DejaVu-LICENSE.txt`), for the frames and the plots.
 pub const FONT: &[u8] = include_bytes!("../assets/fonts/DejaVuSans.ttf");
 
@@ -73,13 +75,26 @@ impl TextRenderer {
         text.chars().map(|c| self.glyph(c).advance).sum()
     }
 
-    /// Draws `text` with its top-left corner at `(x, y)` in an opaque colour.
-    pub fn draw(&mut self, pixmap: &mut Pixmap, text: &str, x: f32, y: f32, rgb: [u8; 3]) {
+    /// Draws `text` with its top-left corner at `(x, y)` in an opaque colour; returns the pixels
+    /// its glyphs cover.
+    pub fn draw(&mut self, pixmap: &mut Pixmap, text: &str, x: f32, y: f32, rgb: [u8; 3]) -> PixelBox {
         let (w, h) = (pixmap.width() as i32, pixmap.height() as i32);
+        let mut touched = PixelBox::EMPTY;
         let mut pen = x;
         for c in text.chars() {
             let (gx, gy) = (pen.round() as i32, y.round() as i32);
             let g = self.glyph(c);
+            let clamp = |v: i32, limit: i32| v.clamp(0, limit) as u32;
+            let (left, top) = (gx + g.left, gy + g.top);
+            let glyph = PixelBox {
+                x0: clamp(left, w),
+                y0: clamp(top, h),
+                x1: clamp(left + g.width as i32, w),
+                y1: clamp(top + g.height as i32, h),
+            };
+            if !glyph.is_empty() {
+                touched = touched.union(glyph);
+            }
             let data = pixmap.data_mut();
             for row in 0..g.height {
                 let py = gy + g.top + row as i32;
@@ -101,5 +116,6 @@ impl TextRenderer {
             }
             pen += g.advance;
         }
+        touched
     }
 }

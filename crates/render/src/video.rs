@@ -14,8 +14,10 @@ use serde::{Deserialize, Serialize};
 
 use rotpend_scenario::Scenario;
 
-use crate::paint_skia::SceneRenderer;
+use crate::lzw::LzwEncoder;
+use crate::paint_skia::{Canvas, SceneRenderer};
 use crate::palette::{Quantizer, TRANSPARENT};
+use crate::pixel_box::{PixelBox, PixelBoxes};
 use crate::scene::{Overlay, ViewFrame, ViewSpec, key_colors};
 
 /// Which files an animation is written to.
@@ -281,13 +283,27 @@ impl<'a> Frames<'a> {
         ((self.samples.poses.len() - 1) / self.samples.substeps + 1) as u64
     }
 
-    /// Draws frame `k` into `pixmap`.
-    fn draw(&mut self, pixmap: &mut tiny_skia::Pixmap, k: u64) {
+    /// The sample of frame `k`, its state and its overlay.
+    fn content(&self, k: u64) -> (usize, State, Overlay) {
         let j = k as usize * self.samples.substeps;
         let p = &self.samples.poses[j];
         let jacobi = self.model.has_constant_rate().then(|| self.model.energies(&p.state).jacobi);
-        let overlay = Overlay { t: p.t, pole_angle: p.pole_angle, pole_rate: p.pole_rate, jacobi };
-        self.renderer.render(pixmap, &p.state, overlay, &self.tips[j.saturating_sub(self.trail_samples)..=j]);
+        (j, p.state, Overlay { t: p.t, pole_angle: p.pole_angle, pole_rate: p.pole_rate, jacobi })
+    }
+
+    /// Draws frame `k` into `pixmap`.
+    fn draw(&mut self, pixmap: &mut tiny_skia::Pixmap, k: u64) {
+        let (j, state, overlay) = self.content(k);
+        let trail = &self.tips[j.saturating_sub(self.trail_samples)..=j];
+        self.renderer.render(pixmap, &state, overlay, trail);
+    }
+
+    /// Draws frame `k` on `canvas` (which holds an earlier frame, or nothing): the pixels that
+    /// may have changed.
+    fn draw_next(&mut self, canvas: &mut Canvas, k: u64) -> PixelBoxes {
+        let (j, state, overlay) = self.content(k);
+        let trail = &self.tips[j.saturating_sub(self.trail_samples)..=j];
+        self.renderer.render_canvas(canvas, &state, overlay, trail)
     }
 
     /// One palette for the whole animation, from frames spread over it.
@@ -329,16 +345,17 @@ fn encode(
         None => None,
     };
 
-    let mut pixmap = frames.renderer.new_pixmap();
+    let mut canvas = frames.renderer.new_canvas();
     let mut indices = Vec::new();
     for k in 0..frames.count() {
-        frames.draw(&mut pixmap, k);
+        // Only the pixels that may have changed are quantized and compared.
+        let changed = frames.draw_next(&mut canvas, k);
         if let Some((g, q)) = gif.as_mut() {
-            q.indices(&pixmap, &mut indices);
-            g.write(&indices, opts.gif_delay(k))?;
+            q.update_indices(canvas.pixmap(), &changed, &mut indices);
+            g.write(&indices, &changed, opts.gif_delay(k))?;
         }
         if let Some(m) = mp4.as_mut() {
-            m.write(pixmap.data())?;
+            m.write(canvas.pixmap().data())?;
         }
         progress(1);
     }
@@ -372,6 +389,8 @@ struct GifOut {
     height: u16,
     previous: Vec<u8>,
     patch: Vec<u8>,
+    lzw: LzwEncoder,
+    compressed: Vec<u8>,
 }
 
 impl GifOut {
@@ -382,55 +401,53 @@ impl GifOut {
         let mut encoder = gif::Encoder::new(BufWriter::with_capacity(1 << 20, file), width, height, palette)
             .map_err(|e| anyhow!("{name}: {e}"))?;
         encoder.set_repeat(gif::Repeat::Infinite).map_err(|e| anyhow!("{name}: {e}"))?;
-        Ok(Self { name, encoder, width, height, previous: Vec::new(), patch: Vec::new() })
+        let (previous, patch, compressed) = (Vec::new(), Vec::new(), Vec::new());
+        Ok(Self { name, encoder, width, height, previous, patch, lzw: LzwEncoder::new(), compressed })
     }
 
-    fn write(&mut self, indices: &[u8], delay: u16) -> Result<()> {
-        let (w, h) = (self.width as usize, self.height as usize);
+    /// Writes the frame of palette `indices`, which differ from the previous frame's only
+    /// within `changed`: as the box of the pixels that differ, unchanged ones transparent.
+    fn write(&mut self, indices: &[u8], changed: &PixelBoxes, delay: u16) -> Result<()> {
+        let w = self.width as usize;
+        self.compressed.clear();
         let frame = if self.previous.len() != indices.len() {
+            self.previous.clear();
+            self.previous.extend_from_slice(indices);
+            self.lzw.encode(indices, &mut self.compressed);
             gif::Frame {
                 width: self.width,
                 height: self.height,
-                buffer: Cow::Borrowed(indices),
+                buffer: Cow::Borrowed(&self.compressed),
                 delay,
                 ..gif::Frame::default()
             }
         } else {
-            // Bounding box of the change.
-            let (mut x0, mut y0, mut x1, mut y1) = (w, h, 0, 0);
-            for y in 0..h {
-                let (row, prev) = (&indices[y * w..(y + 1) * w], &self.previous[y * w..(y + 1) * w]);
-                if let Some(first) = row.iter().zip(prev).position(|(a, b)| a != b) {
-                    let last = w - 1 - row.iter().rev().zip(prev.iter().rev()).position(|(a, b)| a != b).unwrap_or(0);
-                    (x0, x1, y0, y1) = (x0.min(first), x1.max(last), y0.min(y), y);
-                }
-            }
-            if x0 > x1 {
-                (x0, x1, y0, y1) = (0, 0, 0, 0);
-            }
+            let differ = changed.boxes().iter().filter_map(|b| difference(indices, &self.previous, w, *b));
+            let (x0, y0, x1, y1) =
+                differ.reduce(|a, b| (a.0.min(b.0), a.1.min(b.1), a.2.max(b.2), a.3.max(b.3))).unwrap_or((0, 0, 1, 1));
             self.patch.clear();
-            for y in y0..=y1 {
-                for x in x0..=x1 {
-                    let (a, b) = (indices[y * w + x], self.previous[y * w + x]);
-                    self.patch.push(if a == b { TRANSPARENT } else { a });
-                }
+            for y in y0..y1 {
+                let row = y * w + x0..y * w + x1;
+                let (now, before) = (&indices[row.clone()], &self.previous[row]);
+                self.patch.extend(now.iter().zip(before).map(|(&a, &b)| if a == b { TRANSPARENT } else { a }));
             }
+            for row in changed.boxes().iter().flat_map(|b| b.rows(w, 1)) {
+                self.previous[row.clone()].copy_from_slice(&indices[row]);
+            }
+            self.lzw.encode(&self.patch, &mut self.compressed);
             gif::Frame {
                 left: x0 as u16,
                 top: y0 as u16,
-                width: (x1 - x0 + 1) as u16,
-                height: (y1 - y0 + 1) as u16,
-                buffer: Cow::Borrowed(&self.patch),
+                width: (x1 - x0) as u16,
+                height: (y1 - y0) as u16,
+                buffer: Cow::Borrowed(&self.compressed),
                 transparent: Some(TRANSPARENT),
                 dispose: gif::DisposalMethod::Keep,
                 delay,
                 ..gif::Frame::default()
             }
         };
-        self.encoder.write_frame(&frame).map_err(|e| anyhow!("{}: cannot write: {e}", self.name))?;
-        self.previous.clear();
-        self.previous.extend_from_slice(indices);
-        Ok(())
+        self.encoder.write_lzw_pre_encoded_frame(&frame).map_err(|e| anyhow!("{}: cannot write: {e}", self.name))
     }
 
     fn finish(self) -> Result<()> {
@@ -438,6 +455,27 @@ impl GifOut {
         let mut writer = self.encoder.into_inner().map_err(|e| anyhow!("{name}: cannot write: {e}"))?;
         writer.flush().with_context(|| format!("{name}: cannot write"))
     }
+}
+
+/// The box `(x0, y0, x1, y1)` (half-open) of the pixels where `now` and `before` (rows of
+/// `width`) differ, looked for within `within`; `None` when none does.
+fn difference(now: &[u8], before: &[u8], width: usize, within: PixelBox) -> Option<(usize, usize, usize, usize)> {
+    let mut found: Option<(usize, usize, usize, usize)> = None;
+    for (y, row) in (within.y0 as usize..).zip(within.rows(width, 1)) {
+        let (a, b) = (&now[row.clone()], &before[row]);
+        // Most rows are unchanged: one slice comparison each.
+        if a == b {
+            continue;
+        }
+        let first = a.iter().zip(b).position(|(p, q)| p != q).unwrap_or(0);
+        let last = a.len() - a.iter().rev().zip(b.iter().rev()).position(|(p, q)| p != q).unwrap_or(0);
+        let (x0, x1) = (within.x0 as usize + first, within.x0 as usize + last);
+        found = Some(match found {
+            None => (x0, y, x1, y + 1),
+            Some((fx0, fy0, fx1, _)) => (fx0.min(x0), fy0, fx1.max(x1), y + 1),
+        });
+    }
+    found
 }
 
 struct Mp4Out {
@@ -500,6 +538,57 @@ mod tests {
     #![allow(clippy::unwrap_used)]
     use super::*;
     use rotpend_scenario::{Preset, Source, load};
+
+    #[test]
+    fn the_difference_is_the_box_of_the_pixels_that_differ() {
+        let (w, h) = (7, 5);
+        let before = vec![3u8; w * h];
+        let mut now = before.clone();
+        let all = PixelBox::full(w as u32, h as u32);
+        assert_eq!(difference(&now, &before, w, all), None);
+        now[w + 2] = 9;
+        now[3 * w + 5] = 1;
+        assert_eq!(difference(&now, &before, w, all), Some((2, 1, 6, 4)));
+        assert_eq!(difference(&now, &before, w, PixelBox { x0: 0, y0: 2, x1: 7, y1: 5 }), Some((5, 3, 6, 4)));
+    }
+
+    /// Decoded, the GIF's frames are the frames drawn afresh, pixel for pixel through the
+    /// palette (the frames are written as changed boxes with transparent unchanged pixels).
+    #[test]
+    fn a_gif_decodes_to_the_frames_drawn_afresh() {
+        let mut s = load(&Source::Preset(Preset::get(3).unwrap()), &[]).unwrap();
+        s.spec.t_end = 0.5;
+        let model = s.params.validate().unwrap();
+        let opts = VideoOptions { width: 96, height: 80, ..VideoOptions::default() };
+        let dir = std::env::temp_dir().join(format!("rotpend-gif-frames-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let info = render(&model, &s, &dir, &opts, &|_| {}).unwrap();
+        let samples = sample(&model, &s, &opts).unwrap();
+        let mut frames = Frames::new(&model, &s.name, &samples, &opts);
+        let quantizer = frames.palette();
+        let mut decoder = gif::DecodeOptions::new();
+        decoder.set_color_output(gif::ColorOutput::Indexed);
+        let mut d = decoder.read_info(File::open(dir.join("animation.gif")).unwrap()).unwrap();
+        let (w, h) = (opts.width as usize, opts.height as usize);
+        let mut screen = vec![0u8; w * h];
+        let (mut fresh, mut want) = (frames.renderer.new_pixmap(), Vec::new());
+        for k in 0..info.frames {
+            let f = d.read_next_frame().unwrap().unwrap();
+            for y in 0..f.height as usize {
+                for x in 0..f.width as usize {
+                    let v = f.buffer[y * f.width as usize + x];
+                    if Some(v) != f.transparent {
+                        screen[(f.top as usize + y) * w + f.left as usize + x] = v;
+                    }
+                }
+            }
+            frames.draw(&mut fresh, k);
+            quantizer.indices(&fresh, &mut want);
+            assert!(screen == want, "frame {k}");
+        }
+        assert!(d.read_next_frame().unwrap().is_none());
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
 
     #[test]
     fn recorded_frames_become_a_gif_with_one_frame_each() {

@@ -5,6 +5,7 @@ use std::time::Instant;
 
 use anyhow::{Context, Result, anyhow, bail};
 use indicatif::ProgressBar;
+use rayon::prelude::*;
 use rotpend_core::analysis::linear_stability::equilibrium_start;
 use rotpend_core::simulate::{RunError, simulate};
 
@@ -101,15 +102,18 @@ fn run_all(args: &RunArgs, overrides: &[(String, String)], video: &VideoOptions)
     let scenarios =
         PRESETS.iter().map(|p| scenario::load(&Source::Preset(p), overrides)).collect::<Result<Vec<_>, _>>()?;
     let bar = super::common::progress_bar(scenarios.iter().map(|s| frames_of(s, video)).sum(), "frames", args.quiet);
+    // The runs side by side, on every core (each writes its own folder, staged); the lines and
+    // the page keep the presets' order, and the first failure is the one reported.
+    let outcomes: Vec<Result<RunOutcome>> =
+        scenarios.par_iter().map(|s| run_one(s, &root.join(&s.name), args.quiet, video, &bar)).collect();
+    bar.finish_and_clear();
     let mut lines = Vec::new();
     let mut dirs = Vec::new();
-    for s in &scenarios {
-        bar.set_message(s.name.clone());
-        let outcome = run_one(s, &root.join(&s.name), args.quiet, video, &bar)?;
+    for (s, outcome) in scenarios.iter().zip(outcomes) {
+        let outcome = outcome?;
         lines.push(one_line(s, &outcome));
         dirs.push(outcome.dir);
     }
-    bar.finish_and_clear();
     let records = dirs.iter().map(|d| RunRecord::load(d)).collect::<Result<Vec<_>>>()?;
     let page = write_page(&records, &root)?;
     if !args.quiet {
