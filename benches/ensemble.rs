@@ -13,7 +13,7 @@ use std::hint::black_box;
 use std::time::Instant;
 
 use rotpend_core::model::{Model, ModelParams};
-use rotpend_core::ode::ensemble::{Trajectory, lane_width, solve_ensemble, solve_ensemble_with};
+use rotpend_core::ode::ensemble::{Trajectory, lane_width, lane_widths, solve_ensemble, solve_ensemble_with};
 use rotpend_core::ode::{Method, SolveError, Solver, SolverOptions};
 
 const T_END: f64 = 20.0;
@@ -76,15 +76,9 @@ fn main() {
     println!("{name}_lanes: {lanes_rate:.0} traj/s/core");
     println!("{name}_lanes_over_scalar: {:.2} x", lanes_rate / scalar_rate);
     println!("ensemble_lane_width: {} lanes", lane_width());
-    for (lanes, rate) in [
-        (2, throughput(|| solve_ensemble_with::<_, 4, 2>(&model, &trs, options()), n)),
-        (4, throughput(|| solve_ensemble_with::<_, 4, 4>(&model, &trs, options()), n)),
-        (8, throughput(|| solve_ensemble_with::<_, 4, 8>(&model, &trs, options()), n)),
-    ]
-    .map(|(l, (rate, got))| {
+    for lanes in lane_widths() {
+        let (rate, got) = throughput(|| solve_ensemble_with(&model, &trs, options(), lanes).unwrap(), n);
         assert_eq!(bits(&got), bits(&want));
-        (l, rate)
-    }) {
         println!("{name}_lanes{lanes}: {rate:.0} traj/s/core");
     }
 }

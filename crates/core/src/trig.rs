@@ -48,28 +48,80 @@ pub fn sin_cos2(a: f64, b: f64) -> ((f64, f64), (f64, f64)) {
     ((sa, ca), (sb, cb))
 }
 
-/// [`sin_cos2`] of `L` pairs of angles at once, lane `j` bit for bit `sin_cos2(a[j], b[j])`:
-/// `(sin a, cos a, sin b, cos b)`. The kernel runs branch-free on all lanes; a lane with an angle
-/// outside the inline range (rare: a trajectory gone non-finite or spun up a million turns) is
-/// then redone by the scalar pair, which sends both of its angles to the standard library.
+/// [`sin_cos2`] of a register of pairs of angles at once, lane `j` bit for bit
+/// `sin_cos2(a[j], b[j])`: `(sin a, cos a, sin b, cos b)`. The kernel runs branch-free on all
+/// lanes in the instruction set `S`; a lane with an angle outside the inline range (rare: a
+/// trajectory gone non-finite or spun up a million turns) is then redone by the scalar pair,
+/// which sends both of its angles to the standard library.
 #[inline(always)]
-pub(crate) fn sin_cos2_lanes<const L: usize>(a: [f64; L], b: [f64; L]) -> [[f64; L]; 4] {
-    let inline = |v: f64| v.abs() < INLINE_LIMIT;
-    let (mut sa, mut ca) = kernel_lanes(a);
-    let (mut sb, mut cb) = kernel_lanes(b);
-    // Every lane tested, without short-circuit, so that the test is a vector compare.
-    let mut all_inline = true;
-    for j in 0..L {
-        all_inline &= inline(a[j]) & inline(b[j]);
+pub(crate) fn sin_cos2_simd<S: pulp::Simd>(simd: S, a: S::f64s, b: S::f64s) -> [S::f64s; 4] {
+    let (sa, ca) = kernel_simd(simd, a);
+    let (sb, cb) = kernel_simd(simd, b);
+    let limit = simd.splat_f64s(INLINE_LIMIT);
+    let inline =
+        simd.and_m64s(simd.less_than_f64s(simd.abs_f64s(a), limit), simd.less_than_f64s(simd.abs_f64s(b), limit));
+    if simd.first_true_m64s(simd.not_m64s(inline)) >= S::F64_LANES {
+        return [sa, ca, sb, cb];
     }
-    if !all_inline {
-        for j in 0..L {
-            if !(inline(a[j]) && inline(b[j])) {
-                ((sa[j], ca[j]), (sb[j], cb[j])) = sin_cos2(a[j], b[j]);
-            }
+    let lanes = S::F64_LANES;
+    let mut out = [[0.0; MAX_LANES]; 6];
+    for (slot, v) in out.iter_mut().zip([sa, ca, sb, cb, a, b]) {
+        simd.partial_store_f64s(&mut slot[..lanes], v);
+    }
+    for j in 0..lanes {
+        let (x, y) = (out[4][j], out[5][j]);
+        if !(x.abs() < INLINE_LIMIT && y.abs() < INLINE_LIMIT) {
+            ((out[0][j], out[1][j]), (out[2][j], out[3][j])) = sin_cos2(x, y);
         }
     }
-    [sa, ca, sb, cb]
+    let load = |x: &[f64; MAX_LANES]| simd.partial_load_f64s(&x[..lanes]);
+    [load(&out[0]), load(&out[1]), load(&out[2]), load(&out[3])]
+}
+
+/// The most lanes of a register (see `ode::ensemble::MAX_LANES`).
+const MAX_LANES: usize = 8;
+
+/// [`kernel_lanes`] in the instruction set `S`, operation for operation (valid for
+/// |x| < [`INLINE_LIMIT`]).
+#[inline(always)]
+fn kernel_simd<S: pulp::Simd>(simd: S, x: S::f64s) -> (S::f64s, S::f64s) {
+    let k = |c: f64| simd.splat_f64s(c);
+    let add = |a, b| simd.add_f64s(a, b);
+    let sub = |a, b| simd.sub_f64s(a, b);
+    let mul = |a, b| simd.mul_f64s(a, b);
+    let shifted = add(mul(x, k(INV_PIO2)), k(ROUNDER));
+    let n = sub(shifted, k(ROUNDER));
+    let q = simd.transmute_u64s_f64s(shifted);
+    let r = sub(x, mul(n, k(PIO2_1)));
+    let w = mul(n, k(PIO2_2));
+    let r2 = sub(r, w);
+    let w2 = sub(mul(n, k(PIO2_2T)), sub(sub(r, r2), w));
+    let y0 = sub(r2, w2);
+    let y1 = sub(sub(r2, y0), w2);
+
+    let z = mul(y0, y0);
+    let zz = mul(z, z);
+    let rs = add(add(k(S2), mul(z, add(k(S3), mul(z, k(S4))))), mul(mul(z, zz), add(k(S5), mul(z, k(S6)))));
+    let v = mul(z, y0);
+    let sin = sub(y0, sub(sub(mul(z, sub(mul(k(0.5), y1), mul(v, rs))), y1), mul(v, k(S1))));
+    let rc = add(
+        mul(z, add(k(C1), mul(z, add(k(C2), mul(z, k(C3)))))),
+        mul(mul(zz, zz), add(k(C4), mul(z, add(k(C5), mul(z, k(C6)))))),
+    );
+    let hz = mul(k(0.5), z);
+    let one_minus = sub(k(1.0), hz);
+    let cos = add(one_minus, add(sub(sub(k(1.0), one_minus), hz), sub(mul(z, rc), mul(y0, y1))));
+
+    // Quadrant q = n mod 4: (sin, cos) → (s, c), (c, −s), (−s, −c), (−c, s): a select on bit 0,
+    // the sign bit flipped on bit 1 of q (sin) and of q + 1 (cos).
+    let bit = |m: u64, v: S::u64s| simd.equal_u64s(simd.and_u64s(v, simd.splat_u64s(m)), simd.splat_u64s(m));
+    let sign = |m| simd.select_f64s(m, k(-0.0), k(0.0));
+    let swap = bit(1, q);
+    let a = simd.select_f64s(swap, cos, sin);
+    let b = simd.select_f64s(swap, sin, cos);
+    let s = simd.xor_f64s(a, sign(bit(2, q)));
+    let c = simd.xor_f64s(b, sign(bit(2, simd.add_u64s(q, simd.splat_u64s(1)))));
+    (s, c)
 }
 
 /// The kernel on `L` independent lanes, branch-free inside the inline range.
@@ -183,16 +235,38 @@ mod tests {
         }
     }
 
+    /// `sin_cos2_simd` in `simd`'s registers, over `a` and `b` a register at a time.
+    fn on_registers<S: pulp::Simd>(simd: S, a: &[f64; 8], b: &[f64; 8]) -> [[f64; 8]; 4] {
+        let lanes = S::F64_LANES;
+        let mut out = [[0.0; 8]; 4];
+        for start in (0..8).step_by(lanes) {
+            let load = |x: &[f64; 8]| S::as_simd_f64s(&x[start..start + lanes]).0[0];
+            let got = super::sin_cos2_simd(simd, load(a), load(b));
+            for (o, v) in out.iter_mut().zip(got) {
+                S::as_mut_simd_f64s(&mut o[start..start + lanes]).0[0] = v;
+            }
+        }
+        out
+    }
+
     #[test]
     fn many_pairs_equal_one_pair_bit_for_bit() {
         // Out-of-range and non-finite angles in some lanes only: each lane as the scalar pair.
         let a = [0.3, 1e5, 1e9, f64::NAN, -2.5, 7.0, 1.6e6, -1e-300];
         let b = [-2.0, 3.0, 0.1, 1.0, 1e7, f64::INFINITY, 0.5, 4.0];
-        let [sa, ca, sb, cb] = super::sin_cos2_lanes(a, b);
-        for j in 0..8 {
-            let ((ra, rca), (rb, rcb)) = super::sin_cos2(a[j], b[j]);
-            let got = [sa[j], ca[j], sb[j], cb[j]].map(f64::to_bits);
-            assert_eq!(got, [ra, rca, rb, rcb].map(f64::to_bits), "lane {j}");
+        let mut runs = vec![on_registers(pulp::Scalar::new(), &a, &b)];
+        #[cfg(target_arch = "x86_64")]
+        {
+            runs.extend(pulp::x86::V3::try_new().map(|v3| on_registers(pulp::x86::V3_128b(v3), &a, &b)));
+            runs.extend(pulp::x86::V3::try_new().map(|v3| on_registers(v3, &a, &b)));
+            runs.extend(pulp::x86::V4::try_new().map(|v4| on_registers(v4, &a, &b)));
+        }
+        for [sa, ca, sb, cb] in runs {
+            for j in 0..8 {
+                let ((ra, rca), (rb, rcb)) = super::sin_cos2(a[j], b[j]);
+                let got = [sa[j], ca[j], sb[j], cb[j]].map(f64::to_bits);
+                assert_eq!(got, [ra, rca, rb, rcb].map(f64::to_bits), "lane {j}");
+            }
         }
     }
 

@@ -3,7 +3,7 @@
 use std::f64::consts::PI;
 
 use rotpend_core::model::{Damping, Model, ModelParams};
-use rotpend_core::ode::ensemble::{Trajectory, lane_width, solve_ensemble, solve_ensemble_with};
+use rotpend_core::ode::ensemble::{Trajectory, lane_width, lane_widths, solve_ensemble, solve_ensemble_with};
 use rotpend_core::ode::{Method, SolveError, Solver, SolverOptions};
 
 /// Random starts over the whole torus with rates up to ±4 rad/s, and end times of 0 to 6 s
@@ -34,19 +34,20 @@ fn bits(r: &Result<[f64; 4], SolveError>) -> Result<[u64; 4], String> {
     r.as_ref().map(|y| y.map(f64::to_bits)).map_err(|e| e.to_string())
 }
 
-/// Every lane count gives, trajectory by trajectory, the scalar solver's bits (or its error).
+/// Every lane count this CPU has gives, trajectory by trajectory, the scalar solver's bits (or
+/// its error).
 fn check(model: &Model, options: SolverOptions, count: usize) {
     let trs = trajectories(count);
     let want: Vec<_> = trs.iter().map(|tr| bits(&scalar(model, tr, options))).collect();
-    let runs = [
-        solve_ensemble_with::<_, 4, 1>(model, &trs, options),
-        solve_ensemble_with::<_, 4, 2>(model, &trs, options),
-        solve_ensemble_with::<_, 4, 3>(model, &trs, options),
-        solve_ensemble_with::<_, 4, 4>(model, &trs, options),
-        solve_ensemble_with::<_, 4, 8>(model, &trs, options),
-        solve_ensemble(model, &trs, options),
-    ];
-    for (run, lanes) in runs.iter().zip(["1", "2", "3", "4", "8", "auto"]) {
+    let mut runs: Vec<_> = lane_widths()
+        .into_iter()
+        .map(|lanes| {
+            let run = solve_ensemble_with(model, &trs, options, lanes);
+            (lanes.to_string(), run.unwrap_or_else(|| panic!("lane_widths lists {lanes}")))
+        })
+        .collect();
+    runs.push(("auto".to_string(), solve_ensemble(model, &trs, options)));
+    for (lanes, run) in &runs {
         let got: Vec<_> = run.iter().map(bits).collect();
         for (i, (g, w)) in got.iter().zip(&want).enumerate() {
             assert_eq!(g, w, "{lanes} lanes, trajectory {i}: {:?}", trs[i]);
@@ -70,7 +71,8 @@ fn options(tol: f64) -> SolverOptions {
 fn lanes_give_the_scalar_solvers_bits_for_every_lane_count() {
     check(&preset3(), options(1e-8), 120);
     check(&preset3(), SolverOptions { method: Method::Auto, ..options(1e-6) }, 60);
-    assert!([4, 8].contains(&lane_width()));
+    assert!([1, 2, 4, 8].contains(&lane_width()));
+    assert!(lane_widths().contains(&lane_width()) && solve_ensemble_with(&preset3(), &[], options(1e-8), 3).is_none());
 }
 
 #[test]

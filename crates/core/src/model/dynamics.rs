@@ -4,9 +4,9 @@ use super::{ExtendedState, ModelParams, PoleDrive, State};
 use crate::ode::OdeSystem;
 use crate::trig::sin_cos2;
 
-/// The arithmetic the equations of motion need: `f64`, and the dual numbers of the exact
-/// Jacobian.
-pub(crate) trait Scalar:
+/// The arithmetic the equations of motion are written in: `f64`, the dual numbers of the exact
+/// Jacobian, and SIMD lanes (`ode::ensemble::Lanes`).
+pub(crate) trait Arithmetic:
     Copy
     + std::ops::Add<Output = Self>
     + std::ops::Sub<Output = Self>
@@ -14,6 +14,21 @@ pub(crate) trait Scalar:
     + std::ops::Div<Output = Self>
     + std::ops::Neg<Output = Self>
 {
+}
+
+impl<T> Arithmetic for T where
+    T: Copy
+        + std::ops::Add<Output = T>
+        + std::ops::Sub<Output = T>
+        + std::ops::Mul<Output = T>
+        + std::ops::Div<Output = T>
+        + std::ops::Neg<Output = T>
+{
+}
+
+/// A number type whose constants need nothing but their value (`f64`, dual numbers); lanes
+/// make theirs with the instruction set's token, through the formulas' `_in` forms.
+pub(crate) trait Scalar: Arithmetic {
     /// A constant (a parameter of the model).
     fn constant(x: f64) -> Self;
 }
@@ -191,7 +206,19 @@ impl Model {
     /// `Q = −D θ̇` in any number type (see [`Model::accelerations`]).
     #[inline(always)]
     pub(crate) fn friction_formula<T: Scalar>(&self, theta1_dot: T, theta2_dot: T) -> [T; 2] {
-        let d = self.d.map(|row| row.map(T::constant));
+        self.friction_formula_in(T::constant, theta1_dot, theta2_dot)
+    }
+
+    /// [`Model::friction_formula`] with the constants made by `k`.
+    #[inline(always)]
+    pub(crate) fn friction_formula_in<T: Arithmetic>(
+        &self,
+        k: impl Fn(f64) -> T + Copy,
+        theta1_dot: T,
+        theta2_dot: T,
+    ) -> [T; 2] {
+        // Written out rather than with `map`, which is not always inlined into SIMD code.
+        let d = [[k(self.d[0][0]), k(self.d[0][1])], [k(self.d[1][0]), k(self.d[1][1])]];
         [-(d[0][0] * theta1_dot + d[0][1] * theta2_dot), -(d[1][0] * theta1_dot + d[1][1] * theta2_dot)]
     }
 
@@ -240,9 +267,21 @@ impl Model {
         theta2_dot: T,
         omega2: T,
     ) -> [T; 2] {
-        let k = T::constant;
+        self.acceleration_formula_in(T::constant, trig, theta1_dot, theta2_dot, omega2)
+    }
+
+    /// [`Model::acceleration_formula`] with the constants made by `k` (the same arithmetic).
+    #[inline(always)]
+    pub(crate) fn acceleration_formula_in<T: Arithmetic>(
+        &self,
+        k: impl Fn(f64) -> T + Copy,
+        trig: [T; 4],
+        theta1_dot: T,
+        theta2_dot: T,
+        omega2: T,
+    ) -> [T; 2] {
         let (i1, i2) = (k(self.i1), k(self.i2));
-        let (m12, [r1, r2]) = self.force_formula(trig, theta1_dot, theta2_dot, omega2);
+        let (m12, [r1, r2]) = self.force_formula_in(k, trig, theta1_dot, theta2_dot, omega2);
         let inv_det = k(1.0) / (i1 * i2 - m12 * m12);
         [(i2 * r1 - m12 * r2) * inv_det, (i1 * r2 - m12 * r1) * inv_det]
     }
@@ -253,17 +292,29 @@ impl Model {
     #[inline(always)]
     pub(crate) fn force_formula<T: Scalar>(
         &self,
+        trig: [T; 4],
+        theta1_dot: T,
+        theta2_dot: T,
+        omega2: T,
+    ) -> (T, [T; 2]) {
+        self.force_formula_in(T::constant, trig, theta1_dot, theta2_dot, omega2)
+    }
+
+    /// [`Model::force_formula`] with the constants made by `k`.
+    #[inline(always)]
+    pub(crate) fn force_formula_in<T: Arithmetic>(
+        &self,
+        k: impl Fn(f64) -> T + Copy,
         [s1, c1, s2, c2]: [T; 4],
         theta1_dot: T,
         theta2_dot: T,
         omega2: T,
     ) -> (T, [T; 2]) {
-        let k = T::constant;
         let (i1, i2, b, g1, g2) = (k(self.i1), k(self.i2), k(self.b), k(self.g1), k(self.g2));
         let (a1, a2) = (k(self.a1), k(self.a2));
         let cos_d = c1 * c2 + s1 * s2;
         let sin_d = s1 * c2 - c1 * s2;
-        let [q1, q2] = self.friction_formula(theta1_dot, theta2_dot);
+        let [q1, q2] = self.friction_formula_in(k, theta1_dot, theta2_dot);
         let [mut spin1, mut spin2] = [(i1 - a1) * s1 * c1 + b * c1 * s2, (i2 - a2) * s2 * c2 + b * s1 * c2];
         if self.has_offset {
             spin1 = spin1 + k(self.r1) * c1;

@@ -2,16 +2,8 @@
 //! [`Model::acceleration_formula`] as the scalar right-hand side, evaluated on [`Lanes`].
 
 use super::Model;
-use super::dynamics::Scalar;
 use crate::ode::ensemble::{LaneSystem, Lanes};
-use crate::trig::sin_cos2_lanes;
-
-impl<const L: usize> Scalar for Lanes<L> {
-    #[inline(always)]
-    fn constant(x: f64) -> Self {
-        Lanes::splat(x)
-    }
-}
+use crate::trig::sin_cos2_simd;
 
 /// The four-state model on lanes, for a constant drive without dry friction (the report's rig
 /// and the sweep's hot path): lane by lane exactly [`Model`]'s `OdeSystem::rhs`, whose sines and
@@ -23,10 +15,13 @@ impl LaneSystem<4> for Model {
     }
 
     #[inline(always)]
-    fn rhs_lanes<const L: usize>(&self, y: &[Lanes<L>; 4]) -> [Lanes<L>; 4] {
-        let [s1, c1, s2, c2] = sin_cos2_lanes(y[0].0, y[1].0);
-        let trig = [Lanes(s1), Lanes(c1), Lanes(s2), Lanes(c2)];
-        let [a1, a2] = self.acceleration_formula(trig, y[2], y[3], Lanes::splat(self.omega2));
+    fn rhs_lanes<S: pulp::Simd>(&self, y: &[Lanes<S>; 4]) -> [Lanes<S>; 4] {
+        let simd = y[0].simd();
+        let [s1, c1, s2, c2] = sin_cos2_simd(simd, y[0].vector(), y[1].vector());
+        let lanes = |v| Lanes::from_vector(simd, v);
+        let trig = [lanes(s1), lanes(c1), lanes(s2), lanes(c2)];
+        let k = |x| Lanes::splat(simd, x);
+        let [a1, a2] = self.acceleration_formula_in(k, trig, y[2], y[3], k(self.omega2));
         [y[2], y[3], a1, a2]
     }
 }

@@ -1,8 +1,9 @@
 //! Many trajectories of one system at once, in SIMD lanes.
 //!
 //! A sweep integrates thousands of trajectories of the same system from different starts.
-//! [`solve_ensemble`] runs `L` of them side by side, one per lane of a [`Lanes`] vector
-//! (`L` = 8 with AVX-512, 4 otherwise; chosen at run time for the CPU, see [`lane_width`]):
+//! [`solve_ensemble`] runs several of them side by side, one per lane of a [`Lanes`] register
+//! (8 with AVX-512, 4 with AVX2; the instruction set is chosen at run time for the CPU, see
+//! [`lane_width`]):
 //! the stages and the right-hand side are computed for all lanes at once, while each lane keeps
 //! its own step size, error, accept/reject, end time and step budget. A lane that finishes takes
 //! the next trajectory of the list.
@@ -19,7 +20,7 @@
 mod lanes;
 mod vern9;
 
-pub use lanes::Lanes;
+pub use lanes::{Lanes, MAX_LANES};
 
 use super::{Method, OdeSystem, SolveError, Solver, SolverOptions};
 
@@ -29,8 +30,8 @@ pub trait LaneSystem<const N: usize>: OdeSystem<N> {
     /// (an autonomous system: the lanes carry no time). When not, ensembles run the scalar solver.
     fn has_lanes(&self) -> bool;
 
-    /// `f(y)` for `L` states at once (component `n` of lane `j` in `y[n].0[j]`).
-    fn rhs_lanes<const L: usize>(&self, y: &[Lanes<L>; N]) -> [Lanes<L>; N];
+    /// `f(y)` for a register of states at once (component `n` of lane `j` in lane `j` of `y[n]`).
+    fn rhs_lanes<S: pulp::Simd>(&self, y: &[Lanes<S>; N]) -> [Lanes<S>; N];
 }
 
 impl<const N: usize, S: LaneSystem<N> + ?Sized> LaneSystem<N> for &S {
@@ -40,7 +41,7 @@ impl<const N: usize, S: LaneSystem<N> + ?Sized> LaneSystem<N> for &S {
     }
 
     #[inline(always)]
-    fn rhs_lanes<const L: usize>(&self, y: &[Lanes<L>; N]) -> [Lanes<L>; N] {
+    fn rhs_lanes<Sd: pulp::Simd>(&self, y: &[Lanes<Sd>; N]) -> [Lanes<Sd>; N] {
         (**self).rhs_lanes(y)
     }
 }
@@ -57,13 +58,34 @@ pub struct Trajectory<const N: usize> {
 }
 
 /// The lane width [`solve_ensemble`] uses on this CPU: 8 where AVX-512 is available (one
-/// register), 4 otherwise (one AVX2 register, or two SSE2 registers).
+/// register), 4 with AVX2, else what the CPU's widest register holds (1 without SIMD).
 pub fn lane_width() -> usize {
-    match pulp::Arch::new() {
-        #[cfg(target_arch = "x86_64")]
-        pulp::Arch::V4(_) => 8,
-        _ => 4,
+    struct Width;
+    impl pulp::WithSimd for Width {
+        type Output = usize;
+        #[inline(always)]
+        fn with_simd<Sd: pulp::Simd>(self, _simd: Sd) -> usize {
+            Lanes::<Sd>::COUNT
+        }
     }
+    pulp::Arch::new().dispatch(Width)
+}
+
+/// The lane widths [`solve_ensemble_with`] can run on this CPU: 1 always; 2 and 4 with AVX2; 8
+/// with AVX-512.
+pub fn lane_widths() -> Vec<usize> {
+    #[allow(unused_mut)]
+    let mut widths = vec![1];
+    #[cfg(target_arch = "x86_64")]
+    {
+        if pulp::x86::V3::try_new().is_some() {
+            widths.extend([2, 4]);
+        }
+        if pulp::x86::V4::try_new().is_some() {
+            widths.push(8);
+        }
+    }
+    widths
 }
 
 /// The end states of `trajectories`, each bit for bit
@@ -74,47 +96,75 @@ pub fn solve_ensemble<S: LaneSystem<N>, const N: usize>(
     trajectories: &[Trajectory<N>],
     options: SolverOptions,
 ) -> Vec<Result<[f64; N], SolveError>> {
-    match lane_width() {
-        8 => solve_ensemble_with::<S, N, 8>(system, trajectories, options),
-        _ => solve_ensemble_with::<S, N, 4>(system, trajectories, options),
-    }
+    pulp::Arch::new().dispatch(OnLanes { system, trajectories, options })
 }
 
-/// [`solve_ensemble`] with `L` lanes (any `L ≥ 1`; the results do not depend on it), compiled
-/// for the best instruction set the CPU has (AVX-512, AVX2 with FMA, or the build's baseline).
-pub fn solve_ensemble_with<S: LaneSystem<N>, const N: usize, const L: usize>(
+/// [`solve_ensemble`] with `lanes` lanes (one of [`lane_widths`]; the results do not depend on
+/// it): 1 without SIMD, 2 and 4 in AVX2's 128- and 256-bit registers, 8 in AVX-512's. `None`
+/// where this CPU has no such register.
+pub fn solve_ensemble_with<S: LaneSystem<N>, const N: usize>(
     system: &S,
     trajectories: &[Trajectory<N>],
     options: SolverOptions,
-) -> Vec<Result<[f64; N], SolveError>> {
-    pulp::Arch::new().dispatch(OnLanes::<S, N, L> { system, trajectories, options })
+    lanes: usize,
+) -> Option<Vec<Result<[f64; N], SolveError>>> {
+    use pulp::Simd;
+    let op = OnLanes { system, trajectories, options };
+    match lanes {
+        1 => Some(Simd::vectorize(pulp::Scalar::new(), op)),
+        #[cfg(target_arch = "x86_64")]
+        2 => pulp::x86::V3::try_new().map(|v3| Simd::vectorize(v3, In(pulp::x86::V3_128b(v3), op))),
+        #[cfg(target_arch = "x86_64")]
+        4 => pulp::x86::V3::try_new().map(|v3| Simd::vectorize(v3, op)),
+        #[cfg(target_arch = "x86_64")]
+        8 => pulp::x86::V4::try_new().map(|v4| Simd::vectorize(v4, op)),
+        _ => None,
+    }
 }
 
 /// An ensemble run as pulp's operation: `with_simd` is compiled once per instruction set, and
-/// everything it calls on the hot path is `#[inline(always)]`, so the lanes are vectorized for it.
-struct OnLanes<'a, S, const N: usize, const L: usize> {
+/// everything it calls on the hot path is `#[inline(always)]`, so that it is compiled with the
+/// instruction set's features.
+struct OnLanes<'a, S, const N: usize> {
     system: &'a S,
     trajectories: &'a [Trajectory<N>],
     options: SolverOptions,
 }
 
-impl<S: LaneSystem<N>, const N: usize, const L: usize> pulp::WithSimd for OnLanes<'_, S, N, L> {
+impl<S: LaneSystem<N>, const N: usize> pulp::WithSimd for OnLanes<'_, S, N> {
+    type Output = Vec<Result<[f64; N], SolveError>>;
+
+    #[inline(always)]
+    fn with_simd<Sd: pulp::Simd>(self, simd: Sd) -> Self::Output {
+        on_lanes(simd, self.system, self.trajectories, self.options)
+    }
+}
+
+/// An operation run in the registers of `T` (a narrower view of the dispatched instruction
+/// set, such as AVX2's 128-bit registers) rather than those pulp dispatches to.
+#[cfg(target_arch = "x86_64")]
+struct In<T, Op>(T, Op);
+
+#[cfg(target_arch = "x86_64")]
+impl<'a, T: pulp::Simd, S: LaneSystem<N>, const N: usize> pulp::WithSimd for In<T, OnLanes<'a, S, N>> {
     type Output = Vec<Result<[f64; N], SolveError>>;
 
     #[inline(always)]
     fn with_simd<Sd: pulp::Simd>(self, _simd: Sd) -> Self::Output {
-        on_lanes::<S, N, L>(self.system, self.trajectories, self.options)
+        let In(simd, op) = self;
+        on_lanes(simd, op.system, op.trajectories, op.options)
     }
 }
 
 #[inline(always)]
-fn on_lanes<S: LaneSystem<N>, const N: usize, const L: usize>(
+fn on_lanes<Sd: pulp::Simd, S: LaneSystem<N>, const N: usize>(
+    simd: Sd,
     system: &S,
     trajectories: &[Trajectory<N>],
     options: SolverOptions,
 ) -> Vec<Result<[f64; N], SolveError>> {
     if system.has_lanes() && options.method.resolve(options.rtol) == Method::Vern9 {
-        vern9::solve::<S, N, L>(system, trajectories, &options)
+        vern9::solve(simd, system, trajectories, &options)
     } else {
         trajectories.iter().map(|tr| scalar(system, tr, &options)).collect()
     }

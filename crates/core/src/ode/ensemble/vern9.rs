@@ -3,7 +3,9 @@
 //! Whatever is per trajectory and scalar in the solver (the step-size controller's powers, the
 //! accept/reject logic, the end time) stays scalar here, lane by lane.
 
-use super::{LaneSystem, Lanes, Trajectory, scalar};
+use pulp::Simd;
+
+use super::{LaneSystem, Lanes, MAX_LANES, Trajectory, scalar};
 use crate::ode::controller::{ERR_PREV_FLOOR, StepController};
 use crate::ode::methods::vern9::{ERROR, TABLEAU};
 use crate::ode::{SolveError, Solver, SolverOptions};
@@ -12,7 +14,7 @@ use crate::ode::{SolveError, Solver, SolverOptions};
 const STAGES: usize = 17;
 
 /// Stage storage on lanes: `k[i][n]` is component `n` of stage `i`.
-type LaneStages<const N: usize, const L: usize> = [[Lanes<L>; N]; STAGES];
+type LaneStages<S, const N: usize> = [[Lanes<S>; N]; STAGES];
 
 /// The scalar state of one lane: the solver's fields that are not vectors.
 #[derive(Debug, Clone, Copy)]
@@ -41,25 +43,27 @@ const IDLE: Lane = Lane {
     controller: StepController::VERN9,
 };
 
-/// Integrates every trajectory, `L` at a time (see the module `ensemble`).
+/// Integrates every trajectory, a register's lanes at a time (see the module `ensemble`).
 #[inline(always)]
-pub(super) fn solve<S: LaneSystem<N>, const N: usize, const L: usize>(
+pub(super) fn solve<Sd: Simd, S: LaneSystem<N>, const N: usize>(
+    simd: Sd,
     sys: &S,
     jobs: &[Trajectory<N>],
     options: &SolverOptions,
 ) -> Vec<Result<[f64; N], SolveError>> {
+    let lanes_count = Lanes::<Sd>::COUNT;
     let mut results: Vec<Result<[f64; N], SolveError>> = vec![Err(SolveError::Stopped { t: f64::NAN }); jobs.len()];
-    let mut lanes = [IDLE; L];
-    let mut y = [Lanes::<L>::splat(0.0); N];
+    let mut lanes = [IDLE; MAX_LANES];
+    let mut y = [Lanes::splat(simd, 0.0); N];
     let mut f = y;
     let mut next = 0;
     let (rtol, atol) = (options.rtol, options.atol);
     loop {
         // Each lane's step: a trajectory loaded where a lane is idle, the solver's checks and
         // the clip to the end time; a lane that fails a check goes to the scalar solver.
-        let mut h = [0.0; L];
-        let mut ends = [false; L];
-        for j in 0..L {
+        let mut h = [0.0; MAX_LANES];
+        let mut ends = [false; MAX_LANES];
+        for j in 0..lanes_count {
             loop {
                 if lanes[j].job.is_none() {
                     if next == jobs.len() {
@@ -87,24 +91,33 @@ pub(super) fn solve<S: LaneSystem<N>, const N: usize, const L: usize>(
                 }
             }
         }
-        if lanes.iter().all(|l| l.job.is_none()) {
+        if lanes[..lanes_count].iter().all(|l| l.job.is_none()) {
             return results;
         }
-        let hv = Lanes(h);
-        let (y_new, err, f_new) = trial(sys, &y, &f, hv, rtol, atol);
-        for j in 0..L {
+        let (y_new, err, f_new) = trial(sys, &y, &f, Lanes::load(simd, &h), rtol, atol);
+        let err = err.to_array();
+        let mut y_new_lanes = [[0.0; MAX_LANES]; N];
+        let mut f_new_lanes = [[0.0; MAX_LANES]; N];
+        for n in 0..N {
+            (y_new_lanes[n], f_new_lanes[n]) = (y_new[n].to_array(), f_new[n].to_array());
+        }
+        // 1.0 where a lane takes its step: its state and closing evaluation become the new ones.
+        let mut accept = [0.0; MAX_LANES];
+        for j in 0..lanes_count {
             let Some(i) = lanes[j].job else { continue };
-            let y_j = get(&y_new, j);
-            let finite = err.0[j].is_finite() && y_j.iter().all(|v| v.is_finite());
+            let mut y_j = [0.0; N];
+            for n in 0..N {
+                y_j[n] = y_new_lanes[n][j];
+            }
+            let finite = err[j].is_finite() && y_j.iter().all(|v| v.is_finite());
             let lane = &mut lanes[j];
             lane.tries += 1;
-            if finite && err.0[j] <= 1.0 {
-                let f_j = get(&f_new, j);
-                if !f_j.iter().all(|v| v.is_finite()) {
+            if finite && err[j] <= 1.0 {
+                if !(0..N).all(|n| f_new_lanes[n][j].is_finite()) {
                     fall_back(sys, jobs, options, lane, &mut results);
                     continue;
                 }
-                let (h, err) = (h[j], err.0[j]);
+                let (h, err) = (h[j], err[j]);
                 let mut h_new = h * lane.controller.accepted(err, lane.err_prev);
                 if lane.last_rejected {
                     h_new = h_new.min(h);
@@ -113,19 +126,22 @@ pub(super) fn solve<S: LaneSystem<N>, const N: usize, const L: usize>(
                 lane.last_rejected = false;
                 lane.t = if ends[j] { lane.t_bound } else { lane.t + h };
                 lane.h = h_new;
-                set(&mut y, j, &y_j);
-                set(&mut f, j, &f_j);
+                accept[j] = 1.0;
                 if ends[j] {
                     results[i] = Ok(y_j);
                     *lane = IDLE;
                 }
             } else {
-                lane.h = h[j] * if finite { lane.controller.rejected(err.0[j]) } else { 0.1 };
+                lane.h = h[j] * if finite { lane.controller.rejected(err[j]) } else { 0.1 };
                 lane.last_rejected = true;
                 if !finite && lane.h <= lane.t.abs() * f64::EPSILON * 10.0 {
                     fall_back(sys, jobs, options, lane, &mut results);
                 }
             }
+        }
+        for n in 0..N {
+            y[n] = Lanes::select(&accept, y_new[n], y[n]);
+            f[n] = Lanes::select(&accept, f_new[n], f[n]);
         }
     }
 }
@@ -181,51 +197,67 @@ fn fall_back<S: LaneSystem<N>, const N: usize>(
 /// One trial step of every lane: the propagated solution, the scaled error norm and the closing
 /// evaluation `f(y_new)` (used where the step is accepted).
 #[inline(always)]
-fn trial<S: LaneSystem<N>, const N: usize, const L: usize>(
+fn trial<Sd: Simd, S: LaneSystem<N>, const N: usize>(
     sys: &S,
-    y: &[Lanes<L>; N],
-    f: &[Lanes<L>; N],
-    h: Lanes<L>,
+    y: &[Lanes<Sd>; N],
+    f: &[Lanes<Sd>; N],
+    h: Lanes<Sd>,
     rtol: f64,
     atol: f64,
-) -> ([Lanes<L>; N], Lanes<L>, [Lanes<L>; N]) {
-    let mut k: LaneStages<N, L> = [[Lanes::splat(0.0); N]; STAGES];
+) -> ([Lanes<Sd>; N], Lanes<Sd>, [Lanes<Sd>; N]) {
+    let mut k: LaneStages<Sd, N> = [[Lanes::splat(h.simd(), 0.0); N]; STAGES];
     k[0] = *f;
     // `run_stages` without the closing stage: stages 1 … 15, then the solution from row 16.
-    // Written out stage by stage, so that each row's zero weights are skipped at compile time.
+    // Written out stage by stage and weight by weight, so that each row's zero weights are
+    // skipped at compile time.
     macro_rules! stages {
         ($($i:literal)*) => {$(
-            let y_stage = combine(y, h, &TABLEAU.a[$i], &k);
+            let y_stage = combine!(y, h, TABLEAU.a[$i], k);
             k[$i] = sys.rhs_lanes(&y_stage);
         )*};
     }
     stages!(1 2 3 4 5 6 7 8 9 10 11 12 13 14 15);
     const _: () = assert!(STAGES == 17, "the stages written out above are Vern9's");
-    let y_new = combine(y, h, &TABLEAU.a[STAGES - 1], &k);
+    let y_new = combine!(y, h, TABLEAU.a[STAGES - 1], k);
     let err = rms_error(h, y, &y_new, &k, rtol, atol);
     let f_new = sys.rhs_lanes(&y_new);
     (y_new, err, f_new)
 }
 
-/// `stages::combine` on lanes: `y + h Σ_j w_j k_j`, zero weights skipped.
-#[inline(always)]
-fn combine<const N: usize, const L: usize, const W: usize>(
-    y: &[Lanes<L>; N],
-    h: Lanes<L>,
-    w: &[f64; W],
-    k: &LaneStages<N, L>,
-) -> [Lanes<L>; N] {
-    let mut sum = [Lanes::splat(0.0); N];
-    for (j, &wj) in w.iter().enumerate() {
-        if wj != 0.0 {
-            for n in 0..N {
-                sum[n] = sum[n] + Lanes::splat(wj) * k[j][n];
+/// `stages::combine` on lanes: `y + h Σ_j w_j k_j` for constant weights `w` (at most 17),
+/// the terms of zero weights left out at compile time.
+macro_rules! combine {
+    ($y:expr, $h:expr, $w:expr, $k:expr) => {
+        combine!(@ $y, $h, $w, $k; 0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16)
+    };
+    (@ $y:expr, $h:expr, $w:expr, $k:expr; $($j:literal)*) => {{
+        const W: [f64; 17] = pad($w);
+        let (y, h, k) = ($y, $h, &$k);
+        let mut sum = [Lanes::splat(h.simd(), 0.0); N];
+        $(
+            if W[$j] != 0.0 {
+                let wj = Lanes::splat(h.simd(), W[$j]);
+                for n in 0..N {
+                    sum[n] = sum[n] + wj * k[$j][n];
+                }
             }
+        )*
+        let mut out = *y;
+        for n in 0..N {
+            out[n] = out[n] + h * sum[n];
         }
-    }
-    let mut out = *y;
-    for n in 0..N {
-        out[n] = out[n] + h * sum[n];
+        out
+    }};
+}
+use combine;
+
+/// Weights padded with zeros to 17.
+const fn pad<const W: usize>(w: [f64; W]) -> [f64; 17] {
+    let mut out = [0.0; 17];
+    let mut j = 0;
+    while j < W {
+        out[j] = w[j];
+        j += 1;
     }
     out
 }
@@ -233,36 +265,35 @@ fn combine<const N: usize, const L: usize, const W: usize>(
 /// `stages::rms_error` with Vern9's error weights, on lanes (each lane's own norm over its `N`
 /// components).
 #[inline(always)]
-fn rms_error<const N: usize, const L: usize>(
-    h: Lanes<L>,
-    y0: &[Lanes<L>; N],
-    y1: &[Lanes<L>; N],
-    k: &LaneStages<N, L>,
+fn rms_error<Sd: Simd, const N: usize>(
+    h: Lanes<Sd>,
+    y0: &[Lanes<Sd>; N],
+    y1: &[Lanes<Sd>; N],
+    k: &LaneStages<Sd, N>,
     rtol: f64,
     atol: f64,
-) -> Lanes<L> {
-    let zero = [Lanes::splat(0.0); N];
-    let est = combine(&zero, h, &ERROR, k);
-    let (rtol, atol) = (Lanes::splat(rtol), Lanes::splat(atol));
-    let mut sum = Lanes::splat(0.0);
+) -> Lanes<Sd> {
+    let simd = h.simd();
+    let zero = [Lanes::splat(simd, 0.0); N];
+    let est = combine!(&zero, h, ERROR, *k);
+    let (rtol, atol) = (Lanes::splat(simd, rtol), Lanes::splat(simd, atol));
+    let mut sum = Lanes::splat(simd, 0.0);
     for n in 0..N {
-        let larger = y0[n].map(f64::abs).zip(y1[n].map(f64::abs), f64::max);
+        // `max` is `f64::max` here: y0 is finite, and a lane whose y1 is not is rejected
+        // whatever its error.
+        let larger = y0[n].abs().max(y1[n].abs());
         let e = est[n] / (atol + rtol * larger);
         sum = sum + e * e;
     }
-    (sum / Lanes::splat(N as f64)).map(f64::sqrt)
-}
-
-/// Lane `j` of a state on lanes.
-#[inline(always)]
-fn get<const N: usize, const L: usize>(v: &[Lanes<L>; N], j: usize) -> [f64; N] {
-    std::array::from_fn(|n| v[n].0[j])
+    (sum / Lanes::splat(simd, N as f64)).sqrt()
 }
 
 /// Sets lane `j` of a state on lanes.
 #[inline(always)]
-fn set<const N: usize, const L: usize>(v: &mut [Lanes<L>; N], j: usize, x: &[f64; N]) {
+fn set<Sd: Simd, const N: usize>(v: &mut [Lanes<Sd>; N], j: usize, x: &[f64; N]) {
     for n in 0..N {
-        v[n].0[j] = x[n];
+        let mut lanes = v[n].to_array();
+        lanes[j] = x[n];
+        v[n] = Lanes::load(v[n].simd(), &lanes);
     }
 }
