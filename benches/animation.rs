@@ -11,7 +11,13 @@
 use std::process::Command;
 use std::time::Instant;
 
-use rotpend_render::scene::ViewFrame;
+use rotpend_core::model::State;
+use rotpend_core::ode::Solver;
+use rotpend_render::lzw::LzwEncoder;
+use rotpend_render::paint_skia::SceneRenderer;
+use rotpend_render::palette::{Quantizer, TRANSPARENT};
+use rotpend_render::scene::{Overlay, ViewFrame, ViewSpec, key_colors};
+
 use rotpend_render::video::{self, VideoFormat, VideoOptions};
 use rotpend_scenario::{self as scenario, Preset, Source};
 
@@ -37,9 +43,53 @@ fn main() {
         let name = format!("{view:?}").to_lowercase();
         println!("gif_640px_{name}_view: {:.0} frames/s ({frames} frames in {secs:.2} s)", frames as f64 / secs);
     }
+    lzw_against_weezl();
     let best = (0..2).map(|_| run_all_secs()).fold(f64::INFINITY, f64::min);
     println!("run_all_with_gifs_wall: {best:.1} s (best of 2; ten 20 s runs, 6010 frames)");
     divan::main();
+}
+
+/// Our GIF LZW against weezl's (the gif crate's) on what a GIF frame of preset 3 holds: the
+/// palette indices of frame 31 with the pixels unchanged since frame 30 transparent.
+fn lzw_against_weezl() {
+    let s = scenario::load(&Source::Preset(Preset::get(3).unwrap()), &[]).unwrap();
+    let model = s.params.validate().unwrap();
+    let (azimuth, elevation) = ViewFrame::World.default_camera();
+    let view = ViewSpec { frame: ViewFrame::World, azimuth, elevation, width: 640, height: 640 };
+    let mut renderer = SceneRenderer::new(model.clone(), view, "bench");
+    let mut solver = Solver::new(&model, 0.0, s.initial.to_array(), 2.0, s.spec.solver).unwrap();
+    let frames: Vec<_> = (30..32)
+        .map(|k| {
+            let t = k as f64 / 30.0;
+            let state = State::from_array(&solver.advance_to(t).unwrap());
+            let mut p = renderer.new_pixmap();
+            renderer.render(&mut p, &state, Overlay::constant_rate(&model, t, &state), &[]);
+            p
+        })
+        .collect();
+    let q = Quantizer::from_samples(&frames, &key_colors());
+    let (mut a, mut b) = (Vec::new(), Vec::new());
+    q.indices(&frames[0], &mut a);
+    q.indices(&frames[1], &mut b);
+    let patch: Vec<u8> =
+        b.iter().zip(&a).map(|(&now, &before)| if now == before { TRANSPARENT } else { now }).collect();
+    let time = |f: &mut dyn FnMut() -> usize| {
+        let (runs, t) = (200, Instant::now());
+        let bytes = (0..runs).map(|_| f()).sum::<usize>() / runs;
+        (t.elapsed().as_secs_f64() / runs as f64 * 1e6, bytes)
+    };
+    let mut ours = LzwEncoder::new();
+    let mut out = Vec::new();
+    let (us, ours_len) = time(&mut || {
+        out.clear();
+        ours.encode(&patch, &mut out);
+        out.len()
+    });
+    let (them, their_len) =
+        time(&mut || weezl::encode::Encoder::new(weezl::BitOrder::Lsb, 8).encode(&patch).unwrap().len() + 1);
+    println!("lzw_frame_640px_ours: {us:.0} us ({ours_len} bytes)");
+    println!("lzw_frame_640px_weezl: {them:.0} us ({their_len} bytes)");
+    println!("lzw_weezl_over_ours: {:.1} x", them / us);
 }
 
 /// Wall time of `rotpend run --all --quiet` into a fresh folder, s.

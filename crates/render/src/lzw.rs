@@ -142,7 +142,7 @@ impl LzwEncoder {
             if run > 0 && byte == RUN {
                 // Where the run of RUN bytes from i ends (found once per run of the input).
                 if run_end <= i {
-                    run_end = i + indices[i..].iter().position(|&b| b != RUN).unwrap_or(indices.len() - i);
+                    run_end = i + run_length(&indices[i..]);
                 }
                 let ahead = run_end - i;
                 let longest = self.runs.len() + 1;
@@ -178,6 +178,14 @@ impl LzwEncoder {
         codes.finish(code);
         self.clear();
     }
+}
+
+/// How many bytes `data` starts with that are [`RUN`]: 32 compared at a time (one vector
+/// comparison), then byte by byte.
+fn run_length(data: &[u8]) -> usize {
+    const BLOCK: usize = 32;
+    let whole = data.chunks_exact(BLOCK).take_while(|c| *c == [RUN; BLOCK]).count() * BLOCK;
+    whole + data[whole..].iter().position(|&b| b != RUN).unwrap_or(data.len() - whole)
 }
 
 #[cfg(test)]
@@ -229,6 +237,16 @@ mod tests {
             for n in 0..=data.len() {
                 round_trip(&mut enc, &data[..n]);
             }
+        }
+    }
+
+    #[test]
+    fn run_lengths_count_the_leading_run_bytes() {
+        for n in [0, 1, 31, 32, 33, 64, 100] {
+            let mut v = vec![RUN; n];
+            assert_eq!(run_length(&v), n);
+            v.extend([3, RUN, RUN]);
+            assert_eq!(run_length(&v), n);
         }
     }
 

@@ -102,6 +102,9 @@ impl Canvas {
     }
 }
 
+/// A backdrop's pixels, with an identity unique in the process.
+type KeptLayer = (u64, Pixmap);
+
 /// Identities of kept backdrops, unique in the process (a canvas records which one it holds).
 static NEXT_LAYER: AtomicU64 = AtomicU64::new(1);
 
@@ -111,9 +114,8 @@ static NEXT_LAYER: AtomicU64 = AtomicU64::new(1);
 pub struct SkiaPainter {
     /// Glyphs of the last text size used.
     text: Option<(f32, TextRenderer)>,
-    /// The last backdrop painted, and its pixels (with their identity) once it was painted twice
-    /// in a row.
-    backdrop: Option<(Vec<Primitive>, Option<(u64, Pixmap)>)>,
+    /// The last backdrop painted, and its pixels once it was painted twice in a row.
+    backdrop: Option<(Vec<Primitive>, Option<KeptLayer>)>,
 }
 
 impl SkiaPainter {

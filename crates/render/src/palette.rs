@@ -14,12 +14,19 @@ const LUT_SIZE: usize = 1 << 16;
 /// Maps RGB pixels to palette indices.
 pub struct Quantizer {
     palette: Vec<u8>,
-    lut: Vec<u8>,
+    lut: Box<[u8; LUT_SIZE]>,
 }
 
+/// The table cell of a colour: 5 bits red, 6 green, 5 blue,
+/// `(r >> 3) << 11 | (g >> 2) << 5 | b >> 3`, of a pixel's four bytes read as one little-endian word (no bounds check on the table:
+/// the key is below [`LUT_SIZE`] by construction).
 #[inline(always)]
-fn key(r: u8, g: u8, b: u8) -> usize {
-    ((r as usize >> 3) << 11) | ((g as usize >> 2) << 5) | (b as usize >> 3)
+fn key_of(p: &[u8]) -> usize {
+    let v = match p {
+        [r, g, b, _] => u32::from_le_bytes([*r, *g, *b, 0]),
+        _ => 0,
+    } as usize;
+    (((v >> 3) & 0x1F) << 11 | ((v >> 10) & 0x3F) << 5 | ((v >> 19) & 0x1F)) & (LUT_SIZE - 1)
 }
 
 impl Quantizer {
@@ -46,7 +53,7 @@ impl Quantizer {
             .chunks_exact(3)
             .map(|c| [c[0] as i32, c[1] as i32, c[2] as i32])
             .collect();
-        let mut lut = vec![0u8; LUT_SIZE];
+        let mut lut = Box::new([0u8; LUT_SIZE]);
         for (k, slot) in lut.iter_mut().enumerate() {
             // Centre of the table cell.
             let r = (((k >> 11) & 31) << 3 | 4) as i32;
@@ -73,7 +80,7 @@ impl Quantizer {
     /// Palette indices of every pixel of an opaque pixmap.
     pub fn indices(&self, pixmap: &Pixmap, out: &mut Vec<u8>) {
         out.clear();
-        out.extend(pixmap.data().chunks_exact(4).map(|p| self.lut[key(p[0], p[1], p[2])]));
+        out.extend(pixmap.data().chunks_exact(4).map(|p| self.lut[key_of(p)]));
     }
 
     /// Updates `out`, the palette indices of an earlier picture of the same size, to those of
@@ -87,7 +94,24 @@ impl Quantizer {
         let rows = area.boxes().iter().flat_map(|b| b.rows(stride, 1).zip(b.rows(stride, 4)));
         for (row, rgba) in rows {
             for (i, p) in out[row].iter_mut().zip(pixmap.data()[rgba].chunks_exact(4)) {
-                *i = self.lut[key(p[0], p[1], p[2])];
+                *i = self.lut[key_of(p)];
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_key_of_a_pixel_is_its_5_6_5_bit_cell() {
+        for r in (0..=255u8).step_by(3) {
+            for g in (0..=255u8).step_by(5) {
+                for b in [0u8, 7, 8, 100, 255] {
+                    let want = ((r as usize >> 3) << 11) | ((g as usize >> 2) << 5) | (b as usize >> 3);
+                    assert_eq!(key_of(&[r, g, b, 255 - b]), want, "({r}, {g}, {b})");
+                }
             }
         }
     }
