@@ -89,3 +89,30 @@ def test_dask_runs_the_shards_and_merge_equals_one_process():
             )
             parts = client.gather(futures)
     assert np.array_equal(rotpend.merge(parts), whole)
+
+
+def test_final_state_sweeps_on_simd_lanes_equal_the_cli_and_do_not_depend_on_threads(cli, tmp_path):
+    # `auto` at 1e-8 runs Vern9, which integrates the points in batches on SIMD lanes; 300
+    # points make two batches, and the torus includes starts that never settle.
+    tol = {"simulate.integrator": "auto", "simulate.rtol": 1e-8, "simulate.atol": 1e-8}
+    sc = rotpend.Scenario.preset(4).with_(tol)
+    rows = cli_sweep(
+        cli,
+        tmp_path,
+        [
+            "--preset", "4",
+            "--set", 'simulate.integrator="auto"', "--set", "simulate.rtol=1e-8", "--set", "simulate.atol=1e-8",
+            "--grid", "initial.theta1=-pi:pi:20", "--grid", "initial.theta2=-pi:pi:15",
+            "--metric", "final-state", "--t-end", "6",
+        ],
+        "lanes",
+    )
+    grid = {"initial.theta1": rotpend.grid(-np.pi, np.pi, 20), "initial.theta2": rotpend.grid(-np.pi, np.pi, 15)}
+    got = rotpend.sweep(sc, grid=grid, metric="final-state", t_end=6, threads=2)
+    assert len(rows) == 300
+    for r in rows:
+        i = int(r["index"])
+        assert got[i % 20, i // 20] == r["outcome"], i
+    assert np.array_equal(got, rotpend.sweep(sc, grid=grid, metric="final-state", t_end=6, threads=1))
+    parts = [rotpend.sweep(sc, grid=grid, metric="final-state", t_end=6, shard=(k, 2)) for k in (1, 2)]
+    assert np.array_equal(rotpend.merge(parts), got)

@@ -93,9 +93,9 @@ impl Metric {
     }
 
     /// The model a grid point's run can be integrated with on SIMD lanes
-    /// ([`rotpend_core::ode::ensemble`]), with [`Metric::final_state_columns`] formatting the
-    /// end: final-state runs of the four-state model with a constant drive and no dry friction.
-    /// The lanes give every run's end state bit for bit, so the columns are [`Metric::evaluate`]'s.
+    /// ([`rotpend_core::ode::ensemble`]) by [`Metric::evaluate_batch`]: final-state runs of the
+    /// four-state model with a constant drive and no dry friction. The lanes give every run's end
+    /// state bit for bit, so the columns are [`Metric::evaluate`]'s.
     pub fn lanes_model(self, s: &Scenario) -> Option<Model> {
         let model = s.params.validate().ok()?;
         (self == Metric::FinalState && !model.has_free_pole() && model.has_lanes()).then_some(model)
