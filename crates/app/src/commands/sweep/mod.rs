@@ -62,13 +62,13 @@ fn rows(base: &Scenario, grid: &Grid, metric: Metric, indices: &[u64], bar: &Pro
         .par_chunks(batch)
         .map(|batch| {
             let points = batch.iter().map(|&i| point(base, grid, i)).collect::<Result<Vec<_>>>()?;
-            let scenarios: Vec<Scenario> = points.iter().map(|(_, s)| s.clone()).collect();
+            let (lines, scenarios): (Vec<String>, Vec<Scenario>) = points.into_iter().unzip();
             let columns = metric.evaluate_batch(base, &scenarios);
-            let rows = points
+            let rows = lines
                 .into_iter()
                 .zip(batch)
                 .zip(columns)
-                .map(|(((mut line, _), &index), m)| {
+                .map(|((mut line, &index), m)| {
                     let m = m.map_err(|e| anyhow!("{}: {e}", at(index, &line)))?;
                     line.push(',');
                     line.push_str(&m);
