@@ -12,6 +12,8 @@
 //! Source: Hairer, Nørsett & Wanner, *Solving ODEs I*, §II.4 (eq. 4.13) and §IV.2; the constants
 //! are those of Hairer's `dopri5.f` and `dop853.f`.
 
+use super::powers;
+
 /// Parameters of the step-size controller.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StepController {
@@ -25,16 +27,29 @@ pub struct StepController {
     pub fac_min: f64,
     /// Largest step-size ratio allowed.
     pub fac_max: f64,
+    /// How the powers `err^−a`, `err_prev^b` are taken.
+    pub powers: Powers,
+}
+
+/// How a controller takes its powers: the two give the same ratios to ~1e-15, not the same bits.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Powers {
+    /// libm's `pow`, as Hairer's codes: DOPRI5 and DOP853 keep it, so that their outputs (the
+    /// report's presets among them) stay the bits they were.
+    Libm,
+    /// `exp2(−a log2 err + b log2 err_prev)` from [`powers`]: plain arithmetic, a third of the
+    /// time, and computed on the ensemble's lanes exactly as in the scalar solver (Vern7, Vern9).
+    Series,
 }
 
 impl StepController {
     /// `dopri5.f`: α = 1/5, β = 0.04, safety 0.9, ratio in [0.2, 10].
-    pub const DOPRI5: Self = Self { alpha: 0.2, beta: 0.04, safety: 0.9, fac_min: 0.2, fac_max: 10.0 };
+    pub const DOPRI5: Self = Self { alpha: 0.2, beta: 0.04, safety: 0.9, fac_min: 0.2, fac_max: 10.0, powers: Powers::Libm };
     /// `dop853.f`: α = 1/8, β = 0, safety 0.9, ratio in [0.333, 6].
-    pub const DOP853: Self = Self { alpha: 0.125, beta: 0.0, safety: 0.9, fac_min: 0.333, fac_max: 6.0 };
+    pub const DOP853: Self = Self { alpha: 0.125, beta: 0.0, safety: 0.9, fac_min: 0.333, fac_max: 6.0, powers: Powers::Libm };
     /// Vern7 (estimator of order 6): α = 1/7 and Gustafsson's PI gains β = 0.4 α (see below),
     /// safety 0.9, ratio in [0.2, 10] (SciML's bounds).
-    pub const VERN7: Self = Self { alpha: 1.0 / 7.0, beta: 0.4 / 7.0, safety: 0.9, fac_min: 0.2, fac_max: 10.0 };
+    pub const VERN7: Self = Self { alpha: 1.0 / 7.0, beta: 0.4 / 7.0, safety: 0.9, fac_min: 0.2, fac_max: 10.0, powers: Powers::Series };
     /// Vern9 (estimator of order 8): α = 1/9, β = 0.4 α, safety 0.9, ratio in [0.2, 10].
     ///
     /// In this form the error's exponent is `α − 0.75 β` and the previous error's `β`, so
@@ -45,19 +60,30 @@ impl StepController {
     /// 0.6–1.1× its time at equal error (`cargo bench --bench integrators`, lines
     /// `controller_*`). DOP853 keeps Hairer's β = 0,
     /// which its existing outputs depend on.
-    pub const VERN9: Self = Self { alpha: 1.0 / 9.0, beta: 0.4 / 9.0, safety: 0.9, fac_min: 0.2, fac_max: 10.0 };
+    pub const VERN9: Self =
+        Self { alpha: 1.0 / 9.0, beta: 0.4 / 9.0, safety: 0.9, fac_min: 0.2, fac_max: 10.0, powers: Powers::Series };
 
     /// Step-size ratio after an accepted step with error `err`, the previous accepted step
     /// having had `err_prev`.
     pub fn accepted(&self, err: f64, err_prev: f64) -> f64 {
         let err = err.max(1e-10);
-        let fac = self.safety * err.powf(-(self.alpha - 0.75 * self.beta)) * err_prev.powf(self.beta);
+        let exponent = -(self.alpha - 0.75 * self.beta);
+        let fac = match self.powers {
+            Powers::Libm => self.safety * err.powf(exponent) * err_prev.powf(self.beta),
+            Powers::Series => {
+                self.safety * powers::exp2(exponent * powers::log2(err) + self.beta * powers::log2(err_prev))
+            }
+        };
         fac.clamp(self.fac_min, self.fac_max)
     }
 
     /// Step-size ratio after a rejected step with error `err > 1` (always < 1).
     pub fn rejected(&self, err: f64) -> f64 {
-        (self.safety * err.powf(-self.alpha)).clamp(self.fac_min, self.safety)
+        let power = match self.powers {
+            Powers::Libm => err.powf(-self.alpha),
+            Powers::Series => powers::pow(err, -self.alpha),
+        };
+        (self.safety * power).clamp(self.fac_min, self.safety)
     }
 }
 
@@ -79,8 +105,26 @@ mod tests {
     }
 
     #[test]
+    fn series_powers_give_libms_ratios() {
+        for libm in [StepController::DOPRI5, StepController::DOP853, StepController::VERN9] {
+            let series = StepController { powers: Powers::Series, ..libm };
+            for i in 0..=400 {
+                let err = 10f64.powf(-12.0 + 14.0 * i as f64 / 400.0);
+                for err_prev in [1e-4, 3e-3, 0.2, 1.0] {
+                    let (a, b) = (series.accepted(err, err_prev), libm.accepted(err, err_prev));
+                    assert!((a - b).abs() <= 2e-15 * b, "accepted({err:e}, {err_prev}): {a} against {b}");
+                }
+                if err > 1.0 {
+                    let (a, b) = (series.rejected(err), libm.rejected(err));
+                    assert!((a - b).abs() <= 2e-15 * b, "rejected({err:e}): {a} against {b}");
+                }
+            }
+        }
+    }
+
+    #[test]
     fn rejected_ratio_always_shrinks() {
-        for c in [StepController::DOPRI5, StepController::DOP853] {
+        for c in [StepController::DOPRI5, StepController::DOP853, StepController::VERN7, StepController::VERN9] {
             for err in [1.0 + 1e-12, 2.0, 1e3, 1e300, f64::INFINITY] {
                 let f = c.rejected(err);
                 assert!(f < 1.0 && f >= c.fac_min, "err {err}: {f}");

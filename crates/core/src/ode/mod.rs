@@ -12,6 +12,7 @@ pub mod ensemble;
 mod error;
 pub mod events;
 pub mod methods;
+pub mod powers;
 mod options;
 mod solver;
 mod stages;
