@@ -45,8 +45,10 @@ impl Quantizer {
                 pixels.extend_from_slice(&[px[0], px[1], px[2], 255]);
             }
         }
-        // 255 colours: index 255 is kept for "unchanged" (transparent) pixels.
-        let quant = color_quant::NeuQuant::new(10, 255, &pixels);
+        // 255 colours: index 255 is kept for "unchanged" (transparent) pixels. Sample factor 30
+        // (NeuQuant's fastest) learns from every 30th of these: the frames differed from those
+        // of factor 10 by nothing visible, and the palette took 8 % of `run --all`'s CPU at 10.
+        let quant = color_quant::NeuQuant::new(30, 255, &pixels);
         let mut palette = quant.color_map_rgb();
         palette.resize(3 * 256, 0);
         let colors: Vec<[i32; 3]> = palette[..3 * TRANSPARENT as usize]
