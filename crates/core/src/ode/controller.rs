@@ -44,12 +44,15 @@ pub enum Powers {
 
 impl StepController {
     /// `dopri5.f`: α = 1/5, β = 0.04, safety 0.9, ratio in [0.2, 10].
-    pub const DOPRI5: Self = Self { alpha: 0.2, beta: 0.04, safety: 0.9, fac_min: 0.2, fac_max: 10.0, powers: Powers::Libm };
+    pub const DOPRI5: Self =
+        Self { alpha: 0.2, beta: 0.04, safety: 0.9, fac_min: 0.2, fac_max: 10.0, powers: Powers::Libm };
     /// `dop853.f`: α = 1/8, β = 0, safety 0.9, ratio in [0.333, 6].
-    pub const DOP853: Self = Self { alpha: 0.125, beta: 0.0, safety: 0.9, fac_min: 0.333, fac_max: 6.0, powers: Powers::Libm };
+    pub const DOP853: Self =
+        Self { alpha: 0.125, beta: 0.0, safety: 0.9, fac_min: 0.333, fac_max: 6.0, powers: Powers::Libm };
     /// Vern7 (estimator of order 6): α = 1/7 and Gustafsson's PI gains β = 0.4 α (see below),
     /// safety 0.9, ratio in [0.2, 10] (SciML's bounds).
-    pub const VERN7: Self = Self { alpha: 1.0 / 7.0, beta: 0.4 / 7.0, safety: 0.9, fac_min: 0.2, fac_max: 10.0, powers: Powers::Series };
+    pub const VERN7: Self =
+        Self { alpha: 1.0 / 7.0, beta: 0.4 / 7.0, safety: 0.9, fac_min: 0.2, fac_max: 10.0, powers: Powers::Series };
     /// Vern9 (estimator of order 8): α = 1/9, β = 0.4 α, safety 0.9, ratio in [0.2, 10].
     ///
     /// In this form the error's exponent is `α − 0.75 β` and the previous error's `β`, so
