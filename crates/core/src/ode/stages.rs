@@ -2,6 +2,7 @@
 //! that the methods share.
 
 use super::OdeSystem;
+use super::dense::{DenseForm, DenseSegment, MAX_DENSE_TERMS};
 use super::tableau::ButcherTableau;
 
 /// Most stages any method stores: Vern9 with its interpolant's stages needs 26.
@@ -53,6 +54,40 @@ pub(crate) fn combine<const N: usize, const W: usize>(y: &[f64; N], h: f64, w: &
         out[n] += h * sum[n];
     }
     out
+}
+
+/// The extra stages of a dense output, `k[first + i] = f(t0 + c_i h, y0 + h Σ_j a_ij k_j)`;
+/// returns how many evaluations they took.
+#[inline(always)]
+pub(crate) fn extra_stages<Sys: OdeSystem<N>, const N: usize, const W: usize, const E: usize>(
+    sys: &Sys,
+    (t0, h, y0): (f64, f64, &[f64; N]),
+    k: &mut Stages<N>,
+    first: usize,
+    (a, c): (&[[f64; W]; E], &[f64; E]),
+) -> u64 {
+    for (i, (a, c)) in a.iter().zip(c).enumerate() {
+        let y_stage = combine(y0, h, a, k);
+        k[first + i] = sys.rhs(t0 + c * h, &y_stage);
+    }
+    E as u64
+}
+
+/// A dense segment in powers of `s` (Verner's interpolants): `r0 = y0` and
+/// `r_(p+1) = h Σ_j w_pj k_j` for each row `w_p` of `interp`.
+#[inline(always)]
+pub(crate) fn power_segment<const N: usize, const W: usize, const P: usize>(
+    (t0, h, y0): (f64, f64, &[f64; N]),
+    k: &Stages<N>,
+    interp: &[[f64; W]; P],
+) -> DenseSegment<N> {
+    let zero = [0.0; N];
+    let mut seg = DenseSegment { t0, h, r: [zero; MAX_DENSE_TERMS], terms: P + 1, form: DenseForm::Power };
+    seg.r[0] = *y0;
+    for (p, w) in interp.iter().enumerate() {
+        seg.r[p + 1] = combine(&zero, h, w, k);
+    }
+    seg
 }
 
 /// Weight `atol + rtol · max(|y0|, |y1|)` of component `n` in the error norm (Hairer I, eq. II.4.10).

@@ -5,7 +5,7 @@ use super::Scheme;
 use crate::ode::OdeSystem;
 use crate::ode::controller::StepController;
 use crate::ode::dense::DenseSegment;
-use crate::ode::stages::{Stages, combine, run_stages, scale};
+use crate::ode::stages::{Stages, combine, extra_stages, run_stages, scale};
 use crate::ode::tableau::ButcherTableau;
 
 /// Hairer's DOP853: the explicit 8(5,3) pair of Dormand & Prince (Prince & Dormand 1981,
@@ -419,16 +419,13 @@ impl Scheme for Dop853 {
         y1: &[f64; N],
         k: &mut Stages<N>,
     ) -> (DenseSegment<N>, u64) {
-        for (i, (a, c)) in EXTRA_A.iter().zip(EXTRA_C).enumerate() {
-            let y_stage = combine(y0, h, a, k);
-            k[13 + i] = sys.rhs(t0 + c * h, &y_stage);
-        }
+        let evals = extra_stages(sys, (t0, h, y0), k, 13, (&EXTRA_A, &EXTRA_C));
         let mut seg = DenseSegment::hermite(t0, h, y0, y1, &k[0], &k[12]);
         let zero = [0.0; N];
         for (i, d) in DENSE.iter().enumerate() {
             seg.r[4 + i] = combine(&zero, h, d, k);
         }
         seg.terms = 8;
-        (seg, 3)
+        (seg, evals)
     }
 }

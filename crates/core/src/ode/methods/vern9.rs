@@ -9,8 +9,8 @@
 use super::Scheme;
 use crate::ode::OdeSystem;
 use crate::ode::controller::StepController;
-use crate::ode::dense::{DenseForm, DenseSegment};
-use crate::ode::stages::{Stages, combine, rms_error, run_stages};
+use crate::ode::dense::DenseSegment;
+use crate::ode::stages::{Stages, extra_stages, power_segment, rms_error, run_stages};
 use crate::ode::tableau::ButcherTableau;
 
 /// The Vern9 tableau: 16 stages plus the closing evaluation (row 16 is `b`).
@@ -876,17 +876,7 @@ impl Scheme for Vern9 {
         _y1: &[f64; N],
         k: &mut Stages<N>,
     ) -> (DenseSegment<N>, u64) {
-        for (i, (a, c)) in EXTRA_A.iter().zip(EXTRA_C).enumerate() {
-            let y_stage = combine(y0, h, a, k);
-            k[17 + i] = sys.rhs(t0 + c * h, &y_stage);
-        }
-        let zero = [0.0; N];
-        let mut seg =
-            DenseSegment { t0, h, r: [zero; crate::ode::dense::MAX_DENSE_TERMS], terms: 10, form: DenseForm::Power };
-        seg.r[0] = *y0;
-        for (p, w) in INTERP.iter().enumerate() {
-            seg.r[p + 1] = combine(&zero, h, w, k);
-        }
-        (seg, 9)
+        let evals = extra_stages(sys, (t0, h, y0), k, 17, (&EXTRA_A, &EXTRA_C));
+        (power_segment((t0, h, y0), k, &INTERP), evals)
     }
 }
