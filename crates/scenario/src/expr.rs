@@ -12,6 +12,8 @@
 //! levels (the parser recurses once per level; past that it stops at once, so its time is linear
 //! in the text), and errors quote at most [`QUOTE_CHARS`] characters of it.
 
+use crate::cursor::Cursor;
+
 /// Deepest nesting of parentheses and signs, levels.
 pub const MAX_DEPTH: usize = 100;
 /// Longest piece of an expression quoted in an error, characters.
@@ -94,9 +96,8 @@ impl Dd {
 
 /// Evaluates an expression; the error says what was expected where.
 pub fn evaluate(text: &str) -> Result<f64, String> {
-    let mut p = Parser { chars: text.chars().collect(), pos: 0, depth: 0 };
+    let mut p = Parser { cur: Cursor::new(text) };
     let value = p.expr()?;
-    p.skip_space();
     let value = match p.word().as_deref() {
         None => value,
         Some("deg") | Some("°") => value.mul(PI_DD).div(Dd::from(180.0)),
@@ -106,48 +107,29 @@ pub fn evaluate(text: &str) -> Result<f64, String> {
             return Err(format!("unknown unit `{}` in \"{}\" (use deg, rad or rpm)", quote(other), quote(text)));
         }
     };
-    p.skip_space();
-    if p.pos < p.chars.len() {
-        let rest: String = p.chars[p.pos..].iter().collect();
+    if let Some(rest) = p.cur.rest() {
         return Err(format!("unexpected `{}` in \"{}\"", quote(&rest), quote(text)));
     }
     let v = value.value();
     if v.is_finite() { Ok(v) } else { Err(format!("\"{}\" is not a finite number", quote(text))) }
 }
 
+/// A run of letters (or a degree sign), if one starts here, in lower case.
+fn word(cur: &mut Cursor) -> Option<String> {
+    let letter = |c: char| c.is_alphabetic() || c == '°';
+    cur.run(letter, letter).map(|w| w.to_lowercase())
+}
+
 struct Parser {
-    chars: Vec<char>,
-    pos: usize,
-    /// Current nesting of parentheses and signs.
-    depth: usize,
+    cur: Cursor,
 }
 
 impl Parser {
-    fn peek(&self) -> Option<char> {
-        self.chars.get(self.pos).copied()
-    }
-    fn skip_space(&mut self) {
-        while self.peek().is_some_and(char::is_whitespace) {
-            self.pos += 1;
-        }
-    }
     fn eat(&mut self, c: char) -> bool {
-        self.skip_space();
-        if self.peek() == Some(c) {
-            self.pos += 1;
-            true
-        } else {
-            false
-        }
+        self.cur.eat(c)
     }
-    /// A run of letters (or a degree sign), if one starts here.
     fn word(&mut self) -> Option<String> {
-        self.skip_space();
-        let start = self.pos;
-        while self.peek().is_some_and(|c| c.is_alphabetic() || c == '°') {
-            self.pos += 1;
-        }
-        (self.pos > start).then(|| self.chars[start..self.pos].iter().collect::<String>().to_lowercase())
+        word(&mut self.cur)
     }
     fn expr(&mut self) -> Result<Dd, String> {
         let mut v = self.term()?;
@@ -179,12 +161,9 @@ impl Parser {
     }
     /// Runs `inner` one nesting level deeper, refusing past [`MAX_DEPTH`].
     fn nested(&mut self, inner: impl FnOnce(&mut Self) -> Result<Dd, String>) -> Result<Dd, String> {
-        if self.depth >= MAX_DEPTH {
-            return Err(format!("expression nested deeper than {MAX_DEPTH} levels"));
-        }
-        self.depth += 1;
+        self.cur.enter()?;
         let v = inner(self);
-        self.depth -= 1;
+        self.cur.leave();
         v
     }
     fn unary(&mut self) -> Result<Dd, String> {
@@ -206,41 +185,12 @@ impl Parser {
                 Ok(v)
             });
         }
-        self.skip_space();
-        let start = self.pos;
-        while self.peek().is_some_and(|c| c.is_ascii_digit() || c == '.' || c == '_') {
-            self.pos += 1;
-        }
-        // An exponent: 1e-3, 2.5E+4.
-        if self.pos > start && matches!(self.peek(), Some('e' | 'E')) {
-            let save = self.pos;
-            self.pos += 1;
-            if matches!(self.peek(), Some('+' | '-')) {
-                self.pos += 1;
-            }
-            let digits = self.pos;
-            while self.peek().is_some_and(|c| c.is_ascii_digit()) {
-                self.pos += 1;
-            }
-            if self.pos == digits {
-                self.pos = save;
-            }
-        }
-        let number = if self.pos > start {
-            let s: String = self.chars[start..self.pos].iter().filter(|&&c| c != '_').collect();
-            Some(Dd::from(s.parse::<f64>().map_err(|_| format!("`{}` is not a number", quote(&s)))?))
-        } else {
-            None
-        };
-        let save = self.pos;
-        let constant = match self.word().as_deref() {
-            Some("pi") | Some("π") => Some(PI_DD),
-            Some("tau") => Some(PI_DD.mul(Dd::from(2.0))),
-            _ => {
-                self.pos = save;
-                None
-            }
-        };
+        let number = self.cur.number()?.map(Dd::from);
+        let constant = self.cur.attempt(|cur| match word(cur)?.as_str() {
+            "pi" | "π" => Some(PI_DD),
+            "tau" => Some(PI_DD.mul(Dd::from(2.0))),
+            _ => None,
+        });
         match (number, constant) {
             (Some(n), Some(c)) => Ok(n.mul(c)),
             (Some(n), None) => Ok(n),

@@ -14,7 +14,8 @@ use std::sync::Arc;
 
 use rotpend_core::model::{RateCurve, RateFunction};
 
-use crate::expr::{MAX_DEPTH, quote};
+use crate::cursor::Cursor;
+use crate::expr::quote;
 
 /// The functions of one argument, by name.
 const UNARY: [&str; 8] = ["sin", "cos", "tan", "exp", "ln", "sqrt", "abs", "tanh"];
@@ -126,11 +127,9 @@ pub struct RateExpression {
 impl RateExpression {
     /// Compiles `text`; the error says what was expected where.
     pub fn parse(text: &str) -> Result<Self, String> {
-        let mut p = Parser { chars: text.chars().collect(), pos: 0, depth: 0, text };
+        let mut p = Parser { cur: Cursor::new(text), text };
         let root = p.expr()?;
-        p.skip_space();
-        if p.pos < p.chars.len() {
-            let rest: String = p.chars[p.pos..].iter().collect();
+        if let Some(rest) = p.cur.rest() {
             return Err(format!("unexpected `{}` in \"{}\"", quote(&rest), quote(text)));
         }
         Ok(Self { text: text.to_string(), root })
@@ -163,48 +162,18 @@ impl RateCurve for RateExpression {
 }
 
 struct Parser<'a> {
-    chars: Vec<char>,
-    pos: usize,
-    depth: usize,
+    cur: Cursor,
     text: &'a str,
 }
 
 impl Parser<'_> {
-    fn peek(&self) -> Option<char> {
-        self.chars.get(self.pos).copied()
-    }
-    fn skip_space(&mut self) {
-        while self.peek().is_some_and(char::is_whitespace) {
-            self.pos += 1;
-        }
-    }
     fn eat(&mut self, c: char) -> bool {
-        self.skip_space();
-        if self.peek() == Some(c) {
-            self.pos += 1;
-            true
-        } else {
-            false
-        }
-    }
-    fn name(&mut self) -> Option<String> {
-        self.skip_space();
-        let start = self.pos;
-        while self.peek().is_some_and(|c| c.is_alphanumeric() || c == '_' || c == 'π') {
-            if self.pos == start && c_is_digit(self.peek()) {
-                break;
-            }
-            self.pos += 1;
-        }
-        (self.pos > start).then(|| self.chars[start..self.pos].iter().collect::<String>())
+        self.cur.eat(c)
     }
     fn nested(&mut self, inner: impl FnOnce(&mut Self) -> Result<Node, String>) -> Result<Node, String> {
-        if self.depth >= MAX_DEPTH {
-            return Err(format!("expression nested deeper than {MAX_DEPTH} levels"));
-        }
-        self.depth += 1;
+        self.cur.enter()?;
         let v = inner(self);
-        self.depth -= 1;
+        self.cur.leave();
         v
     }
     fn expr(&mut self) -> Result<Node, String> {
@@ -257,38 +226,12 @@ impl Parser<'_> {
                 Ok(v)
             });
         }
-        self.skip_space();
-        let start = self.pos;
-        while self.peek().is_some_and(|c| c.is_ascii_digit() || c == '.' || c == '_') {
-            self.pos += 1;
-        }
-        if self.pos > start && matches!(self.peek(), Some('e' | 'E')) {
-            let save = self.pos;
-            self.pos += 1;
-            if matches!(self.peek(), Some('+' | '-')) {
-                self.pos += 1;
-            }
-            let digits = self.pos;
-            while self.peek().is_some_and(|c| c.is_ascii_digit()) {
-                self.pos += 1;
-            }
-            if self.pos == digits {
-                self.pos = save;
-            }
-        }
-        let number = if self.pos > start {
-            let s: String = self.chars[start..self.pos].iter().filter(|&&c| c != '_').collect();
-            Some(Node::Number(s.parse::<f64>().map_err(|_| format!("`{}` is not a number", quote(&s)))?))
-        } else {
-            None
-        };
-        let save = self.pos;
-        let named = match self.name() {
+        let number = self.cur.number()?.map(Node::Number);
+        // A name starts with a letter, `_` or `π` and goes on with digits too.
+        let name_char = |c: char| c.is_alphanumeric() || c == '_' || c == 'π';
+        let named = match self.cur.run(|c| name_char(c) && !c.is_ascii_digit(), name_char) {
             Some(name) => Some(self.named(&name)?),
-            None => {
-                self.pos = save;
-                None
-            }
+            None => None,
         };
         match (number, named) {
             (Some(n), Some(v)) => Ok(Node::Mul(Box::new(n), Box::new(v))),
@@ -335,10 +278,6 @@ impl Parser<'_> {
             }
         })
     }
-}
-
-fn c_is_digit(c: Option<char>) -> bool {
-    c.is_some_and(|c| c.is_ascii_digit())
 }
 
 #[cfg(test)]
