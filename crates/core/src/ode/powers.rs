@@ -8,7 +8,7 @@
 //! needs, but what matters for the ensemble is that they are plain arithmetic: a lane computes
 //! them exactly as the scalar solver does.
 
-use std::f64::consts::{LN_2, LOG2_E, SQRT_2};
+use std::f64::consts::{FRAC_1_SQRT_2, LN_2, LOG2_E};
 
 /// `log2(x)`; NaN for a negative or NaN `x`, −∞ at 0, +∞ at +∞.
 pub fn log2(x: f64) -> f64 {
@@ -18,16 +18,15 @@ pub fn log2(x: f64) -> f64 {
     if x == f64::INFINITY {
         return x;
     }
-    // x = m · 2^e with m in [1, 2) (subnormals scaled up first).
+    // x = m · 2^e with m in [√½, √2), so that |s| ≤ 0.1716 below (subnormals scaled up first).
+    // Without a branch on m (it would be mispredicted half the time): the bits of x less those
+    // of √½ carry e in their exponent field, and the rest put back on √½'s bits are m's (musl's
+    // reduction).
     let (x, shift) = if x < f64::MIN_POSITIVE { (x * 2f64.powi(54), -54) } else { (x, 0) };
-    let bits = x.to_bits();
-    let mut e = ((bits >> 52) as i64) - 1023 + shift;
-    let mut m = f64::from_bits((bits & ((1 << 52) - 1)) | (1023 << 52));
-    // m in (√½, √2]: |s| ≤ 0.1716 below.
-    if m > SQRT_2 {
-        m *= 0.5;
-        e += 1;
-    }
+    let offset = FRAC_1_SQRT_2.to_bits();
+    let below = x.to_bits().wrapping_sub(offset);
+    let e = ((below as i64) >> 52) + shift;
+    let m = f64::from_bits(x.to_bits().wrapping_sub(below & (0xFFF << 52)));
     // ln m = 2 atanh s = 2 s (1 + s²/3 + s⁴/5 + … + s¹⁸/19), s = (m − 1)/(m + 1); the first
     // omitted term is 3e-17 of the sum at most. Estrin's scheme: a short dependency chain.
     let s = (m - 1.0) / (m + 1.0);
@@ -64,9 +63,12 @@ pub fn exp2(y: f64) -> f64 {
     if y < -1022.0 {
         return 0.0;
     }
-    // y = n + f with n an integer and |f| ≤ ½ (f exact), 2^f = e^r with r = f ln 2.
-    let n = if y >= 0.0 { (y + 0.5) as i64 } else { -((0.5 - y) as i64) };
-    let r = (y - n as f64) * LN_2;
+    // y = n + f with n the nearest integer and |f| ≤ ½ (f exact), 2^f = e^r with r = f ln 2.
+    // Adding 1.5 · 2^52 rounds y to an integer in the low bits, without a branch.
+    const ROUNDER: f64 = 6_755_399_441_055_744.0;
+    let shifted = y + ROUNDER;
+    let n = shifted.to_bits() as i64 - ROUNDER.to_bits() as i64;
+    let r = (y - (shifted - ROUNDER)) * LN_2;
     // Taylor series to r¹³/13! by Estrin's scheme: |r| ≤ 0.347, the first omitted term is below
     // 5e-18 of the sum.
     let r2 = r * r;
@@ -87,6 +89,8 @@ pub fn pow(x: f64, e: f64) -> f64 {
 
 #[cfg(test)]
 mod tests {
+    use std::f64::consts::SQRT_2;
+
     use super::*;
 
     /// Relative difference from libm's value.
