@@ -3,8 +3,9 @@
 //! Preset 3 (Ω = π, no friction) over 20 s at rtol = atol = 1e-8 (`auto`, which runs Vern9 there)
 //! from starts at rest over the whole torus (a 16 × 16 grid of θ1, θ2 in [−π, π)), on one thread:
 //! the scalar solver trajectory by trajectory, then `solve_ensemble` on SIMD lanes (and each lane
-//! width by name). Prints `NAME: VALUE UNIT` lines; the results are checked to be bit for bit
-//! the same first.
+//! width by name), and `ode_solvers`' DOP853 trajectory by trajectory at the same tolerance as
+//! the peer. Prints `NAME: VALUE UNIT` lines; the lanes' results are checked to be bit for bit
+//! the scalar solver's first.
 
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
@@ -14,7 +15,7 @@ use std::time::Instant;
 
 use rotpend_core::model::{Model, ModelParams};
 use rotpend_core::ode::ensemble::{Trajectory, lane_width, lane_widths, solve_ensemble, solve_ensemble_with};
-use rotpend_core::ode::{Method, SolveError, Solver, SolverOptions};
+use rotpend_core::ode::{Method, OdeSystem, SolveError, Solver, SolverOptions};
 
 const T_END: f64 = 20.0;
 const TOL: f64 = 1e-8;
@@ -38,6 +39,45 @@ fn torus() -> Vec<Trajectory<4>> {
     let angle = |i: usize| -PI + 2.0 * PI * i as f64 / SIDE as f64;
     (0..SIDE * SIDE)
         .map(|i| Trajectory { t0: 0.0, y0: [angle(i % SIDE), angle(i / SIDE), 0.0, 0.0], t_end: T_END })
+        .collect()
+}
+
+struct Peer<'a>(&'a Model);
+impl ode_solvers::System<f64, ode_solvers::Vector4<f64>> for Peer<'_> {
+    fn system(&self, t: f64, y: &ode_solvers::Vector4<f64>, dy: &mut ode_solvers::Vector4<f64>) {
+        let f = self.0.rhs(t, &[y[0], y[1], y[2], y[3]]);
+        *dy = ode_solvers::Vector4::new(f[0], f[1], f[2], f[3]);
+    }
+}
+
+/// `ode_solvers`' DOP853 (Hairer's constants) at the same tolerance, final states only.
+fn peer(model: &Model, trs: &[Trajectory<4>]) -> Results {
+    trs.iter()
+        .map(|tr| {
+            let y0 = ode_solvers::Vector4::new(tr.y0[0], tr.y0[1], tr.y0[2], tr.y0[3]);
+            let span = tr.t_end - tr.t0;
+            let mut s = ode_solvers::Dop853::from_param(
+                Peer(model),
+                tr.t0,
+                tr.t_end,
+                span,
+                y0,
+                TOL,
+                TOL,
+                0.9,
+                0.0,
+                0.333,
+                6.0,
+                span,
+                0.0,
+                10_000_000,
+                1000,
+                ode_solvers::OutputType::Sparse,
+            );
+            s.integrate().unwrap();
+            let y = s.y_out().last().unwrap();
+            Ok([y[0], y[1], y[2], y[3]])
+        })
         .collect()
 }
 
@@ -75,6 +115,9 @@ fn main() {
     println!("{name}_scalar: {scalar_rate:.0} traj/s/core");
     println!("{name}_lanes: {lanes_rate:.0} traj/s/core");
     println!("{name}_lanes_over_scalar: {:.2} x", lanes_rate / scalar_rate);
+    let (peer_rate, _) = throughput(|| peer(&model, &trs), n);
+    println!("{name}_ode_solvers_dop853: {peer_rate:.0} traj/s/core");
+    println!("{name}_lanes_over_ode_solvers: {:.2} x", lanes_rate / peer_rate);
     println!("ensemble_lane_width: {} lanes", lane_width());
     for lanes in lane_widths() {
         let (rate, got) = throughput(|| solve_ensemble_with(&model, &trs, options(), lanes).unwrap(), n);
