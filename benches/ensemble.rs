@@ -115,7 +115,9 @@ fn main() {
     println!("{name}_scalar: {scalar_rate:.0} traj/s/core");
     println!("{name}_lanes: {lanes_rate:.0} traj/s/core");
     println!("{name}_lanes_over_scalar: {:.2} x", lanes_rate / scalar_rate);
-    let (peer_rate, _) = throughput(|| peer(&model, &trs), n);
+    // At the same tolerance, not at equal error (DOP853's error there is larger than Vern9's).
+    let (peer_rate, peer_results) = throughput(|| peer(&model, &trs), n);
+    assert!(peer_results.iter().all(|r| r.as_ref().is_ok_and(|y| y.iter().all(|v| v.is_finite()))));
     println!("{name}_ode_solvers_dop853: {peer_rate:.0} traj/s/core");
     println!("{name}_lanes_over_ode_solvers: {:.2} x", lanes_rate / peer_rate);
     println!("ensemble_lane_width: {} lanes", lane_width());

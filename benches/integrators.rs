@@ -39,9 +39,10 @@ const GRID: [f64; 21] = [
     1e-3, 3.16e-4, 1e-4, 3.16e-5, 1e-5, 3.16e-6, 1e-6, 3.16e-7, 1e-7, 3.16e-8, 1e-8, 3.16e-9, 1e-9, 3.16e-10, 1e-10,
     3.16e-11, 1e-11, 3.16e-12, 1e-12, 3.16e-13, 1e-13,
 ];
-/// Quarter decades from 1e-4 to 1e-13 for Vern7 and Vern9, added to [`GRID`]'s runs where the
-/// comparisons at equal error look for our fastest run: the loosest tolerance whose error is at
-/// most the peer's is what a user who wants that error would choose.
+/// Quarter decades from 1e-4 to 1e-13 for Vern7 and Vern9 (those between [`GRID`]'s half
+/// decades), added to its runs where the comparisons at equal error look for our fastest run:
+/// the loosest tolerance whose error is at most the peer's is what a user who wants that error
+/// would choose.
 const FINE_GRID_DECADES: (i32, i32) = (4, 13);
 /// How many of our fastest runs at equal error (by their grid time) are timed again beside the
 /// peer; the fastest of them is the figure. The grid's single timings are noisy enough that its
@@ -176,7 +177,8 @@ fn fine_grid(m: &Model, reference: &[f64; 4]) -> Vec<Figure> {
     let (from, to) = FINE_GRID_DECADES;
     let mut ours = Vec::new();
     for method in [Method::Vern7, Method::Vern9] {
-        for quarter in 4 * from..=4 * to {
+        // The odd quarters: the even ones are `GRID`'s half decades, already run.
+        for quarter in (4 * from..=4 * to).filter(|q| q % 2 == 1) {
             let tol = 10f64.powf(-quarter as f64 / 4.0);
             let (y, _) = solve(m, method, tol, None);
             let time_s = median_time_of(11, || {
@@ -230,18 +232,24 @@ fn compare() {
         print_run(&format!("preset3_20s_ode_solvers_dop853_{tol:.0e}"), time_s, error, None);
         println!("preset3_20s_ode_solvers_dop853_{tol:.0e}_rhs_evals: {} evals", sp.num_eval);
         println!("preset3_20s_dop853_over_ode_solvers_{tol:.0e}_ratio: {:.2} x", t_ours / time_s);
-        // Each candidate timed again, alternating with the peer; the fastest is the figure.
-        let timed = fastest_within(&ours, error).into_iter().map(|best| {
+        // Each candidate timed again, alternating with the peer; the fastest is timed once more
+        // (so that picking the least of noisy ratios does not flatter the figure), and that
+        // ratio is the figure.
+        let against_peer = |best: &Figure| {
             let (method, best_tol) = (best.method, best.tol);
-            let (t_best, t_peer) = median_times_interleaved(
+            median_times_interleaved(
                 || {
                     black_box(solve(&m3, method, best_tol, None));
                 },
                 run_peer,
-            );
-            (best, t_best, t_peer)
+            )
+        };
+        let timed = fastest_within(&ours, error).into_iter().map(|best| {
+            let (t_best, t_peer) = against_peer(best);
+            (best, t_best / t_peer)
         });
-        if let Some((best, t_best, t_peer)) = timed.min_by(|a, b| (a.1 / a.2).total_cmp(&(b.1 / b.2))) {
+        if let Some((best, _)) = timed.min_by(|a, b| a.1.total_cmp(&b.1)) {
+            let (t_best, t_peer) = against_peer(best);
             println!("preset3_20s_best_over_ode_solvers_{tol:.0e}_ratio: {:.2} x", t_best / t_peer);
             println!(
                 "# ode_solvers at {tol:.0e}: error {error:.2e}; fastest of ours with error ≤ that: {} ({:.2e})",
@@ -367,16 +375,18 @@ fn print_table(
     }
     if let Some(rows) = scipy {
         for (tol, secs, error) in rows {
-            // Each candidate timed again, right after scipy's runs.
+            // Each candidate timed again, right after scipy's runs (scipy runs in its own
+            // process, before); the fastest is timed once more for the figure.
             let m3 = preset3();
-            let timed = fastest_within(ours, *error).into_iter().map(|best| {
-                let t_best = median_time(|| {
+            let time_of = |best: &Figure| {
+                median_time(|| {
                     black_box(solve(&m3, best.method, best.tol, None));
-                });
-                (best, t_best)
-            });
+                })
+            };
+            let timed = fastest_within(ours, *error).into_iter().map(|best| (best, time_of(best)));
             let line = match timed.min_by(|a, b| a.1.total_cmp(&b.1)) {
-                Some((best, t_best)) => {
+                Some((best, _)) => {
+                    let t_best = time_of(best);
                     let speedup = secs / t_best;
                     println!("scipy_dop853_{tol:.0e}_over_best_speedup: {speedup:.0} x");
                     format!("fastest of ours at ≤ that error: {}, {speedup:.0}× faster", best.label)

@@ -45,7 +45,7 @@ impl Cursor {
     }
 
     /// After spaces, the longest run of characters that `first` accepts as the first and `more`
-    /// as the next ones (nothing read if there is none).
+    /// as the next ones; `None` (with only the spaces read) if there is none.
     pub(crate) fn run(&mut self, first: impl Fn(char) -> bool, more: impl Fn(char) -> bool) -> Option<String> {
         self.skip_space();
         let start = self.pos;

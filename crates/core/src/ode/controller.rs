@@ -37,8 +37,10 @@ pub enum Powers {
     /// libm's `pow`, as Hairer's codes: DOPRI5 and DOP853 keep it, so that their outputs (the
     /// report's presets among them) stay the bits they were.
     Libm,
-    /// `exp2(−a log2 err + b log2 err_prev)` from [`powers`]: plain arithmetic, a third of the
-    /// time, and computed on the ensemble's lanes exactly as in the scalar solver (Vern7, Vern9).
+    /// `exp2(−a log2 err + b log2 err_prev)` from the series of `ode/powers.rs` (Vern7, Vern9):
+    /// about a third of the time of libm's `pow`, and ratios within 2e-15 of libm's, from plain
+    /// additions, multiplications and bit operations, so that a controller computed on the
+    /// ensemble's lanes could repeat them exactly (the lanes still call this one lane by lane).
     Series,
 }
 
@@ -109,8 +111,9 @@ mod tests {
 
     #[test]
     fn series_powers_give_libms_ratios() {
-        for libm in [StepController::DOPRI5, StepController::DOP853, StepController::VERN9] {
-            let series = StepController { powers: Powers::Series, ..libm };
+        for c in [StepController::DOPRI5, StepController::DOP853, StepController::VERN7, StepController::VERN9] {
+            let libm = StepController { powers: Powers::Libm, ..c };
+            let series = StepController { powers: Powers::Series, ..c };
             for i in 0..=400 {
                 let err = 10f64.powf(-12.0 + 14.0 * i as f64 / 400.0);
                 for err_prev in [1e-4, 3e-3, 0.2, 1.0] {

@@ -13,7 +13,7 @@ mod error;
 pub mod events;
 pub mod methods;
 mod options;
-pub mod powers;
+pub(crate) mod powers;
 mod solver;
 mod stages;
 mod system;

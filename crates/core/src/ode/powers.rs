@@ -1,12 +1,15 @@
-//! `log2` and `exp2` for the step-size controller, from IEEE additions, multiplications and one
-//! division: the same bits on every CPU, and about a third of the time of libm's `pow`.
+//! `log2` and `exp2` for the step-size controller, from IEEE additions, multiplications, one
+//! division and bit operations: the same bits on every CPU, and about a third of the time of
+//! libm's `pow`.
 //!
 //! The controller takes two powers per step (`err^−a · err_prev^b`); with libm's `pow` that was
 //! 16–18 % of a step of the ensemble's lanes and ~10 % of a scalar Vern7 step on the report's
-//! problem. Both kernels reduce the argument exactly and sum a short series; both agree with
-//! libm to 3 units in the last place (tests below), which is far below what step control
-//! needs, but what matters for the ensemble is that they are plain arithmetic: a lane computes
-//! them exactly as the scalar solver does.
+//! problem. Both kernels reduce the argument exactly and sum a short series; each agrees with
+//! libm to 3 units in the last place (tests below), far below what step control needs. Being
+//! plain arithmetic, they can also be computed on the ensemble's lanes with the same bits (the
+//! lanes still call the scalar controller lane by lane; a controller in one register is the
+//! next step there). The only branches are on special arguments (NaN, 0, ∞, subnormals, the
+//! range of `exp2`), never on ordinary values.
 
 use std::f64::consts::{FRAC_1_SQRT_2, LN_2, LOG2_E};
 
@@ -70,7 +73,7 @@ pub fn exp2(y: f64) -> f64 {
     let n = shifted.to_bits() as i64 - ROUNDER.to_bits() as i64;
     let r = (y - (shifted - ROUNDER)) * LN_2;
     // Taylor series to r¹³/13! by Estrin's scheme: |r| ≤ 0.347, the first omitted term is below
-    // 5e-18 of the sum.
+    // 6e-18 of the sum.
     let r2 = r * r;
     let r4 = r2 * r2;
     let pair = |k: usize| C[k] + C[k + 1] * r;
@@ -82,7 +85,8 @@ pub fn exp2(y: f64) -> f64 {
     f64::from_bits(((n + 1023) as u64) << 52) * series * twice
 }
 
-/// `x^e` as `2^(e · log2 x)`, for `x > 0`: relative error below `7e-16 + 4e-16 |e log2 x|`.
+/// `x^e` as `2^(e · log2 x)`, for `x > 0`: relative error below `7e-16 + 4e-16 |e log2 x|`
+/// where the result is at least 2^−1022 (`exp2` gives 0 below that).
 pub fn pow(x: f64, e: f64) -> f64 {
     exp2(e * log2(x))
 }
