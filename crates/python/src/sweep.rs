@@ -16,9 +16,6 @@ use crate::scenario::Scenario;
 /// Most grid points one sweep may have (as `rotpend sweep`).
 const MAX_POINTS: usize = 100_000_000;
 
-/// Grid points integrated together on SIMD lanes (as `rotpend sweep`).
-const LANE_BATCH: usize = 256;
-
 /// Part `k` of `n` of a sweep (or all of it): the values of the grid points it ran.
 #[pyclass(module = "rotpend", frozen)]
 #[derive(Debug, Clone)]
@@ -204,7 +201,7 @@ pub fn sweep(
     let pool = rayon::ThreadPoolBuilder::new().num_threads(threads.unwrap_or(0)).build().map_err(failed)?;
     // Points in batches on SIMD lanes where the metric and the scenario allow it (the same
     // values, bit for bit), one by one otherwise; a batch checks for Ctrl-C before it starts.
-    let batch = if metric.lanes_model(&base).is_some() { LANE_BATCH } else { 1 };
+    let batch = metric.batch_size(&base);
     let values: Result<Vec<Vec<Value>>, Option<String>> = interruptible(py, |cancel| {
         pool.install(|| {
             indices

@@ -30,6 +30,10 @@ pub enum Metric {
     JacobiDrift,
 }
 
+/// Grid points integrated together on SIMD lanes (a lane that finishes takes the next point of
+/// the batch); rayon spreads the batches over the threads. The values do not depend on it.
+const LANE_BATCH: usize = 256;
+
 impl Metric {
     /// The name on the command line and in `sweep.json`.
     pub fn name(self) -> &'static str {
@@ -105,6 +109,12 @@ impl Metric {
     /// at `t_end`.
     fn final_state_columns(model: &Model, y: &[f64; 4], t_end: f64) -> String {
         final_state(model, &State::from_array(y), model.prescribed_rate(t_end).0)
+    }
+
+    /// How many grid points of a sweep over `base` to hand [`Metric::evaluate_batch`] at once:
+    /// [`LANE_BATCH`] where they run on SIMD lanes, one otherwise.
+    pub fn batch_size(self, base: &Scenario) -> usize {
+        if self.lanes_model(base).is_some() { LANE_BATCH } else { 1 }
     }
 
     /// The columns of every scenario of `batch` (grid points of one sweep over `base`), each

@@ -23,10 +23,6 @@ pub use merge::merge;
 use metric::Metric;
 use output::{SweepMeta, write_sweep};
 
-/// Grid points integrated together on SIMD lanes (a lane that finishes takes the next point of
-/// the batch); rayon spreads the batches over the threads. The rows do not depend on it.
-const LANE_BATCH: usize = 256;
-
 /// Grid point `index`: the start of its CSV row (index and axis values) and its scenario.
 fn point(base: &Scenario, grid: &Grid, index: u64) -> Result<(String, Scenario)> {
     let point = grid.point(index);
@@ -54,10 +50,10 @@ fn row(base: &Scenario, grid: &Grid, metric: Metric, index: u64) -> Result<Strin
     Ok(line)
 }
 
-/// Every row, in the order of `indices`: in batches of [`LANE_BATCH`] points where the metric and
-/// the base run on SIMD lanes ([`Metric::evaluate_batch`]), point by point otherwise.
+/// Every row, in the order of `indices`: in batches of [`Metric::batch_size`] points
+/// ([`Metric::evaluate_batch`]; one unless the metric and the base run on SIMD lanes).
 fn rows(base: &Scenario, grid: &Grid, metric: Metric, indices: &[u64], bar: &ProgressBar) -> Result<Vec<String>> {
-    let batch = if metric.lanes_model(base).is_some() { LANE_BATCH } else { 1 };
+    let batch = metric.batch_size(base);
     let batches: Result<Vec<Vec<String>>> = indices
         .par_chunks(batch)
         .map(|batch| {
