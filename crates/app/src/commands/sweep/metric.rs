@@ -112,7 +112,7 @@ impl Metric {
     }
 
     /// How many grid points of a sweep over `base` to hand [`Metric::evaluate_batch`] at once:
-    /// [`LANE_BATCH`] where they run on SIMD lanes, one otherwise.
+    /// 256 where they run on SIMD lanes, one otherwise.
     pub fn batch_size(self, base: &Scenario) -> usize {
         if self.lanes_model(base).is_some() { LANE_BATCH } else { 1 }
     }
