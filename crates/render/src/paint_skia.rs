@@ -17,6 +17,7 @@ use crate::camera::Camera;
 use crate::pixel_box::{PixelBox, PixelBoxes, bounds};
 use crate::primitive::{DisplayList, Fill, Primitive, Pt, Rgba, Stop, TextBlock, pixel_rect};
 use crate::scene::{FrameContent, Overlay, Scene, ViewSpec};
+use crate::stroke::StrokeMask;
 use crate::text::TextRenderer;
 
 fn color(c: Rgba) -> Color {
@@ -31,16 +32,14 @@ fn point(p: Pt) -> Point {
     Point::from_xy(p.x, p.y)
 }
 
-fn polyline(points: &[Pt], close: bool) -> Option<Path> {
+fn polygon(points: &[Pt]) -> Option<Path> {
     let (first, rest) = points.split_first()?;
     let mut pb = PathBuilder::new();
     pb.move_to(first.x, first.y);
     for p in rest {
         pb.line_to(p.x, p.y);
     }
-    if close {
-        pb.close();
-    }
+    pb.close();
     pb.finish()
 }
 
@@ -70,11 +69,6 @@ fn paint_of(fill: &Fill) -> Paint<'static> {
         (None, _) => {}
     }
     paint
-}
-
-/// A stroke with round caps and joins.
-fn round_stroke(width: f32) -> Stroke {
-    Stroke { width, line_cap: tiny_skia::LineCap::Round, line_join: tiny_skia::LineJoin::Round, ..Stroke::default() }
 }
 
 /// A picture painted frame after frame by one [`SkiaPainter`], with a record of what it holds.
@@ -116,6 +110,8 @@ pub struct SkiaPainter {
     text: Option<(f32, TextRenderer)>,
     /// The last backdrop painted, and its pixels once it was painted twice in a row.
     backdrop: Option<(Vec<Primitive>, Option<KeptLayer>)>,
+    /// Polylines: painted by distance, not through tiny-skia's path filler.
+    strokes: StrokeMask,
 }
 
 impl SkiaPainter {
@@ -177,8 +173,9 @@ impl SkiaPainter {
                 }
             }
             _ => {
+                let mut ignored = PixelBoxes::default();
                 for p in list.backdrop() {
-                    self.primitive(pixmap, p);
+                    self.primitive(pixmap, p, &mut ignored);
                 }
                 // Keep the pixels once the backdrop repeats: a moving one (the pole view) is
                 // never copied.
@@ -190,15 +187,15 @@ impl SkiaPainter {
         };
         let mut foreground = PixelBoxes::default();
         for p in list.foreground() {
-            foreground.add(self.primitive(pixmap, p));
+            self.primitive(pixmap, p, &mut foreground);
         }
         let mut changed = changed;
         changed.add_all(&foreground);
         (changed, layer.map(|layer| Painted { layer, foreground }))
     }
 
-    /// Paints one primitive; returns the pixels it may have touched.
-    fn primitive(&mut self, pixmap: &mut Pixmap, p: &Primitive) -> PixelBox {
+    /// Paints one primitive; adds to `touched` the pixels it may have touched.
+    fn primitive(&mut self, pixmap: &mut Pixmap, p: &Primitive, touched: &mut PixelBoxes) {
         let id = Transform::identity();
         let (w, h) = (pixmap.width(), pixmap.height());
         // Antialiasing reaches a pixel beyond a shape's edge; two are allowed.
@@ -210,27 +207,21 @@ impl SkiaPainter {
                 if let Some(rect) = pixel_rect(points).and_then(|(a, b)| Rect::from_ltrb(a.x, a.y, b.x, b.y)) {
                     // tiny-skia fills rectangles much faster than paths (the pole view's sky).
                     pixmap.fill_rect(rect, &paint_of(fill), id, None);
-                } else if let Some(path) = polyline(points, true) {
+                } else if let Some(path) = polygon(points) {
                     pixmap.fill_path(&path, &paint_of(fill), FillRule::Winding, id, None);
                 }
-                covering(&mut points.iter().map(|p| (p.x, p.y)), 0.0)
+                touched.add(covering(&mut points.iter().map(|p| (p.x, p.y)), 0.0));
             }
             Primitive::Disc { centre, radius, fill } => {
                 if let Some(path) = PathBuilder::from_circle(centre.x, centre.y, *radius) {
                     pixmap.fill_path(&path, &paint_of(fill), FillRule::Winding, id, None);
                 }
-                covering(
+                touched.add(covering(
                     &mut [(centre.x - radius, centre.y - radius), (centre.x + radius, centre.y + radius)].into_iter(),
                     0.0,
-                )
+                ));
             }
-            Primitive::Polyline { points, width, color: c } => {
-                if let Some(path) = polyline(points, false) {
-                    pixmap.stroke_path(&path, &paint_of(&Fill::Solid(*c)), &round_stroke(*width), id, None);
-                }
-                // Round caps and joins reach half the width from the points.
-                covering(&mut points.iter().map(|p| (p.x, p.y)), 0.5 * width)
-            }
+            Primitive::Polyline { points, width, color: c } => self.strokes.stroke(pixmap, points, *width, *c, touched),
             Primitive::Segments { segments, width, color: c } => {
                 let mut pb = PathBuilder::new();
                 for [a, b] in segments {
@@ -242,9 +233,9 @@ impl SkiaPainter {
                     pixmap.stroke_path(&path, &paint_of(&Fill::Solid(*c)), &stroke, id, None);
                 }
                 // Flat ends of separate segments reach half the width across them.
-                covering(&mut segments.iter().flatten().map(|p| (p.x, p.y)), 0.5 * width)
+                touched.add(covering(&mut segments.iter().flatten().map(|p| (p.x, p.y)), 0.5 * width));
             }
-            Primitive::Text(block) => self.text_block(pixmap, block),
+            Primitive::Text(block) => touched.add(self.text_block(pixmap, block)),
         }
     }
 

@@ -65,6 +65,11 @@ impl PixelBox {
         self.y1.saturating_sub(self.y0)
     }
 
+    /// Pixels.
+    pub fn area(&self) -> u64 {
+        u64::from(self.width()) * u64::from(self.height())
+    }
+
     /// The index ranges of its rows in a row-major buffer of `stride` items per row and
     /// `bytes` items per pixel.
     pub fn rows(&self, stride: usize, bytes: usize) -> impl Iterator<Item = std::ops::Range<usize>> + use<> {
@@ -86,8 +91,11 @@ impl PixelBox {
     }
 }
 
-/// Boxes of pixels that share none, each the union of the boxes added that overlap: what a
-/// frame's text in two corners and its pendulum cover is a few small boxes, not one large one.
+/// Boxes of pixels, which may overlap: a box added merges with one it meets when their union
+/// holds no more pixels than the two apart (so merging never adds pixels to visit), and stays
+/// beside it otherwise. What a frame's text in two corners, its pendulum and a trail covered
+/// piece by piece cover is a few small boxes, not one large one. A pixel in two boxes is visited
+/// twice; every use here (restoring, quantizing, comparing) gives the same result for it.
 #[derive(Debug, Clone, Default, PartialEq, Eq)]
 pub struct PixelBoxes(Vec<PixelBox>);
 
@@ -99,15 +107,34 @@ impl PixelBoxes {
         all
     }
 
-    /// Adds the pixels of `b` (merging it with the boxes it overlaps).
+    /// Adds the pixels of `b` (merged with the boxes whose union with it is no larger than
+    /// the two apart).
     pub fn add(&mut self, mut b: PixelBox) {
         if b.is_empty() {
             return;
         }
-        while let Some(i) = self.0.iter().position(|o| o.intersects(&b)) {
+        while let Some(i) = self.0.iter().position(|o| o.union(b).area() <= o.area() + b.area()) {
             b = b.union(self.0.swap_remove(i));
         }
         self.0.push(b);
+    }
+
+    /// Adds the pixels a chain of points joined by strokes can touch when the strokes reach
+    /// `margin` px beyond the points: a box for every few links, so that a long thin curve is
+    /// not covered by its whole bounding box.
+    pub fn add_chain(&mut self, points: &[(f32, f32)], margin: f32, width: u32, height: u32) {
+        /// Links of the chain per box.
+        const LINKS: usize = 4;
+        let cover = |piece: &[(f32, f32)]| {
+            bounds(piece.iter().copied())
+                .map_or(PixelBox::EMPTY, |(min, max)| PixelBox::covering(min, max, margin, width, height))
+        };
+        if points.len() < 2 {
+            return self.add(cover(points));
+        }
+        for start in (0..points.len() - 1).step_by(LINKS) {
+            self.add(cover(&points[start..(start + LINKS + 1).min(points.len())]));
+        }
     }
 
     /// Adds every pixel of `other`.
@@ -117,7 +144,7 @@ impl PixelBoxes {
         }
     }
 
-    /// The boxes, none sharing a pixel with another.
+    /// The boxes (which may overlap).
     pub fn boxes(&self) -> &[PixelBox] {
         &self.0
     }
@@ -161,19 +188,52 @@ mod tests {
     }
 
     #[test]
-    fn overlapping_boxes_merge_and_separate_ones_stay_apart() {
+    fn boxes_merge_only_when_the_union_is_no_larger_than_the_two() {
         let b = |x0, y0, x1, y1| PixelBox { x0, y0, x1, y1 };
         let mut set = PixelBoxes::default();
         set.add(b(0, 0, 10, 10));
         set.add(b(50, 50, 60, 60));
         set.add(PixelBox::EMPTY);
         assert_eq!(set.boxes().len(), 2);
-        // Touching is not sharing a pixel; this one bridges both.
-        set.add(b(10, 0, 20, 5));
+        // Side by side, the union is exactly the two: one box.
+        set.add(b(10, 0, 20, 10));
+        assert_eq!(set.boxes(), &[b(50, 50, 60, 60), b(0, 0, 20, 10)]);
+        // Inside another: nothing new.
+        set.add(b(2, 2, 5, 5));
+        assert_eq!(set.boxes().len(), 2);
+        // Overlapping but their union would be much larger: kept apart, the shared pixels
+        // covered twice.
+        set.add(b(15, 5, 52, 8));
         assert_eq!(set.boxes().len(), 3);
-        set.add(b(5, 5, 55, 55));
-        assert_eq!(set.boxes(), &[b(0, 0, 60, 60)]);
+        assert!(set.contains(51, 7) && set.contains(19, 9) && !set.contains(30, 20));
+        // This one fills the square the three span, and then some: one box.
+        set.add(b(0, 0, 60, 61));
+        assert_eq!(set.boxes(), &[b(0, 0, 60, 61)]);
         assert!(set.contains(59, 0) && !set.contains(60, 0));
         assert_eq!(PixelBoxes::full(4, 3).boxes(), &[b(0, 0, 4, 3)]);
+    }
+
+    #[test]
+    fn a_chain_is_covered_piece_by_piece_and_wholly() {
+        // A diagonal of 41 points, 5 px apart: far fewer pixels than its bounding box.
+        let points: Vec<(f32, f32)> = (0..41).map(|k| (5.0 * k as f32, 5.0 * k as f32)).collect();
+        let mut set = PixelBoxes::default();
+        set.add_chain(&points, 3.0, 400, 400);
+        let area: u64 = set.boxes().iter().map(PixelBox::area).sum();
+        assert!(set.boxes().len() >= 10 && area < 40_000 / 4, "{} boxes, {area} px", set.boxes().len());
+        // Every pixel within the margin of a link is covered.
+        for k in 0..400 {
+            let s = k as f32 * 0.5;
+            for (dx, dy) in [(0.0, 0.0), (2.9, -2.9), (-2.9, 2.9)] {
+                let (x, y) = ((s + dx).round() as u32, (s + dy).round() as u32);
+                assert!(set.contains(x, y), "({x}, {y})");
+            }
+        }
+        let mut one = PixelBoxes::default();
+        one.add_chain(&[(10.0, 10.0)], 1.0, 400, 400);
+        assert_eq!(one.boxes(), &[PixelBox { x0: 9, y0: 9, x1: 12, y1: 12 }]);
+        let mut none = PixelBoxes::default();
+        none.add_chain(&[], 1.0, 400, 400);
+        assert!(none.boxes().is_empty());
     }
 }
