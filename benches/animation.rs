@@ -2,7 +2,8 @@
 //!
 //! Renders preset 3 (2 s, 61 frames at 30 fps) at 640×640 into a GIF, the whole pipeline:
 //! dense sampling, the 3-D scene, the palette, frame differencing and LZW encoding (target: at
-//! least 60 frames per second on a 2-core machine); then times `rotpend run --all` (the ten
+//! least 60 frames per second on a 2-core machine); our LZW against weezl's, and the shapes
+//! painted by distance (`shade`, `stroke`) against tiny-skia's filler; then times `rotpend run --all` (the ten
 //! presets with plots and GIFs, the release binary) into a temporary folder. Prints
 //! `NAME: VALUE UNIT` lines.
 
@@ -16,7 +17,11 @@ use rotpend_core::ode::Solver;
 use rotpend_render::lzw::LzwEncoder;
 use rotpend_render::paint_skia::SceneRenderer;
 use rotpend_render::palette::{Quantizer, TRANSPARENT};
+use rotpend_render::pixel_box::PixelBoxes;
+use rotpend_render::primitive::{Fill, Pt, Stop};
 use rotpend_render::scene::{Overlay, ViewFrame, ViewSpec, key_colors};
+use rotpend_render::shade;
+use rotpend_render::stroke::StrokeMask;
 
 use rotpend_render::video::{self, VideoFormat, VideoOptions};
 use rotpend_scenario::{self as scenario, Preset, Source};
@@ -44,6 +49,7 @@ fn main() {
         println!("gif_640px_{name}_view: {:.0} frames/s ({frames} frames in {secs:.2} s)", frames as f64 / secs);
     }
     lzw_against_weezl();
+    painters_against_tiny_skia();
     let best = (0..2).map(|_| run_all_secs()).fold(f64::INFINITY, f64::min);
     println!("run_all_with_gifs_wall: {best:.1} s (best of 2; ten 20 s runs, 6010 frames)");
     divan::main();
@@ -90,6 +96,77 @@ fn lzw_against_weezl() {
     println!("lzw_frame_640px_ours: {us:.0} us ({ours_len} bytes)");
     println!("lzw_frame_640px_weezl: {them:.0} us ({their_len} bytes)");
     println!("lzw_weezl_over_ours: {:.1} x", them / us);
+}
+
+/// The shapes painted by distance against tiny-skia's path filler on the same shapes: the
+/// world view's pole (a quad 23 × 360 px with a four-stop gradient across) and a trail band (30
+/// links of a curve, 2.4 px wide, translucent).
+fn painters_against_tiny_skia() {
+    use tiny_skia::{FillRule, GradientStop, LinearGradient, Paint, PathBuilder, Pixmap, Point, SpreadMode, Stroke};
+    let time = |f: &mut dyn FnMut()| {
+        let (runs, t) = (300, Instant::now());
+        (0..runs).for_each(|_| f());
+        t.elapsed().as_secs_f64() / runs as f64 * 1e6
+    };
+    let mut pixmap = Pixmap::new(640, 640).unwrap();
+    let quad = [Pt::new(300.2, 100.0), Pt::new(323.4, 100.0), Pt::new(323.4, 460.0), Pt::new(300.2, 460.0)];
+    let stop = |offset, color| Stop { offset, color };
+    let stops = vec![
+        stop(0.0, [120, 120, 130, 255]),
+        stop(0.3, [210, 210, 220, 255]),
+        stop(0.6, [150, 150, 160, 255]),
+        stop(1.0, [60, 60, 70, 255]),
+    ];
+    let (from, to) = (Pt::new(300.2, 280.0), Pt::new(323.4, 280.0));
+    let fill = Fill::Linear { from, to, stops: stops.clone() };
+    let ours = time(&mut || assert!(shade::fill_convex(&mut pixmap, &quad, &fill)));
+    let mut pb = PathBuilder::new();
+    pb.move_to(quad[0].x, quad[0].y);
+    quad[1..].iter().for_each(|p| pb.line_to(p.x, p.y));
+    pb.close();
+    let path = pb.finish().unwrap();
+    let skia_stops = stops
+        .iter()
+        .map(|s| GradientStop::new(s.offset, tiny_skia::Color::from_rgba8(s.color[0], s.color[1], s.color[2], 255)));
+    let shader = LinearGradient::new(
+        Point::from_xy(from.x, from.y),
+        Point::from_xy(to.x, to.y),
+        skia_stops.collect(),
+        SpreadMode::Pad,
+        tiny_skia::Transform::identity(),
+    )
+    .unwrap();
+    let paint = Paint { shader, ..Paint::default() };
+    let theirs =
+        time(&mut || pixmap.fill_path(&path, &paint, FillRule::Winding, tiny_skia::Transform::identity(), None));
+    println!("shade_pole_ours: {ours:.1} us");
+    println!("shade_pole_tiny_skia: {theirs:.1} us");
+    println!("shade_pole_over_tiny_skia: {:.1} x", theirs / ours);
+
+    let curve: Vec<Pt> = (0..=30)
+        .map(|k| k as f32 / 30.0)
+        .map(|s| Pt::new(100.0 + 400.0 * s, 300.0 + 120.0 * (5.0 * s).sin()))
+        .collect();
+    let color = [196, 36, 36, 150];
+    let mut mask = StrokeMask::new();
+    let mut touched = PixelBoxes::default();
+    let ours = time(&mut || mask.stroke(&mut pixmap, &curve, 2.4, color, &mut touched));
+    let mut pb = PathBuilder::new();
+    pb.move_to(curve[0].x, curve[0].y);
+    curve[1..].iter().for_each(|p| pb.line_to(p.x, p.y));
+    let path = pb.finish().unwrap();
+    let mut paint = Paint::default();
+    paint.set_color_rgba8(color[0], color[1], color[2], color[3]);
+    let stroke = Stroke {
+        width: 2.4,
+        line_cap: tiny_skia::LineCap::Round,
+        line_join: tiny_skia::LineJoin::Round,
+        ..Stroke::default()
+    };
+    let theirs = time(&mut || pixmap.stroke_path(&path, &paint, &stroke, tiny_skia::Transform::identity(), None));
+    println!("stroke_trail_band_ours: {ours:.1} us");
+    println!("stroke_trail_band_tiny_skia: {theirs:.1} us");
+    println!("stroke_trail_band_over_tiny_skia: {:.1} x", theirs / ours);
 }
 
 /// Wall time of `rotpend run --all --quiet` into a fresh folder, s.

@@ -7,7 +7,8 @@
 //!   the overlay) built once as a [`primitive::DisplayList`] of screen-space primitives;
 //! - [`paint_skia`]: the tiny-skia painter of that list, for the animation's frames (the desktop
 //!   viewer has an egui painter of the same list);
-//! - [`stroke`]: round-capped polylines (trail, shadows, ghost) painted by distance;
+//! - [`stroke`], [`shade`]: round-capped polylines (trail, shadows, ghost), shaded convex
+//!   polygons and discs (rods, pole, balls), painted by distance, faster than a path filler;
 //! - [`pixel_box`]: boxes of pixels, for what a frame changes;
 //! - [`lzw`]: GIF's LZW compression with a dense table;
 //! - [`text`], [`palette`], [`video`]: the bundled font, the GIF palette, and the animation
@@ -37,7 +38,9 @@ pub mod paint_skia;
 pub mod palette;
 pub mod pixel_box;
 pub mod primitive;
+mod raster;
 pub mod scene;
+pub mod shade;
 pub mod stroke;
 pub mod text;
 pub mod video;

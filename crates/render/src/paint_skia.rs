@@ -17,6 +17,7 @@ use crate::camera::Camera;
 use crate::pixel_box::{PixelBox, PixelBoxes, bounds};
 use crate::primitive::{DisplayList, Fill, Primitive, Pt, Rgba, Stop, TextBlock, pixel_rect};
 use crate::scene::{FrameContent, Overlay, Scene, ViewSpec};
+use crate::shade;
 use crate::stroke::StrokeMask;
 use crate::text::TextRenderer;
 
@@ -204,16 +205,22 @@ impl SkiaPainter {
         };
         match p {
             Primitive::Polygon { points, fill } => {
-                if let Some(rect) = pixel_rect(points).and_then(|(a, b)| Rect::from_ltrb(a.x, a.y, b.x, b.y)) {
-                    // tiny-skia fills rectangles much faster than paths (the pole view's sky).
-                    pixmap.fill_rect(rect, &paint_of(fill), id, None);
-                } else if let Some(path) = polygon(points) {
-                    pixmap.fill_path(&path, &paint_of(fill), FillRule::Winding, id, None);
+                // Shaded rods by distance (`shade`); solid areas (sky, floor) and whatever
+                // `shade` leaves, by tiny-skia.
+                if matches!(fill, Fill::Solid(_)) || !shade::fill_convex(pixmap, points, fill) {
+                    if let Some(rect) = pixel_rect(points).and_then(|(a, b)| Rect::from_ltrb(a.x, a.y, b.x, b.y)) {
+                        // tiny-skia fills rectangles much faster than paths (the pole view's sky).
+                        pixmap.fill_rect(rect, &paint_of(fill), id, None);
+                    } else if let Some(path) = polygon(points) {
+                        pixmap.fill_path(&path, &paint_of(fill), FillRule::Winding, id, None);
+                    }
                 }
                 touched.add(covering(&mut points.iter().map(|p| (p.x, p.y)), 0.0));
             }
             Primitive::Disc { centre, radius, fill } => {
-                if let Some(path) = PathBuilder::from_circle(centre.x, centre.y, *radius) {
+                if !shade::fill_disc(pixmap, *centre, *radius, fill)
+                    && let Some(path) = PathBuilder::from_circle(centre.x, centre.y, *radius)
+                {
                     pixmap.fill_path(&path, &paint_of(fill), FillRule::Winding, id, None);
                 }
                 touched.add(covering(

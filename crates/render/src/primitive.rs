@@ -75,7 +75,9 @@ pub fn gradient_at(stops: &[Stop], offset: f32) -> Rgba {
     for w in stops.windows(2) {
         if offset <= w[1].offset {
             let f = (offset - w[0].offset) / (w[1].offset - w[0].offset).max(f32::EPSILON);
-            let mix = |a: u8, b: u8| (a as f32 + (b as f32 - a as f32) * f).round() as u8;
+            // Rounded half up by adding ½ (the values are not negative): `round` is a libm call
+            // on baseline x86-64, and the shaded shapes build a table of these every frame.
+            let mix = |a: u8, b: u8| (a as f32 + (b as f32 - a as f32) * f + 0.5) as u8;
             let (a, b) = (w[0].color, w[1].color);
             return [mix(a[0], b[0]), mix(a[1], b[1]), mix(a[2], b[2]), mix(a[3], b[3])];
         }

@@ -12,6 +12,7 @@ use tiny_skia::Pixmap;
 
 use crate::pixel_box::PixelBoxes;
 use crate::primitive::{Pt, Rgba};
+use crate::raster::{centres_within, source_over};
 
 /// Coverage of the pixels of the stroke being painted, zero everywhere between strokes.
 #[derive(Debug, Default)]
@@ -49,8 +50,6 @@ impl StrokeMask {
             self.cover(&s, faint, w, h);
         }
         // Each pixel is blended once, at the first visit of its segments' boxes, which clears it.
-        let alpha = f32::from(color[3]);
-        let src = [color[0], color[1], color[2], 255].map(u32::from);
         let data = pixmap.data_mut();
         for s in segments {
             for (y, xs) in s.pixels(w, h) {
@@ -58,12 +57,7 @@ impl StrokeMask {
                 let pixels = data[4 * (row + xs.start)..4 * (row + xs.end)].chunks_exact_mut(4);
                 for (cov, px) in self.coverage[row + xs.start..row + xs.end].iter_mut().zip(pixels) {
                     if *cov > 0.0 {
-                        // Source over, premultiplied, in 8-bit steps of alpha: a/255 of the
-                        // colour and (255 − a)/255 of what is there, rounded.
-                        let a = (alpha * *cov + 0.5) as u32;
-                        for (d, s) in px.iter_mut().zip(src) {
-                            *d = div255(s * a + u32::from(*d) * (255 - a)) as u8;
-                        }
+                        source_over(px, color, *cov);
                         *cov = 0.0;
                     }
                 }
@@ -96,12 +90,6 @@ impl StrokeMask {
     }
 }
 
-/// `v / 255` rounded to nearest, for `v ≤ 255 · 255`.
-#[inline(always)]
-fn div255(v: u32) -> u32 {
-    ((v + 128) * 257) >> 16
-}
-
 /// One link of a polyline, and how far from it (px) a pixel centre can be covered.
 #[derive(Debug, Clone, Copy)]
 struct Segment {
@@ -115,9 +103,8 @@ impl Segment {
     /// reach: a row's columns are those within reach across of the part of the segment within
     /// reach up or down (a long slanted segment is not visited over its whole bounding box).
     fn pixels(&self, w: u32, h: u32) -> impl Iterator<Item = (usize, std::ops::Range<usize>)> + use<> {
-        let clamp = |v: f32, limit: u32| v.clamp(0.0, limit as f32) as usize;
         let (a, b, r) = (self.a, self.b, self.reach);
-        let ys = clamp((a.y.min(b.y) - r).floor(), h)..clamp((a.y.max(b.y) + r).ceil() + 1.0, h);
+        let ys = centres_within(a.y.min(b.y) - r, a.y.max(b.y) + r, h);
         let dy = b.y - a.y;
         ys.map(move |y| {
             let (lo, hi) = (y as f32 + 0.5 - r, y as f32 + 0.5 + r);
@@ -132,7 +119,7 @@ impl Segment {
                 return (y, 0..0);
             }
             let (xa, xb) = (a.x + t0 * (b.x - a.x), a.x + t1 * (b.x - a.x));
-            (y, clamp((xa.min(xb) - r).floor(), w)..clamp((xa.max(xb) + r).ceil() + 1.0, w))
+            (y, centres_within(xa.min(xb) - r, xa.max(xb) + r, w))
         })
     }
 }
@@ -186,13 +173,6 @@ mod tests {
         let (x, _) = paint(&cross, 3.0, half);
         let centre = 4 * (40 * 120 + 40);
         assert_eq!(x.data()[centre + 2..centre + 4], [128, 128]);
-    }
-
-    #[test]
-    fn div255_rounds_to_nearest() {
-        for v in 0..=255 * 255 {
-            assert_eq!(div255(v), (f64::from(v) / 255.0).round() as u32, "{v}");
-        }
     }
 
     #[test]

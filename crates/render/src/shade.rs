@@ -1,0 +1,367 @@
+//! Convex polygons and discs with a solid, linear or radial fill, painted by each pixel centre's
+//! signed distance to the shape's edge (coverage `clamp(1/2 − d, 0, 1)`), the fill looked up in a
+//! table of 256 colours along the gradient.
+//!
+//! The rods, the pole and the balls are painted every frame. tiny-skia's path filler hands its
+//! pipeline a span per run of equal coverage, and its gradient stage works on 16 pixels at a time
+//! whatever the span's length, so a rod 20 px wide cost it a few 16-pixel gradient passes per
+//! row. Here each row is cut, from the edges' distances, into the pixels an edge crosses and the
+//! run between them that the shape covers wholly, whose colours are looked up along the row:
+//! several times faster on the pole (`cargo bench --bench animation`, `shade_pole_over_tiny_skia`:
+//! 6.9× in one run).
+
+use tiny_skia::Pixmap;
+
+use crate::primitive::{Fill, Pt, Rgba, Stop, gradient_at};
+use crate::raster::{centres_within, source_over};
+
+/// Steps of a gradient's table.
+const STEPS: usize = 256;
+
+/// A fill as a colour at every pixel centre.
+enum Paint {
+    Solid(Rgba),
+    /// Offset `(p − from) · along`, clamped to [0, 1]; `opaque` when every colour of the table is.
+    Linear {
+        from: Pt,
+        along: Pt,
+        table: Box<[Rgba; STEPS]>,
+        opaque: bool,
+    },
+    /// The offset `s` of the circle of radius `s · radius` centred `s` of the way from `focus` to
+    /// `centre` through the pixel: the positive root of `|q − s e|² = s² r²`, `q = p − focus`,
+    /// `e = centre − focus`.
+    Radial {
+        focus: Pt,
+        e: Pt,
+        a: f32,
+        table: Box<[Rgba; STEPS]>,
+    },
+}
+
+fn table(stops: &[Stop]) -> Box<[Rgba; STEPS]> {
+    let mut t = Box::new([[0u8; 4]; STEPS]);
+    for (k, c) in t.iter_mut().enumerate() {
+        *c = gradient_at(stops, k as f32 / (STEPS - 1) as f32);
+    }
+    t
+}
+
+impl Paint {
+    /// `None` for a gradient that has no direction (zero length or radius) or is not finite:
+    /// the caller paints those some other way.
+    fn of(fill: &Fill) -> Option<Self> {
+        let finite = |p: &Pt| p.x.is_finite() && p.y.is_finite();
+        match fill {
+            Fill::Solid(c) => Some(Paint::Solid(*c)),
+            Fill::Linear { from, to, stops } => {
+                let (dx, dy) = (to.x - from.x, to.y - from.y);
+                let len2 = dx * dx + dy * dy;
+                (finite(from) && finite(to) && len2 > 0.0 && len2.is_finite() && !stops.is_empty()).then(|| {
+                    let table = table(stops);
+                    let opaque = table.iter().all(|c| c[3] == 255);
+                    Paint::Linear { from: *from, along: Pt::new(dx / len2, dy / len2), table, opaque }
+                })
+            }
+            Fill::Radial { focus, centre, radius, stops } => {
+                let e = Pt::new(centre.x - focus.x, centre.y - focus.y);
+                let a = e.x * e.x + e.y * e.y - radius * radius;
+                // The focus must lie inside the circle (a < 0): then every pixel has one offset.
+                (finite(focus) && finite(centre) && radius.is_finite() && a < 0.0 && !stops.is_empty())
+                    .then(|| Paint::Radial { focus: *focus, e, a, table: table(stops) })
+            }
+        }
+    }
+
+    #[inline(always)]
+    fn at(&self, x: f32, y: f32) -> Rgba {
+        match self {
+            Paint::Solid(c) => *c,
+            Paint::Linear { from, along, table, .. } => look(table, (x - from.x) * along.x + (y - from.y) * along.y),
+            Paint::Radial { focus, e, a, table } => {
+                let (qx, qy) = (x - focus.x, y - focus.y);
+                let qe = qx * e.x + qy * e.y;
+                let s = (qe - (qe * qe - a * (qx * qx + qy * qy)).max(0.0).sqrt()) / a;
+                look(table, s)
+            }
+        }
+    }
+
+    /// Paints the wholly covered pixels `row` (RGBA, premultiplied), the first of them at column
+    /// `x0`, on the row whose centre is at `y` px.
+    fn cover_run(&self, row: &mut [u8], x0: usize, y: f32) {
+        let pixels = row.chunks_exact_mut(4);
+        let x = x0 as f32 + 0.5;
+        match self {
+            // Along a row the linear offset grows by `along.x` a pixel; opaque colours are
+            // copied (premultiplied is the same).
+            Paint::Linear { from, along, table, opaque: true } => {
+                let s0 = (x - from.x) * along.x + (y - from.y) * along.y;
+                for (k, px) in pixels.enumerate() {
+                    px.copy_from_slice(&look(table, s0 + k as f32 * along.x));
+                }
+            }
+            _ => {
+                for (k, px) in pixels.enumerate() {
+                    source_over(px, self.at(x + k as f32, y), 1.0);
+                }
+            }
+        }
+    }
+}
+
+/// The colour of a table at offset `s` (clamped to [0, 1]).
+#[inline(always)]
+fn look(table: &[Rgba; STEPS], s: f32) -> Rgba {
+    // The clamp keeps the index below STEPS; the mask says so to the compiler.
+    table[(s.clamp(0.0, 1.0) * (STEPS - 1) as f32 + 0.5) as usize & (STEPS - 1)]
+}
+
+/// An edge's line as `n · p ≤ c` inside, `n` of unit length pointing out.
+#[derive(Clone, Copy)]
+struct HalfPlane {
+    nx: f32,
+    ny: f32,
+    c: f32,
+}
+
+/// Paints the convex polygon `points` with `fill` over `pixmap` (its pixels lie within a pixel
+/// of the corners' bounds); `false`, having painted nothing, when the polygon is not convex, has
+/// fewer than three corners, has a coordinate that is not finite, or its fill has no direction.
+pub fn fill_convex(pixmap: &mut Pixmap, points: &[Pt], fill: &Fill) -> bool {
+    let n = points.len();
+    if n < 3 || !points.iter().all(|p| p.x.is_finite() && p.y.is_finite()) {
+        return false;
+    }
+    let Some(paint) = Paint::of(fill) else { return false };
+    // Twice the signed area, and every turn of the same sign as it (or straight).
+    let cross = |i: usize| {
+        let (a, b, c) = (points[i], points[(i + 1) % n], points[(i + 2) % n]);
+        (b.x - a.x) * (c.y - b.y) - (b.y - a.y) * (c.x - b.x)
+    };
+    let area2: f32 = (0..n).map(|i| points[i].x * points[(i + 1) % n].y - points[(i + 1) % n].x * points[i].y).sum();
+    if area2 == 0.0 || (0..n).any(|i| cross(i) * area2 < 0.0) {
+        return false;
+    }
+    let sign = area2.signum();
+    let mut edges = Vec::with_capacity(n);
+    for i in 0..n {
+        let (a, b) = (points[i], points[(i + 1) % n]);
+        let (dx, dy) = (b.x - a.x, b.y - a.y);
+        let len = (dx * dx + dy * dy).sqrt();
+        if len > 0.0 {
+            // With y down, a positive area runs clockwise on screen: (dy, −dx) points out.
+            let (nx, ny) = (sign * dy / len, -sign * dx / len);
+            edges.push(HalfPlane { nx, ny, c: nx * a.x + ny * a.y });
+        }
+    }
+    let (w, h) = (pixmap.width(), pixmap.height());
+    let data = pixmap.data_mut();
+    for y in rows_of(points.iter().map(|p| p.y), h) {
+        let yc = y as f32 + 0.5;
+        // Along the row each edge's signed distance is `nx · x + base`: the pixel centres that
+        // every edge puts less than half a pixel outside are touched (`outer`), those it puts
+        // half a pixel inside or more are wholly covered (`inner`).
+        let (mut outer, mut inner) = ((f32::NEG_INFINITY, f32::INFINITY), (f32::NEG_INFINITY, f32::INFINITY));
+        for e in &edges {
+            let base = e.ny * yc - e.c;
+            if e.nx == 0.0 {
+                if base >= 0.5 {
+                    outer = (f32::INFINITY, f32::NEG_INFINITY);
+                }
+                if base > -0.5 {
+                    inner = (f32::INFINITY, f32::NEG_INFINITY);
+                }
+            } else {
+                let (to_outer, to_inner) = ((0.5 - base) / e.nx, (-0.5 - base) / e.nx);
+                if e.nx > 0.0 {
+                    (outer.1, inner.1) = (outer.1.min(to_outer), inner.1.min(to_inner));
+                } else {
+                    (outer.0, inner.0) = (outer.0.max(to_outer), inner.0.max(to_inner));
+                }
+            }
+        }
+        let xs = centres_within(outer.0, outer.1, w);
+        let whole = centres_within(inner.0, inner.1, w);
+        let (i0, i1) = (whole.start.clamp(xs.start, xs.end), whole.end.clamp(xs.start, xs.end));
+        let i1 = i1.max(i0);
+        let row = 4 * (y * w as usize);
+        let pixel = |x: usize| row + 4 * x..row + 4 * x + 4;
+        for x in (xs.start..i0).chain(i1..xs.end) {
+            let xc = x as f32 + 0.5;
+            let d = edges.iter().fold(f32::NEG_INFINITY, |d, e| d.max(e.nx * xc + e.ny * yc - e.c));
+            let cov = (0.5 - d).clamp(0.0, 1.0);
+            if cov > 0.0 {
+                source_over(&mut data[pixel(x)], paint.at(xc, yc), cov);
+            }
+        }
+        paint.cover_run(&mut data[row + 4 * i0..row + 4 * i1], i0, yc);
+    }
+    true
+}
+
+/// Paints the disc of `radius` px about `centre` with `fill` over `pixmap` (its pixels lie within
+/// a pixel of the disc); `false`, having painted nothing, for a centre or radius that is not
+/// finite or a fill with no direction.
+pub fn fill_disc(pixmap: &mut Pixmap, centre: Pt, radius: f32, fill: &Fill) -> bool {
+    if !(centre.x.is_finite() && centre.y.is_finite() && radius.is_finite() && radius > 0.0) {
+        return false;
+    }
+    let Some(paint) = Paint::of(fill) else { return false };
+    let (w, h) = (pixmap.width(), pixmap.height());
+    let reach = radius + 0.5;
+    let rows = rows_of([centre.y - radius, centre.y + radius].into_iter(), h);
+    let data = pixmap.data_mut();
+    for y in rows {
+        let yc = y as f32 + 0.5;
+        let dy = yc - centre.y;
+        let half = (reach * reach - dy * dy).max(0.0).sqrt();
+        let xs = centres_within(centre.x - half, centre.x + half, w);
+        let row = y * w as usize;
+        for (x, px) in xs.clone().zip(data[4 * (row + xs.start)..4 * (row + xs.end)].chunks_exact_mut(4)) {
+            let xc = x as f32 + 0.5;
+            let dx = xc - centre.x;
+            let cov = (reach - (dx * dx + dy * dy).sqrt()).clamp(0.0, 1.0);
+            if cov > 0.0 {
+                source_over(px, paint.at(xc, yc), cov);
+            }
+        }
+    }
+    true
+}
+
+/// The rows of a picture `h` px high whose centres lie within half a pixel of `ys`' range.
+fn rows_of(ys: impl Iterator<Item = f32>, h: u32) -> std::ops::Range<usize> {
+    let (lo, hi) = ys.fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), y| (lo.min(y), hi.max(y)));
+    centres_within(lo - 0.5, hi + 0.5, h)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use tiny_skia::{
+        FillRule, GradientStop, LinearGradient, PathBuilder, Point, RadialGradient, SpreadMode, Transform,
+    };
+
+    fn stops() -> Vec<Stop> {
+        let stop = |offset, color| Stop { offset, color };
+        vec![stop(0.0, [60, 80, 160, 255]), stop(0.3, [170, 190, 250, 255]), stop(1.0, [20, 30, 70, 255])]
+    }
+
+    fn skia_stops() -> Vec<GradientStop> {
+        stops()
+            .iter()
+            .map(|s| GradientStop::new(s.offset, tiny_skia::Color::from_rgba8(s.color[0], s.color[1], s.color[2], 255)))
+            .collect()
+    }
+
+    /// Σ alpha / 255: the area painted, px², for opaque fills.
+    fn ink(p: &Pixmap) -> f64 {
+        p.data().chunks_exact(4).map(|px| f64::from(px[3]) / 255.0).sum()
+    }
+
+    /// The largest channel difference between two pictures over the pixels both cover fully,
+    /// and how many such pixels there are.
+    fn interior_difference(a: &Pixmap, b: &Pixmap) -> (u8, usize) {
+        let both = a.data().chunks_exact(4).zip(b.data().chunks_exact(4)).filter(|(p, q)| p[3] == 255 && q[3] == 255);
+        both.fold((0, 0), |(d, n), (p, q)| (d.max((0..3).map(|i| p[i].abs_diff(q[i])).max().unwrap_or(0)), n + 1))
+    }
+
+    #[test]
+    fn a_slanted_rod_matches_tiny_skia_in_area_and_colour() {
+        let quad = [Pt::new(20.3, 30.1), Pt::new(150.7, 90.4), Pt::new(143.9, 105.2), Pt::new(13.5, 44.9)];
+        let (from, to) = (Pt::new(80.0, 60.0), Pt::new(75.0, 72.0));
+        let mut ours = Pixmap::new(200, 140).unwrap();
+        let fill = Fill::Linear { from, to, stops: stops() };
+        assert!(fill_convex(&mut ours, &quad, &fill));
+        let mut theirs = Pixmap::new(200, 140).unwrap();
+        let mut pb = PathBuilder::new();
+        pb.move_to(quad[0].x, quad[0].y);
+        for p in &quad[1..] {
+            pb.line_to(p.x, p.y);
+        }
+        pb.close();
+        let shader = LinearGradient::new(
+            Point::from_xy(from.x, from.y),
+            Point::from_xy(to.x, to.y),
+            skia_stops(),
+            SpreadMode::Pad,
+            Transform::identity(),
+        )
+        .unwrap();
+        let paint = tiny_skia::Paint { shader, ..Default::default() };
+        theirs.fill_path(&pb.finish().unwrap(), &paint, FillRule::Winding, Transform::identity(), None);
+        // The quad's area by the shoelace formula.
+        let area: f64 = (0..4)
+            .map(|i| {
+                let (a, b) = (quad[i], quad[(i + 1) % 4]);
+                0.5 * f64::from(a.x * b.y - b.x * a.y)
+            })
+            .sum::<f64>()
+            .abs();
+        assert!((ink(&ours) - area).abs() < 0.01 * area, "ours {} px² against {area}", ink(&ours));
+        assert!((ink(&theirs) - area).abs() < 0.01 * area, "tiny-skia {} px² against {area}", ink(&theirs));
+        let (diff, n) = interior_difference(&ours, &theirs);
+        assert!(n > 1500 && diff <= 3, "{n} pixels, up to {diff} apart");
+        // Nothing beyond a pixel of the corners' bounds.
+        for (i, px) in ours.data().chunks_exact(4).enumerate() {
+            let (x, y) = ((i % 200) as f32 + 0.5, (i / 200) as f32 + 0.5);
+            if !(12.5..=151.7).contains(&x) || !(29.1..=106.2).contains(&y) {
+                assert_eq!(px[3], 0, "({x}, {y})");
+            }
+        }
+    }
+
+    #[test]
+    fn a_ball_matches_tiny_skia_in_area_and_colour() {
+        let (centre, radius) = (Pt::new(60.4, 50.2), 31.0);
+        let focus = Pt::new(centre.x - 0.35 * radius, centre.y - 0.35 * radius);
+        let mut ours = Pixmap::new(120, 100).unwrap();
+        assert!(fill_disc(&mut ours, centre, radius, &Fill::Radial { focus, centre, radius, stops: stops() }));
+        let mut theirs = Pixmap::new(120, 100).unwrap();
+        let shader = RadialGradient::new(
+            Point::from_xy(focus.x, focus.y),
+            0.0,
+            Point::from_xy(centre.x, centre.y),
+            radius,
+            skia_stops(),
+            SpreadMode::Pad,
+            Transform::identity(),
+        )
+        .unwrap();
+        let paint = tiny_skia::Paint { shader, ..Default::default() };
+        let circle = PathBuilder::from_circle(centre.x, centre.y, radius).unwrap();
+        theirs.fill_path(&circle, &paint, FillRule::Winding, Transform::identity(), None);
+        let area = std::f64::consts::PI * f64::from(radius).powi(2);
+        assert!((ink(&ours) - area).abs() < 0.005 * area, "ours {} px² against {area}", ink(&ours));
+        let (diff, n) = interior_difference(&ours, &theirs);
+        assert!(n > 2500 && diff <= 3, "{n} pixels, up to {diff} apart");
+        assert!(ours.data()[4 * (50 * 120 + 27) + 3] == 0 && ours.data()[4 * (50 * 120 + 94) + 3] == 0);
+    }
+
+    #[test]
+    fn shapes_it_cannot_paint_are_left_to_the_caller() {
+        let mut p = Pixmap::new(50, 50).unwrap();
+        let solid = Fill::Solid([255, 0, 0, 255]);
+        let concave = [Pt::new(0.0, 0.0), Pt::new(40.0, 0.0), Pt::new(10.0, 10.0), Pt::new(0.0, 40.0)];
+        assert!(!fill_convex(&mut p, &concave, &solid));
+        assert!(!fill_convex(&mut p, &[Pt::new(0.0, 0.0), Pt::new(5.0, 5.0)], &solid));
+        let nan = [Pt::new(0.0, 0.0), Pt::new(f32::NAN, 0.0), Pt::new(0.0, 9.0)];
+        assert!(!fill_convex(&mut p, &nan, &solid));
+        let flat = Fill::Linear { from: Pt::new(1.0, 1.0), to: Pt::new(1.0, 1.0), stops: stops() };
+        assert!(!fill_convex(&mut p, &[Pt::new(0.0, 0.0), Pt::new(9.0, 0.0), Pt::new(0.0, 9.0)], &flat));
+        let outside =
+            Fill::Radial { focus: Pt::new(0.0, 0.0), centre: Pt::new(20.0, 20.0), radius: 5.0, stops: stops() };
+        assert!(!fill_disc(&mut p, Pt::new(20.0, 20.0), 5.0, &outside));
+        assert!(!fill_disc(&mut p, Pt::new(20.0, 20.0), f32::INFINITY, &solid));
+        assert!(p.data().iter().all(|&b| b == 0));
+        // Either winding is one shape.
+        let cw = [Pt::new(5.0, 5.0), Pt::new(30.0, 5.0), Pt::new(30.0, 20.0), Pt::new(5.0, 20.0)];
+        let mut ccw_pixmap = Pixmap::new(50, 50).unwrap();
+        assert!(fill_convex(&mut p, &cw, &solid));
+        let ccw: Vec<Pt> = cw.iter().rev().copied().collect();
+        assert!(fill_convex(&mut ccw_pixmap, &ccw, &solid));
+        assert_eq!(p.data(), ccw_pixmap.data());
+        assert!((ink(&p) - 25.0 * 15.0).abs() < 1e-9);
+    }
+}
