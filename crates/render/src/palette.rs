@@ -40,8 +40,9 @@ impl Quantizer {
             }
         }
         for s in samples {
-            // Every third pixel is plenty for NeuQuant and keeps this quick.
-            for px in s.data().chunks_exact(4).step_by(3) {
+            // Every sixth pixel is plenty for NeuQuant (six frames of mostly sky and floor; the
+            // small objects come in as key colours) and keeps this quick.
+            for px in s.data().chunks_exact(4).step_by(6) {
                 pixels.extend_from_slice(&[px[0], px[1], px[2], 255]);
             }
         }
@@ -51,25 +52,29 @@ impl Quantizer {
         let quant = color_quant::NeuQuant::new(30, 255, &pixels);
         let mut palette = quant.color_map_rgb();
         palette.resize(3 * 256, 0);
-        let colors: Vec<[i32; 3]> = palette[..3 * TRANSPARENT as usize]
-            .chunks_exact(3)
-            .map(|c| [c[0] as i32, c[1] as i32, c[2] as i32])
-            .collect();
+        // The colours by channel, so that the search below runs on vector lanes: each
+        // candidate's distance and index packed as `distance << 8 | index`, the least wins (the
+        // first of equal distances, as a scan would pick).
+        let channel = |k: usize| -> Vec<i32> {
+            palette[..3 * TRANSPARENT as usize].iter().skip(k).step_by(3).map(|&v| i32::from(v)).collect()
+        };
+        let (reds, greens, blues) = (channel(0), channel(1), channel(2));
         let mut lut = Box::new([0u8; LUT_SIZE]);
         for (k, slot) in lut.iter_mut().enumerate() {
             // Centre of the table cell.
             let r = (((k >> 11) & 31) << 3 | 4) as i32;
             let g = (((k >> 5) & 63) << 2 | 2) as i32;
             let b = ((k & 31) << 3 | 4) as i32;
-            let mut best = (i32::MAX, 0usize);
-            for (i, c) in colors.iter().enumerate() {
-                // Weighted to the eye's sensitivity.
-                let d = 3 * (c[0] - r).pow(2) + 4 * (c[1] - g).pow(2) + 2 * (c[2] - b).pow(2);
-                if d < best.0 {
-                    best = (d, i);
-                }
-            }
-            *slot = best.1 as u8;
+            let best = (0..reds.len() as i32)
+                .zip(reds.iter().zip(&greens).zip(&blues))
+                .map(|(i, ((cr, cg), cb))| {
+                    // Weighted to the eye's sensitivity (at most 9 · 255², well below 2²³).
+                    let d = 3 * (cr - r) * (cr - r) + 4 * (cg - g) * (cg - g) + 2 * (cb - b) * (cb - b);
+                    d << 8 | i
+                })
+                .min()
+                .unwrap_or(0);
+            *slot = (best & 0xFF) as u8;
         }
         Self { palette, lut }
     }
