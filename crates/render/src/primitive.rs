@@ -72,17 +72,17 @@ pub fn gradient_at(stops: &[Stop], offset: f32) -> Rgba {
     if offset <= first.offset {
         return first.color;
     }
-    for w in stops.windows(2) {
-        if offset <= w[1].offset {
-            let f = (offset - w[0].offset) / (w[1].offset - w[0].offset).max(f32::EPSILON);
-            // Rounded half up by adding ½ (the values are not negative): `round` is a libm call
-            // on baseline x86-64, and the shaded shapes build a table of these every frame.
-            let mix = |a: u8, b: u8| (a as f32 + (b as f32 - a as f32) * f + 0.5) as u8;
-            let (a, b) = (w[0].color, w[1].color);
-            return [mix(a[0], b[0]), mix(a[1], b[1]), mix(a[2], b[2]), mix(a[3], b[3])];
-        }
-    }
-    last.color
+    stops.windows(2).find(|w| offset <= w[1].offset).map_or(last.color, |w| between(&w[0], &w[1], offset))
+}
+
+/// The colour at `offset` on the way from stop `a` to stop `b`.
+pub(crate) fn between(a: &Stop, b: &Stop, offset: f32) -> Rgba {
+    let f = (offset - a.offset) / (b.offset - a.offset).max(f32::EPSILON);
+    // Rounded half up by adding ½ (the values are not negative): `round` is a libm call on
+    // baseline x86-64.
+    let mix = |a: u8, b: u8| (a as f32 + (b as f32 - a as f32) * f + 0.5) as u8;
+    let (a, b) = (a.color, b.color);
+    [mix(a[0], b[0]), mix(a[1], b[1]), mix(a[2], b[2]), mix(a[3], b[3])]
 }
 
 /// How an area is filled.

@@ -12,7 +12,7 @@
 
 use tiny_skia::Pixmap;
 
-use crate::primitive::{Fill, Pt, Rgba, Stop, gradient_at};
+use crate::primitive::{Fill, Pt, Rgba, Stop, between};
 use crate::raster::{centres_within, source_over};
 
 /// Steps of a gradient's table.
@@ -39,10 +39,23 @@ enum Paint {
     },
 }
 
+/// [`gradient_at`] at the table's steps, walking the stops once (each shaded shape builds one
+/// every frame).
 fn table(stops: &[Stop]) -> Box<[Rgba; STEPS]> {
     let mut t = Box::new([[0u8; 4]; STEPS]);
+    let (Some(first), Some(last)) = (stops.first(), stops.last()) else { return t };
+    // The first stop whose offset is at or past the step's.
+    let mut next = 0;
     for (k, c) in t.iter_mut().enumerate() {
-        *c = gradient_at(stops, k as f32 / (STEPS - 1) as f32);
+        let offset = k as f32 / (STEPS - 1) as f32;
+        while next < stops.len() && stops[next].offset < offset {
+            next += 1;
+        }
+        *c = match next {
+            0 => first.color,
+            n if n == stops.len() => last.color,
+            n => between(&stops[n - 1], &stops[n], offset),
+        };
     }
     t
 }
@@ -337,6 +350,24 @@ mod tests {
         let (diff, n) = interior_difference(&ours, &theirs);
         assert!(n > 2500 && diff <= 3, "{n} pixels, up to {diff} apart");
         assert!(ours.data()[4 * (50 * 120 + 27) + 3] == 0 && ours.data()[4 * (50 * 120 + 94) + 3] == 0);
+    }
+
+    #[test]
+    fn the_table_is_the_gradient_at_its_steps() {
+        let stop = |offset, color| Stop { offset, color };
+        let sets = [
+            stops(),
+            vec![stop(0.2, [0, 0, 0, 255]), stop(0.2, [255, 255, 255, 255]), stop(0.7, [10, 200, 30, 128])],
+            vec![stop(0.5, [9, 9, 9, 9])],
+            vec![],
+        ];
+        for s in &sets {
+            let t = table(s);
+            for (k, c) in t.iter().enumerate() {
+                let want = crate::primitive::gradient_at(s, k as f32 / (STEPS - 1) as f32);
+                assert_eq!(*c, want, "step {k} of {s:?}");
+            }
+        }
     }
 
     #[test]
