@@ -5,7 +5,7 @@
 //! frame's runs of the transparent index (most of a frame: unchanged pixels) are taken whole:
 //! the codes for runs of that index, which the table can only reach from one another, are kept
 //! in a short list by run length, so a run of n pixels costs about n / (longest run in the
-//! table) steps. Every other (code, byte) has a slot in a dense table. The codes follow weezl's
+//! table) steps. Every other (code, byte) is looked up in a small open-addressing hash table. The codes follow weezl's
 //! (and every decoder's) rules, checked by decoding with weezl and the `gif` crate in the tests;
 //! `cargo bench --bench animation` measures the gain.
 
@@ -17,19 +17,19 @@ const MIN_CODE_SIZE: u32 = 8;
 const MAX_CODE_SIZE: u32 = 12;
 const CLEAR: u32 = 1 << MIN_CODE_SIZE;
 const END: u32 = CLEAR + 1;
-/// Slots of the dense table: every byte, then every 12-bit code. Byte-major, because a frame's
-/// next lookups are mostly of a few bytes (the colours of one object) after recent codes (close
-/// in number): they fall in a few cache lines, where code-major slots fell in a new line each
-/// (the table's loads were 62 % of the encoder's time; 8 % less time for a whole preset).
-const SLOTS: usize = 1 << (MAX_CODE_SIZE + 8);
+/// Slots of the table of (code, byte) pairs: four times the most codes it holds, so that it is at
+/// most a quarter full (about 1.2 probes a lookup) and, at 64 KiB, stays in the L2 cache. (A
+/// dense table of every (code, byte), 2 MiB, did not: its loads were half the encoder's time.)
+const SLOTS: usize = 1 << (MAX_CODE_SIZE + 2);
 /// The byte whose runs are taken whole.
 const RUN: u8 = TRANSPARENT;
 
-/// An LZW compressor that keeps its tables between calls (2 MiB, cleared slot by slot).
+/// An LZW compressor that keeps its tables between calls (cleared slot by slot).
 pub struct LzwEncoder {
-    /// The code for (code, byte) at `byte << 12 | code`, 0 where there is none (codes < 258 are
-    /// never successors); runs of [`RUN`] extended by [`RUN`] are in `runs` instead.
-    successor: Box<[u16]>,
+    /// The code for (code, byte), as `(code << 8 | byte) << 12 | successor` in the slot its key
+    /// hashes to or a later one, 0 where a slot is empty (successors are ≥ 258, so no entry is
+    /// 0); runs of [`RUN`] extended by [`RUN`] are in `runs` instead.
+    successor: Box<[u32]>,
     /// Slots filled since the table was last cleared.
     filled: Vec<u32>,
     /// `runs[k]`: the code of k + 2 [`RUN`] bytes (the code of one is the byte itself).
@@ -107,7 +107,7 @@ impl LzwEncoder {
     /// A compressor with an empty table.
     pub fn new() -> Self {
         Self {
-            successor: vec![0u16; SLOTS].into_boxed_slice(),
+            successor: vec![0u32; SLOTS].into_boxed_slice(),
             filled: Vec::with_capacity(1 << MAX_CODE_SIZE),
             runs: Vec::with_capacity(1 << MAX_CODE_SIZE),
         }
@@ -119,6 +119,24 @@ impl LzwEncoder {
         }
         self.filled.clear();
         self.runs.clear();
+    }
+
+    /// The successor of `code` by `byte`, or the empty slot where it would go.
+    #[inline(always)]
+    fn find(&self, code: u32, byte: u8) -> Result<u32, usize> {
+        let key = code << 8 | u32::from(byte);
+        // Fibonacci hashing: the top bits of key × 2³² / φ.
+        let mut slot = (key.wrapping_mul(0x9E37_79B1) >> (32 - (MAX_CODE_SIZE + 2))) as usize;
+        loop {
+            let entry = self.successor[slot & (SLOTS - 1)];
+            if entry == 0 {
+                return Err(slot & (SLOTS - 1));
+            }
+            if entry >> 12 == key {
+                return Ok(entry & 0xFFF);
+            }
+            slot += 1;
+        }
     }
 
     /// The code of `length` ≥ 1 [`RUN`] bytes, which must be in the table.
@@ -162,19 +180,18 @@ impl LzwEncoder {
                 (code, run, i) = (u32::from(RUN), 1, i + 1);
                 continue;
             }
-            let slot = ((byte as usize) << MAX_CODE_SIZE | code as usize) & (SLOTS - 1);
-            let next = self.successor[slot];
-            if next != 0 {
-                (code, run) = (u32::from(next), 0);
-            } else {
-                match codes.put_and_grow(code) {
-                    Some(next) => {
-                        self.successor[slot] = next;
-                        self.filled.push(slot as u32);
+            match self.find(code, byte) {
+                Ok(next) => (code, run) = (next, 0),
+                Err(slot) => {
+                    match codes.put_and_grow(code) {
+                        Some(next) => {
+                            self.successor[slot] = (code << 8 | u32::from(byte)) << 12 | u32::from(next);
+                            self.filled.push(slot as u32);
+                        }
+                        None => self.clear(),
                     }
-                    None => self.clear(),
+                    (code, run) = (u32::from(byte), usize::from(byte == RUN));
                 }
-                (code, run) = (u32::from(byte), usize::from(byte == RUN));
             }
             i += 1;
         }
