@@ -20,7 +20,7 @@ use rotpend_render::palette::{Quantizer, TRANSPARENT};
 use rotpend_render::pixel_box::PixelBoxes;
 use rotpend_render::primitive::{Fill, Pt, Stop};
 use rotpend_render::scene::{Overlay, ViewFrame, ViewSpec, key_colors};
-use rotpend_render::shade;
+use rotpend_render::shade::Shading;
 use rotpend_render::stroke::StrokeMask;
 
 use rotpend_render::video::{self, VideoFormat, VideoOptions};
@@ -119,7 +119,8 @@ fn painters_against_tiny_skia() {
     ];
     let (from, to) = (Pt::new(300.2, 280.0), Pt::new(323.4, 280.0));
     let fill = Fill::Linear { from, to, stops: stops.clone() };
-    let ours = time(&mut || assert!(shade::fill_convex(&mut pixmap, &quad, &fill)));
+    let mut shader = Shading::new();
+    let ours = time(&mut || assert!(shader.fill_convex(&mut pixmap, &quad, &fill)));
     let mut pb = PathBuilder::new();
     pb.move_to(quad[0].x, quad[0].y);
     quad[1..].iter().for_each(|p| pb.line_to(p.x, p.y));

@@ -17,7 +17,7 @@ use crate::camera::Camera;
 use crate::pixel_box::{PixelBox, PixelBoxes, bounds};
 use crate::primitive::{DisplayList, Fill, Primitive, Pt, Rgba, Stop, TextBlock, pixel_rect};
 use crate::scene::{FrameContent, Overlay, Scene, ViewSpec};
-use crate::shade;
+use crate::shade::Shading;
 use crate::stroke::StrokeMask;
 use crate::text::TextRenderer;
 
@@ -113,6 +113,8 @@ pub struct SkiaPainter {
     backdrop: Option<(Vec<Primitive>, Option<KeptLayer>)>,
     /// Polylines: painted by distance, not through tiny-skia's path filler.
     strokes: StrokeMask,
+    /// Shaded rods and balls, likewise, with their gradients' tables.
+    shader: Shading,
 }
 
 impl SkiaPainter {
@@ -207,7 +209,7 @@ impl SkiaPainter {
             Primitive::Polygon { points, fill } => {
                 // Shaded rods by distance (`shade`); solid areas (sky, floor) and whatever
                 // `shade` leaves, by tiny-skia.
-                if matches!(fill, Fill::Solid(_)) || !shade::fill_convex(pixmap, points, fill) {
+                if matches!(fill, Fill::Solid(_)) || !self.shader.fill_convex(pixmap, points, fill) {
                     if let Some(rect) = pixel_rect(points).and_then(|(a, b)| Rect::from_ltrb(a.x, a.y, b.x, b.y)) {
                         // tiny-skia fills rectangles much faster than paths (the pole view's sky).
                         pixmap.fill_rect(rect, &paint_of(fill), id, None);
@@ -218,7 +220,7 @@ impl SkiaPainter {
                 touched.add(covering(&mut points.iter().map(|p| (p.x, p.y)), 0.0));
             }
             Primitive::Disc { centre, radius, fill } => {
-                if !shade::fill_disc(pixmap, *centre, *radius, fill)
+                if !self.shader.fill_disc(pixmap, *centre, *radius, fill)
                     && let Some(path) = PathBuilder::from_circle(centre.x, centre.y, *radius)
                 {
                     pixmap.fill_path(&path, &paint_of(fill), FillRule::Winding, id, None);

@@ -18,15 +18,60 @@ use crate::raster::{centres_within, source_over};
 /// Steps of a gradient's table.
 const STEPS: usize = 256;
 
+/// Gradients kept by a [`Shading`]: a frame's rods and balls repeat theirs frame after frame.
+const KEPT_TABLES: usize = 16;
+
+/// Paints shaded convex polygons and discs, keeping the colour tables of the last few gradients.
+#[derive(Default)]
+pub struct Shading {
+    tables: Vec<(Vec<Stop>, Box<Table>)>,
+}
+
+/// A gradient's colours at `STEPS` offsets from 0 to 1.
+struct Table {
+    colors: [Rgba; STEPS],
+    /// Whether every colour is opaque.
+    opaque: bool,
+}
+
+impl Table {
+    /// [`gradient_at`](crate::primitive::gradient_at) at the table's steps, walking the stops once.
+    fn of(stops: &[Stop]) -> Self {
+        let mut colors = [[0u8; 4]; STEPS];
+        if let (Some(first), Some(last)) = (stops.first(), stops.last()) {
+            // The first stop whose offset is at or past the step's.
+            let mut next = 0;
+            for (k, c) in colors.iter_mut().enumerate() {
+                let offset = k as f32 / (STEPS - 1) as f32;
+                while next < stops.len() && stops[next].offset < offset {
+                    next += 1;
+                }
+                *c = match next {
+                    0 => first.color,
+                    n if n == stops.len() => last.color,
+                    n => between(&stops[n - 1], &stops[n], offset),
+                };
+            }
+        }
+        Self { colors, opaque: colors.iter().all(|c| c[3] == 255) }
+    }
+
+    /// The colour at offset `s` (clamped to [0, 1]).
+    #[inline(always)]
+    fn at(&self, s: f32) -> Rgba {
+        // The clamp keeps the index below STEPS; the mask says so to the compiler.
+        self.colors[(s.clamp(0.0, 1.0) * (STEPS - 1) as f32 + 0.5) as usize & (STEPS - 1)]
+    }
+}
+
 /// A fill as a colour at every pixel centre.
-enum Paint {
+enum Paint<'t> {
     Solid(Rgba),
-    /// Offset `(p − from) · along`, clamped to [0, 1]; `opaque` when every colour of the table is.
+    /// Offset `(p − from) · along`, clamped to [0, 1].
     Linear {
         from: Pt,
         along: Pt,
-        table: Box<[Rgba; STEPS]>,
-        opaque: bool,
+        table: &'t Table,
     },
     /// The offset `s` of the circle of radius `s · radius` centred `s` of the way from `focus` to
     /// `centre` through the pixel: the positive root of `|q − s e|² = s² r²`, `q = p − focus`,
@@ -35,67 +80,69 @@ enum Paint {
         focus: Pt,
         e: Pt,
         a: f32,
-        table: Box<[Rgba; STEPS]>,
+        table: &'t Table,
     },
 }
 
-/// [`gradient_at`] at the table's steps, walking the stops once (each shaded shape builds one
-/// every frame).
-fn table(stops: &[Stop]) -> Box<[Rgba; STEPS]> {
-    let mut t = Box::new([[0u8; 4]; STEPS]);
-    let (Some(first), Some(last)) = (stops.first(), stops.last()) else { return t };
-    // The first stop whose offset is at or past the step's.
-    let mut next = 0;
-    for (k, c) in t.iter_mut().enumerate() {
-        let offset = k as f32 / (STEPS - 1) as f32;
-        while next < stops.len() && stops[next].offset < offset {
-            next += 1;
-        }
-        *c = match next {
-            0 => first.color,
-            n if n == stops.len() => last.color,
-            n => between(&stops[n - 1], &stops[n], offset),
-        };
+impl Shading {
+    /// A shader with no table kept yet.
+    pub fn new() -> Self {
+        Self::default()
     }
-    t
-}
 
-impl Paint {
-    /// `None` for a gradient that has no direction (zero length or radius) or is not finite:
-    /// the caller paints those some other way.
-    fn of(fill: &Fill) -> Option<Self> {
+    /// The table of `stops`, kept or made.
+    fn table(&mut self, stops: &[Stop]) -> &Table {
+        let i = match self.tables.iter().position(|(kept, _)| kept.as_slice() == stops) {
+            Some(i) => i,
+            None => {
+                if self.tables.len() == KEPT_TABLES {
+                    self.tables.remove(0);
+                }
+                self.tables.push((stops.to_vec(), Box::new(Table::of(stops))));
+                self.tables.len() - 1
+            }
+        };
+        &self.tables[i].1
+    }
+
+    /// `fill` as a paint; `None` for a gradient that has no direction (zero length or radius) or
+    /// is not finite: the caller paints those some other way.
+    fn paint(&mut self, fill: &Fill) -> Option<Paint<'_>> {
         let finite = |p: &Pt| p.x.is_finite() && p.y.is_finite();
         match fill {
             Fill::Solid(c) => Some(Paint::Solid(*c)),
             Fill::Linear { from, to, stops } => {
                 let (dx, dy) = (to.x - from.x, to.y - from.y);
                 let len2 = dx * dx + dy * dy;
-                (finite(from) && finite(to) && len2 > 0.0 && len2.is_finite() && !stops.is_empty()).then(|| {
-                    let table = table(stops);
-                    let opaque = table.iter().all(|c| c[3] == 255);
-                    Paint::Linear { from: *from, along: Pt::new(dx / len2, dy / len2), table, opaque }
+                let ok = finite(from) && finite(to) && len2 > 0.0 && len2.is_finite() && !stops.is_empty();
+                ok.then(|| Paint::Linear {
+                    from: *from,
+                    along: Pt::new(dx / len2, dy / len2),
+                    table: self.table(stops),
                 })
             }
             Fill::Radial { focus, centre, radius, stops } => {
                 let e = Pt::new(centre.x - focus.x, centre.y - focus.y);
                 let a = e.x * e.x + e.y * e.y - radius * radius;
                 // The focus must lie inside the circle (a < 0): then every pixel has one offset.
-                (finite(focus) && finite(centre) && radius.is_finite() && a < 0.0 && !stops.is_empty())
-                    .then(|| Paint::Radial { focus: *focus, e, a, table: table(stops) })
+                let ok = finite(focus) && finite(centre) && radius.is_finite() && a < 0.0 && !stops.is_empty();
+                ok.then(|| Paint::Radial { focus: *focus, e, a, table: self.table(stops) })
             }
         }
     }
+}
 
+impl Paint<'_> {
     #[inline(always)]
     fn at(&self, x: f32, y: f32) -> Rgba {
         match self {
             Paint::Solid(c) => *c,
-            Paint::Linear { from, along, table, .. } => look(table, (x - from.x) * along.x + (y - from.y) * along.y),
+            Paint::Linear { from, along, table } => table.at((x - from.x) * along.x + (y - from.y) * along.y),
             Paint::Radial { focus, e, a, table } => {
                 let (qx, qy) = (x - focus.x, y - focus.y);
                 let qe = qx * e.x + qy * e.y;
                 let s = (qe - (qe * qe - a * (qx * qx + qy * qy)).max(0.0).sqrt()) / a;
-                look(table, s)
+                table.at(s)
             }
         }
     }
@@ -108,10 +155,10 @@ impl Paint {
         match self {
             // Along a row the linear offset grows by `along.x` a pixel; opaque colours are
             // copied (premultiplied is the same).
-            Paint::Linear { from, along, table, opaque: true } => {
+            Paint::Linear { from, along, table } if table.opaque => {
                 let s0 = (x - from.x) * along.x + (y - from.y) * along.y;
                 for (k, px) in pixels.enumerate() {
-                    px.copy_from_slice(&look(table, s0 + k as f32 * along.x));
+                    px.copy_from_slice(&table.at(s0 + k as f32 * along.x));
                 }
             }
             _ => {
@@ -123,13 +170,6 @@ impl Paint {
     }
 }
 
-/// The colour of a table at offset `s` (clamped to [0, 1]).
-#[inline(always)]
-fn look(table: &[Rgba; STEPS], s: f32) -> Rgba {
-    // The clamp keeps the index below STEPS; the mask says so to the compiler.
-    table[(s.clamp(0.0, 1.0) * (STEPS - 1) as f32 + 0.5) as usize & (STEPS - 1)]
-}
-
 /// An edge's line as `n · p ≤ c` inside, `n` of unit length pointing out.
 #[derive(Clone, Copy)]
 struct HalfPlane {
@@ -138,109 +178,112 @@ struct HalfPlane {
     c: f32,
 }
 
-/// Paints the convex polygon `points` with `fill` over `pixmap` (its pixels lie within a pixel
-/// of the corners' bounds); `false`, having painted nothing, when the polygon is not convex, has
-/// fewer than three corners, has a coordinate that is not finite, or its fill has no direction.
-pub fn fill_convex(pixmap: &mut Pixmap, points: &[Pt], fill: &Fill) -> bool {
-    let n = points.len();
-    if n < 3 || !points.iter().all(|p| p.x.is_finite() && p.y.is_finite()) {
-        return false;
-    }
-    let Some(paint) = Paint::of(fill) else { return false };
-    // Twice the signed area, and every turn of the same sign as it (or straight).
-    let cross = |i: usize| {
-        let (a, b, c) = (points[i], points[(i + 1) % n], points[(i + 2) % n]);
-        (b.x - a.x) * (c.y - b.y) - (b.y - a.y) * (c.x - b.x)
-    };
-    let area2: f32 = (0..n).map(|i| points[i].x * points[(i + 1) % n].y - points[(i + 1) % n].x * points[i].y).sum();
-    if area2 == 0.0 || (0..n).any(|i| cross(i) * area2 < 0.0) {
-        return false;
-    }
-    let sign = area2.signum();
-    let mut edges = Vec::with_capacity(n);
-    for i in 0..n {
-        let (a, b) = (points[i], points[(i + 1) % n]);
-        let (dx, dy) = (b.x - a.x, b.y - a.y);
-        let len = (dx * dx + dy * dy).sqrt();
-        if len > 0.0 {
-            // With y down, a positive area runs clockwise on screen: (dy, −dx) points out.
-            let (nx, ny) = (sign * dy / len, -sign * dx / len);
-            edges.push(HalfPlane { nx, ny, c: nx * a.x + ny * a.y });
+impl Shading {
+    /// Paints the convex polygon `points` with `fill` over `pixmap` (its pixels lie within a pixel
+    /// of the corners' bounds); `false`, having painted nothing, when the polygon is not convex, has
+    /// fewer than three corners, has a coordinate that is not finite, or its fill has no direction.
+    pub fn fill_convex(&mut self, pixmap: &mut Pixmap, points: &[Pt], fill: &Fill) -> bool {
+        let n = points.len();
+        if n < 3 || !points.iter().all(|p| p.x.is_finite() && p.y.is_finite()) {
+            return false;
         }
-    }
-    let (w, h) = (pixmap.width(), pixmap.height());
-    let data = pixmap.data_mut();
-    for y in rows_of(points.iter().map(|p| p.y), h) {
-        let yc = y as f32 + 0.5;
-        // Along the row each edge's signed distance is `nx · x + base`: the pixel centres that
-        // every edge puts less than half a pixel outside are touched (`outer`), those it puts
-        // half a pixel inside or more are wholly covered (`inner`).
-        let (mut outer, mut inner) = ((f32::NEG_INFINITY, f32::INFINITY), (f32::NEG_INFINITY, f32::INFINITY));
-        for e in &edges {
-            let base = e.ny * yc - e.c;
-            if e.nx == 0.0 {
-                if base >= 0.5 {
-                    outer = (f32::INFINITY, f32::NEG_INFINITY);
-                }
-                if base > -0.5 {
-                    inner = (f32::INFINITY, f32::NEG_INFINITY);
-                }
-            } else {
-                let (to_outer, to_inner) = ((0.5 - base) / e.nx, (-0.5 - base) / e.nx);
-                if e.nx > 0.0 {
-                    (outer.1, inner.1) = (outer.1.min(to_outer), inner.1.min(to_inner));
+        let Some(paint) = self.paint(fill) else { return false };
+        // Twice the signed area, and every turn of the same sign as it (or straight).
+        let cross = |i: usize| {
+            let (a, b, c) = (points[i], points[(i + 1) % n], points[(i + 2) % n]);
+            (b.x - a.x) * (c.y - b.y) - (b.y - a.y) * (c.x - b.x)
+        };
+        let area2: f32 =
+            (0..n).map(|i| points[i].x * points[(i + 1) % n].y - points[(i + 1) % n].x * points[i].y).sum();
+        if area2 == 0.0 || (0..n).any(|i| cross(i) * area2 < 0.0) {
+            return false;
+        }
+        let sign = area2.signum();
+        let mut edges = Vec::with_capacity(n);
+        for i in 0..n {
+            let (a, b) = (points[i], points[(i + 1) % n]);
+            let (dx, dy) = (b.x - a.x, b.y - a.y);
+            let len = (dx * dx + dy * dy).sqrt();
+            if len > 0.0 {
+                // With y down, a positive area runs clockwise on screen: (dy, −dx) points out.
+                let (nx, ny) = (sign * dy / len, -sign * dx / len);
+                edges.push(HalfPlane { nx, ny, c: nx * a.x + ny * a.y });
+            }
+        }
+        let (w, h) = (pixmap.width(), pixmap.height());
+        let data = pixmap.data_mut();
+        for y in rows_of(points.iter().map(|p| p.y), h) {
+            let yc = y as f32 + 0.5;
+            // Along the row each edge's signed distance is `nx · x + base`: the pixel centres that
+            // every edge puts less than half a pixel outside are touched (`outer`), those it puts
+            // half a pixel inside or more are wholly covered (`inner`).
+            let (mut outer, mut inner) = ((f32::NEG_INFINITY, f32::INFINITY), (f32::NEG_INFINITY, f32::INFINITY));
+            for e in &edges {
+                let base = e.ny * yc - e.c;
+                if e.nx == 0.0 {
+                    if base >= 0.5 {
+                        outer = (f32::INFINITY, f32::NEG_INFINITY);
+                    }
+                    if base > -0.5 {
+                        inner = (f32::INFINITY, f32::NEG_INFINITY);
+                    }
                 } else {
-                    (outer.0, inner.0) = (outer.0.max(to_outer), inner.0.max(to_inner));
+                    let (to_outer, to_inner) = ((0.5 - base) / e.nx, (-0.5 - base) / e.nx);
+                    if e.nx > 0.0 {
+                        (outer.1, inner.1) = (outer.1.min(to_outer), inner.1.min(to_inner));
+                    } else {
+                        (outer.0, inner.0) = (outer.0.max(to_outer), inner.0.max(to_inner));
+                    }
+                }
+            }
+            let xs = centres_within(outer.0, outer.1, w);
+            let whole = centres_within(inner.0, inner.1, w);
+            let (i0, i1) = (whole.start.clamp(xs.start, xs.end), whole.end.clamp(xs.start, xs.end));
+            let i1 = i1.max(i0);
+            let row = 4 * (y * w as usize);
+            let pixel = |x: usize| row + 4 * x..row + 4 * x + 4;
+            for x in (xs.start..i0).chain(i1..xs.end) {
+                let xc = x as f32 + 0.5;
+                let d = edges.iter().fold(f32::NEG_INFINITY, |d, e| d.max(e.nx * xc + e.ny * yc - e.c));
+                let cov = (0.5 - d).clamp(0.0, 1.0);
+                if cov > 0.0 {
+                    source_over(&mut data[pixel(x)], paint.at(xc, yc), cov);
+                }
+            }
+            paint.cover_run(&mut data[row + 4 * i0..row + 4 * i1], i0, yc);
+        }
+        true
+    }
+
+    /// Paints the disc of `radius` px about `centre` with `fill` over `pixmap` (its pixels lie within
+    /// a pixel of the disc); `false`, having painted nothing, for a centre or radius that is not
+    /// finite or a fill with no direction.
+    pub fn fill_disc(&mut self, pixmap: &mut Pixmap, centre: Pt, radius: f32, fill: &Fill) -> bool {
+        if !(centre.x.is_finite() && centre.y.is_finite() && radius.is_finite() && radius > 0.0) {
+            return false;
+        }
+        let Some(paint) = self.paint(fill) else { return false };
+        let (w, h) = (pixmap.width(), pixmap.height());
+        let reach = radius + 0.5;
+        let rows = rows_of([centre.y - radius, centre.y + radius].into_iter(), h);
+        let data = pixmap.data_mut();
+        for y in rows {
+            let yc = y as f32 + 0.5;
+            let dy = yc - centre.y;
+            let half = (reach * reach - dy * dy).max(0.0).sqrt();
+            let xs = centres_within(centre.x - half, centre.x + half, w);
+            let row = y * w as usize;
+            for (x, px) in xs.clone().zip(data[4 * (row + xs.start)..4 * (row + xs.end)].chunks_exact_mut(4)) {
+                let xc = x as f32 + 0.5;
+                let dx = xc - centre.x;
+                let cov = (reach - (dx * dx + dy * dy).sqrt()).clamp(0.0, 1.0);
+                if cov > 0.0 {
+                    source_over(px, paint.at(xc, yc), cov);
                 }
             }
         }
-        let xs = centres_within(outer.0, outer.1, w);
-        let whole = centres_within(inner.0, inner.1, w);
-        let (i0, i1) = (whole.start.clamp(xs.start, xs.end), whole.end.clamp(xs.start, xs.end));
-        let i1 = i1.max(i0);
-        let row = 4 * (y * w as usize);
-        let pixel = |x: usize| row + 4 * x..row + 4 * x + 4;
-        for x in (xs.start..i0).chain(i1..xs.end) {
-            let xc = x as f32 + 0.5;
-            let d = edges.iter().fold(f32::NEG_INFINITY, |d, e| d.max(e.nx * xc + e.ny * yc - e.c));
-            let cov = (0.5 - d).clamp(0.0, 1.0);
-            if cov > 0.0 {
-                source_over(&mut data[pixel(x)], paint.at(xc, yc), cov);
-            }
-        }
-        paint.cover_run(&mut data[row + 4 * i0..row + 4 * i1], i0, yc);
+        true
     }
-    true
-}
-
-/// Paints the disc of `radius` px about `centre` with `fill` over `pixmap` (its pixels lie within
-/// a pixel of the disc); `false`, having painted nothing, for a centre or radius that is not
-/// finite or a fill with no direction.
-pub fn fill_disc(pixmap: &mut Pixmap, centre: Pt, radius: f32, fill: &Fill) -> bool {
-    if !(centre.x.is_finite() && centre.y.is_finite() && radius.is_finite() && radius > 0.0) {
-        return false;
-    }
-    let Some(paint) = Paint::of(fill) else { return false };
-    let (w, h) = (pixmap.width(), pixmap.height());
-    let reach = radius + 0.5;
-    let rows = rows_of([centre.y - radius, centre.y + radius].into_iter(), h);
-    let data = pixmap.data_mut();
-    for y in rows {
-        let yc = y as f32 + 0.5;
-        let dy = yc - centre.y;
-        let half = (reach * reach - dy * dy).max(0.0).sqrt();
-        let xs = centres_within(centre.x - half, centre.x + half, w);
-        let row = y * w as usize;
-        for (x, px) in xs.clone().zip(data[4 * (row + xs.start)..4 * (row + xs.end)].chunks_exact_mut(4)) {
-            let xc = x as f32 + 0.5;
-            let dx = xc - centre.x;
-            let cov = (reach - (dx * dx + dy * dy).sqrt()).clamp(0.0, 1.0);
-            if cov > 0.0 {
-                source_over(px, paint.at(xc, yc), cov);
-            }
-        }
-    }
-    true
 }
 
 /// The rows of a picture `h` px high whose centres lie within half a pixel of `ys`' range.
@@ -286,7 +329,7 @@ mod tests {
         let (from, to) = (Pt::new(80.0, 60.0), Pt::new(75.0, 72.0));
         let mut ours = Pixmap::new(200, 140).unwrap();
         let fill = Fill::Linear { from, to, stops: stops() };
-        assert!(fill_convex(&mut ours, &quad, &fill));
+        assert!(Shading::new().fill_convex(&mut ours, &quad, &fill));
         let mut theirs = Pixmap::new(200, 140).unwrap();
         let mut pb = PathBuilder::new();
         pb.move_to(quad[0].x, quad[0].y);
@@ -330,7 +373,12 @@ mod tests {
         let (centre, radius) = (Pt::new(60.4, 50.2), 31.0);
         let focus = Pt::new(centre.x - 0.35 * radius, centre.y - 0.35 * radius);
         let mut ours = Pixmap::new(120, 100).unwrap();
-        assert!(fill_disc(&mut ours, centre, radius, &Fill::Radial { focus, centre, radius, stops: stops() }));
+        assert!(Shading::new().fill_disc(
+            &mut ours,
+            centre,
+            radius,
+            &Fill::Radial { focus, centre, radius, stops: stops() }
+        ));
         let mut theirs = Pixmap::new(120, 100).unwrap();
         let shader = RadialGradient::new(
             Point::from_xy(focus.x, focus.y),
@@ -362,8 +410,9 @@ mod tests {
             vec![],
         ];
         for s in &sets {
-            let t = table(s);
-            for (k, c) in t.iter().enumerate() {
+            let t = Table::of(s);
+            assert_eq!(t.opaque, !s.is_empty() && s.iter().all(|stop| stop.color[3] == 255));
+            for (k, c) in t.colors.iter().enumerate() {
                 let want = crate::primitive::gradient_at(s, k as f32 / (STEPS - 1) as f32);
                 assert_eq!(*c, want, "step {k} of {s:?}");
             }
@@ -375,23 +424,23 @@ mod tests {
         let mut p = Pixmap::new(50, 50).unwrap();
         let solid = Fill::Solid([255, 0, 0, 255]);
         let concave = [Pt::new(0.0, 0.0), Pt::new(40.0, 0.0), Pt::new(10.0, 10.0), Pt::new(0.0, 40.0)];
-        assert!(!fill_convex(&mut p, &concave, &solid));
-        assert!(!fill_convex(&mut p, &[Pt::new(0.0, 0.0), Pt::new(5.0, 5.0)], &solid));
+        assert!(!Shading::new().fill_convex(&mut p, &concave, &solid));
+        assert!(!Shading::new().fill_convex(&mut p, &[Pt::new(0.0, 0.0), Pt::new(5.0, 5.0)], &solid));
         let nan = [Pt::new(0.0, 0.0), Pt::new(f32::NAN, 0.0), Pt::new(0.0, 9.0)];
-        assert!(!fill_convex(&mut p, &nan, &solid));
+        assert!(!Shading::new().fill_convex(&mut p, &nan, &solid));
         let flat = Fill::Linear { from: Pt::new(1.0, 1.0), to: Pt::new(1.0, 1.0), stops: stops() };
-        assert!(!fill_convex(&mut p, &[Pt::new(0.0, 0.0), Pt::new(9.0, 0.0), Pt::new(0.0, 9.0)], &flat));
+        assert!(!Shading::new().fill_convex(&mut p, &[Pt::new(0.0, 0.0), Pt::new(9.0, 0.0), Pt::new(0.0, 9.0)], &flat));
         let outside =
             Fill::Radial { focus: Pt::new(0.0, 0.0), centre: Pt::new(20.0, 20.0), radius: 5.0, stops: stops() };
-        assert!(!fill_disc(&mut p, Pt::new(20.0, 20.0), 5.0, &outside));
-        assert!(!fill_disc(&mut p, Pt::new(20.0, 20.0), f32::INFINITY, &solid));
+        assert!(!Shading::new().fill_disc(&mut p, Pt::new(20.0, 20.0), 5.0, &outside));
+        assert!(!Shading::new().fill_disc(&mut p, Pt::new(20.0, 20.0), f32::INFINITY, &solid));
         assert!(p.data().iter().all(|&b| b == 0));
         // Either winding is one shape.
         let cw = [Pt::new(5.0, 5.0), Pt::new(30.0, 5.0), Pt::new(30.0, 20.0), Pt::new(5.0, 20.0)];
         let mut ccw_pixmap = Pixmap::new(50, 50).unwrap();
-        assert!(fill_convex(&mut p, &cw, &solid));
+        assert!(Shading::new().fill_convex(&mut p, &cw, &solid));
         let ccw: Vec<Pt> = cw.iter().rev().copied().collect();
-        assert!(fill_convex(&mut ccw_pixmap, &ccw, &solid));
+        assert!(Shading::new().fill_convex(&mut ccw_pixmap, &ccw, &solid));
         assert_eq!(p.data(), ccw_pixmap.data());
         assert!((ink(&p) - 25.0 * 15.0).abs() < 1e-9);
     }
