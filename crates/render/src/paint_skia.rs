@@ -10,7 +10,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use rotpend_core::model::{Model, Point3, Positions, State};
 use tiny_skia::{
     Color, FillRule, GradientStop, LinearGradient, Paint, Path, PathBuilder, Pixmap, Point, RadialGradient, Rect,
-    Shader, SpreadMode, Stroke, Transform,
+    Shader, SpreadMode, Transform,
 };
 
 use crate::camera::Camera;
@@ -207,8 +207,8 @@ impl SkiaPainter {
         };
         match p {
             Primitive::Polygon { points, fill } => {
-                // Shaded rods by distance (`shade`); solid areas (sky, floor) and whatever
-                // `shade` leaves, by tiny-skia.
+                // Shaded rods and the sky by distance (`shade`); solid areas (the floor) and
+                // whatever `shade` leaves, by tiny-skia.
                 if matches!(fill, Fill::Solid(_)) || !self.shader.fill_convex(pixmap, points, fill) {
                     if let Some(rect) = pixel_rect(points).and_then(|(a, b)| Rect::from_ltrb(a.x, a.y, b.x, b.y)) {
                         // tiny-skia fills rectangles much faster than paths (the pole view's sky).
@@ -232,17 +232,7 @@ impl SkiaPainter {
             }
             Primitive::Polyline { points, width, color: c } => self.strokes.stroke(pixmap, points, *width, *c, touched),
             Primitive::Segments { segments, width, color: c } => {
-                let mut pb = PathBuilder::new();
-                for [a, b] in segments {
-                    pb.move_to(a.x, a.y);
-                    pb.line_to(b.x, b.y);
-                }
-                if let Some(path) = pb.finish() {
-                    let stroke = Stroke { width: *width, ..Stroke::default() };
-                    pixmap.stroke_path(&path, &paint_of(&Fill::Solid(*c)), &stroke, id, None);
-                }
-                // Flat ends of separate segments reach half the width across them.
-                touched.add(covering(&mut segments.iter().flatten().map(|p| (p.x, p.y)), 0.5 * width));
+                self.strokes.segments(pixmap, segments, *width, *c, touched);
             }
             Primitive::Text(block) => touched.add(self.text_block(pixmap, block)),
         }

@@ -155,6 +155,11 @@ impl Paint<'_> {
         match self {
             // Along a row the linear offset grows by `along.x` a pixel; opaque colours are
             // copied (premultiplied is the same).
+            // A gradient down the picture (the sky): one colour along the row.
+            Paint::Linear { from, along, table } if table.opaque && along.x == 0.0 => {
+                let c = table.at((y - from.y) * along.y);
+                pixels.for_each(|px| px.copy_from_slice(&c));
+            }
             Paint::Linear { from, along, table } if table.opaque => {
                 let s0 = (x - from.x) * along.x + (y - from.y) * along.y;
                 for (k, px) in pixels.enumerate() {

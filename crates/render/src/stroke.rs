@@ -1,5 +1,6 @@
-//! Polylines with round caps and joins, painted by each pixel centre's distance to the nearest
-//! segment: a pixel at distance d from the line gets coverage `clamp(w/2 + 1/2 − d, 0, 1)`.
+//! Polylines with round caps and joins, and separate segments with flat ends (the floor's grid),
+//! painted by each pixel centre's distance to the nearest segment: a pixel at distance d from the
+//! line gets coverage `clamp(w/2 + 1/2 − d, 0, 1)` (times, for a flat end, how far inside it).
 //!
 //! The animation's trail, shadows and ghost are strokes two to ten pixels wide. tiny-skia fills a
 //! stroke's outline with a supersampling scan converter whose spans, on so thin a shape, are a
@@ -10,7 +11,7 @@
 
 use tiny_skia::Pixmap;
 
-use crate::pixel_box::PixelBoxes;
+use crate::pixel_box::{PixelBox, PixelBoxes};
 use crate::primitive::{Pt, Rgba};
 use crate::raster::{centres_within, source_over};
 
@@ -35,21 +36,63 @@ impl StrokeMask {
             return;
         }
         let (w, h) = (pixmap.width(), pixmap.height());
-        let size = w as usize * h as usize;
-        if self.coverage.len() != size {
-            self.coverage = vec![0.0; size];
-        }
+        self.fit(w, h);
         // A stroke thinner than a pixel is drawn one pixel wide and that much fainter.
         let (half, faint) = (0.5 * width.max(1.0), width.min(1.0));
         let segments = (0..points.len().saturating_sub(1).max(1)).map(|k| Segment {
             a: points[k],
             b: points[(k + 1).min(points.len() - 1)],
             reach: half + 0.5,
+            flat: false,
         });
+        self.paint(pixmap, segments, faint, color);
+        // What the frame reports: a box for every few links (wider than the segments' boxes).
+        let chain: Vec<(f32, f32)> = points.iter().map(|p| (p.x, p.y)).collect();
+        touched.add_chain(&chain, half + 2.0, w, h);
+    }
+
+    /// Strokes separate segments (a grid) `width` px wide with flat ends in `color` over
+    /// `pixmap`, where they cross blended once, and adds the pixels they may have touched to
+    /// `touched` (one box). Segments of zero length, and all of them when a coordinate is not
+    /// finite or the width is not positive, draw nothing.
+    pub fn segments(
+        &mut self,
+        pixmap: &mut Pixmap,
+        segments: &[[Pt; 2]],
+        width: f32,
+        color: Rgba,
+        touched: &mut PixelBoxes,
+    ) {
+        let finite = segments.iter().flatten().all(|p| p.x.is_finite() && p.y.is_finite());
+        if !finite || !(width > 0.0 && width.is_finite()) {
+            return;
+        }
+        let (w, h) = (pixmap.width(), pixmap.height());
+        self.fit(w, h);
+        let (half, faint) = (0.5 * width.max(1.0), width.min(1.0));
+        let links = segments.iter().map(|&[a, b]| Segment { a, b, reach: half + 0.5, flat: true });
+        self.paint(pixmap, links, faint, color);
+        let points = segments.iter().flatten().map(|p| (p.x, p.y));
+        if let Some((min, max)) = crate::pixel_box::bounds(points) {
+            touched.add(PixelBox::covering(min, max, half + 2.0, w, h));
+        }
+    }
+
+    /// A mask of the picture's size, zero everywhere.
+    fn fit(&mut self, w: u32, h: u32) {
+        let size = w as usize * h as usize;
+        if self.coverage.len() != size {
+            self.coverage = vec![0.0; size];
+        }
+    }
+
+    /// Covers the segments in the mask, then blends the mask: each pixel once, at the first
+    /// visit of its segments' pixels, which clears it.
+    fn paint(&mut self, pixmap: &mut Pixmap, segments: impl Iterator<Item = Segment> + Clone, faint: f32, color: Rgba) {
+        let (w, h) = (pixmap.width(), pixmap.height());
         for s in segments.clone() {
             self.cover(&s, faint, w, h);
         }
-        // Each pixel is blended once, at the first visit of its segments' boxes, which clears it.
         let data = pixmap.data_mut();
         for s in segments {
             for (y, xs) in s.pixels(w, h) {
@@ -63,18 +106,21 @@ impl StrokeMask {
                 }
             }
         }
-        // What the frame reports: a box for every few links (wider than the segments' boxes).
-        let chain: Vec<(f32, f32)> = points.iter().map(|p| (p.x, p.y)).collect();
-        touched.add_chain(&chain, half + 2.0, w, h);
     }
 
-    /// Writes into the mask the coverage of the segment's capsule, scaled by `faint`, where it
-    /// exceeds what is there.
+    /// Writes into the mask the coverage of the segment's capsule (or, with flat ends, of its
+    /// rectangle), scaled by `faint`, where it exceeds what is there.
     fn cover(&mut self, s: &Segment, faint: f32, w: u32, h: u32) {
         let (a, b) = (s.a, s.b);
         let (dx, dy) = (b.x - a.x, b.y - a.y);
         let len2 = dx * dx + dy * dy;
         let inv = if len2 > 0.0 { 1.0 / len2 } else { 0.0 };
+        if s.flat {
+            if len2 > 0.0 {
+                self.cover_flat(s, len2.sqrt(), faint, w, h);
+            }
+            return;
+        }
         for (y, xs) in s.pixels(w, h) {
             let py = y as f32 + 0.5 - a.y;
             let row = y * w as usize;
@@ -88,14 +134,35 @@ impl StrokeMask {
             }
         }
     }
+
+    /// [`Self::cover`] for a segment of length `len` > 0 with flat ends: the coverage across
+    /// (by the distance to the line) times the coverage along (by how far inside the ends).
+    fn cover_flat(&mut self, s: &Segment, len: f32, faint: f32, w: u32, h: u32) {
+        let (a, b) = (s.a, s.b);
+        let (ux, uy) = ((b.x - a.x) / len, (b.y - a.y) / len);
+        for (y, xs) in s.pixels(w, h) {
+            let py = y as f32 + 0.5 - a.y;
+            let row = y * w as usize;
+            for (x, cov) in (xs.start..).zip(&mut self.coverage[row + xs.start..row + xs.end]) {
+                let px = x as f32 + 0.5 - a.x;
+                let along = px * ux + py * uy;
+                let across = (px * uy - py * ux).abs();
+                let inside = along.min(len - along);
+                let c = (s.reach - across).clamp(0.0, 1.0) * (inside + 0.5).clamp(0.0, 1.0) * faint;
+                *cov = cov.max(c);
+            }
+        }
+    }
 }
 
-/// One link of a polyline, and how far from it (px) a pixel centre can be covered.
+/// One link of a polyline (or a separate segment), how far from it (px) a pixel centre can be
+/// covered, and whether its ends are flat (cut square at the end points) rather than round.
 #[derive(Debug, Clone, Copy)]
 struct Segment {
     a: Pt,
     b: Pt,
     reach: f32,
+    flat: bool,
 }
 
 impl Segment {
@@ -173,6 +240,47 @@ mod tests {
         let (x, _) = paint(&cross, 3.0, half);
         let centre = 4 * (40 * 120 + 40);
         assert_eq!(x.data()[centre + 2..centre + 4], [128, 128]);
+    }
+
+    #[test]
+    fn separate_segments_have_flat_ends_and_cross_once() {
+        let mut pixmap = Pixmap::new(120, 80).unwrap();
+        let mut touched = PixelBoxes::default();
+        let (a, b) = (Pt::new(10.0, 20.5), Pt::new(50.0, 20.5));
+        let slanted = [Pt::new(60.3, 10.2), Pt::new(100.7, 60.9)];
+        let white = [255, 255, 255, 255];
+        StrokeMask::new().segments(&mut pixmap, &[[a, b], slanted, [a, a]], 3.0, white, &mut touched);
+        // 40 × 3 px and √(40.4² + 50.7²) × 3 px, no caps; tiny-skia's butt stroke agrees.
+        let want = 3.0 * (40.0 + f64::from(40.4f32.hypot(50.7)));
+        assert!((ink(&pixmap) - want).abs() < 0.01 * want, "{} px² against {want}", ink(&pixmap));
+        let mut theirs = Pixmap::new(120, 80).unwrap();
+        let mut pb = tiny_skia::PathBuilder::new();
+        for [p, q] in [[a, b], slanted] {
+            pb.move_to(p.x, p.y);
+            pb.line_to(q.x, q.y);
+        }
+        let paint = tiny_skia::Paint::default();
+        let stroke = tiny_skia::Stroke { width: 3.0, ..tiny_skia::Stroke::default() };
+        theirs.stroke_path(&pb.finish().unwrap(), &paint, &stroke, tiny_skia::Transform::identity(), None);
+        assert!(
+            (ink(&pixmap) - ink(&theirs)).abs() < 0.02 * want,
+            "{} against tiny-skia's {}",
+            ink(&pixmap),
+            ink(&theirs)
+        );
+        // Nothing past the flat ends, beyond antialiasing.
+        let alpha = |x: usize, y: usize| pixmap.data()[4 * (y * 120 + x) + 3];
+        assert_eq!((alpha(8, 20), alpha(51, 20), alpha(30, 20)), (0, 0, 255));
+        for (i, px) in pixmap.data().chunks_exact(4).enumerate() {
+            if px[3] > 0 {
+                assert!(touched.contains(i as u32 % 120, i as u32 / 120));
+            }
+        }
+        // A translucent cross is blended once where the two meet.
+        let mut cross = Pixmap::new(120, 80).unwrap();
+        let x = [[Pt::new(10.0, 40.5), Pt::new(70.0, 40.5)], [Pt::new(40.5, 10.0), Pt::new(40.5, 70.0)]];
+        StrokeMask::new().segments(&mut cross, &x, 3.0, [0, 0, 255, 128], &mut touched);
+        assert_eq!(cross.data()[4 * (40 * 120 + 40) + 3], 128);
     }
 
     #[test]
