@@ -64,7 +64,7 @@ impl StrokeMask {
         touched: &mut PixelBoxes,
     ) {
         let finite = segments.iter().flatten().all(|p| p.x.is_finite() && p.y.is_finite());
-        if !finite || !(width > 0.0 && width.is_finite()) {
+        if !(finite && width > 0.0 && width.is_finite()) {
             return;
         }
         let (w, h) = (pixmap.width(), pixmap.height());
