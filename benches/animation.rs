@@ -3,8 +3,9 @@
 //! Renders preset 3 (2 s, 61 frames at 30 fps) at 640×640 into a GIF, the whole pipeline:
 //! dense sampling, the 3-D scene, the palette, frame differencing and LZW encoding (target: at
 //! least 60 frames per second on a 2-core machine); our LZW against weezl's, and the shapes
-//! painted by distance (`shade`, `stroke`) against tiny-skia's filler; then times `rotpend run --all` (the ten
-//! presets with plots and GIFs, the release binary) into a temporary folder. Prints
+//! painted by distance (`shade`, `stroke`) against tiny-skia's filler; then times
+//! `rotpend run --all` (the ten presets with plots and GIFs, the release binary) into a
+//! temporary folder. Prints
 //! `NAME: VALUE UNIT` lines.
 
 #![allow(clippy::unwrap_used, clippy::expect_used)]

@@ -5,12 +5,12 @@
 //! - [`camera`]: a perspective camera, world → screen through one transform;
 //! - [`scene`]: the scene of a frame (floor, shadows, trail, pole, rods and joints far to near,
 //!   the overlay) built once as a [`primitive::DisplayList`] of screen-space primitives;
-//! - [`paint_skia`]: the tiny-skia painter of that list, for the animation's frames (the desktop
-//!   viewer has an egui painter of the same list);
-//! - [`stroke`], [`shade`]: round-capped polylines (trail, shadows, ghost), shaded convex
-//!   polygons and discs (rods, pole, balls), painted by distance, faster than a path filler;
+//! - [`paint_skia`]: the painter of that list for the animation's frames, with tiny-skia for
+//!   what the two below leave (the desktop viewer has an egui painter of the same list);
+//! - [`stroke`], [`shade`]: polylines (trail, shadows, ghost) and the floor's grid, shaded convex
+//!   polygons and discs (rods, pole, balls, sky), painted by distance, faster than a path filler;
 //! - [`pixel_box`]: boxes of pixels, for what a frame changes;
-//! - [`lzw`]: GIF's LZW compression with a dense table;
+//! - [`lzw`]: GIF's LZW compression, runs of the transparent index taken whole;
 //! - [`text`], [`palette`], [`video`]: the bundled font, the GIF palette, and the animation
 //!   writers (GIF with a fixed palette, MP4 through ffmpeg).
 //!

@@ -5,8 +5,8 @@
 //! frame's runs of the transparent index (most of a frame: unchanged pixels) are taken whole:
 //! the codes for runs of that index, which the table can only reach from one another, are kept
 //! in a short list by run length, so a run of n pixels costs about n / (longest run in the
-//! table) steps. Every other (code, byte) is looked up in a small open-addressing hash table. The codes follow weezl's
-//! (and every decoder's) rules, checked by decoding with weezl and the `gif` crate in the tests;
+//! table) steps. Every other (code, byte) is looked up in a small open-addressing hash table.
+//! The codes follow weezl's (and every decoder's) rules, checked by decoding with weezl and the `gif` crate in the tests;
 //! `cargo bench --bench animation` measures the gain.
 
 use crate::palette::TRANSPARENT;

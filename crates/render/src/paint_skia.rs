@@ -33,6 +33,8 @@ fn point(p: Pt) -> Point {
     Point::from_xy(p.x, p.y)
 }
 
+/// The closed path through `points`; `None` for no points (or, as tiny-skia decides, a path it
+/// cannot fill: a coordinate that is not finite).
 fn polygon(points: &[Pt]) -> Option<Path> {
     let (first, rest) = points.split_first()?;
     let mut pb = PathBuilder::new();
@@ -113,8 +115,8 @@ pub struct SkiaPainter {
     backdrop: Option<(Vec<Primitive>, Option<KeptLayer>)>,
     /// Polylines: painted by distance, not through tiny-skia's path filler.
     strokes: StrokeMask,
-    /// Shaded rods and balls, likewise, with their gradients' tables.
-    shader: Shading,
+    /// Shaded rods, balls and the sky, likewise, with their gradients' tables.
+    shading: Shading,
 }
 
 impl SkiaPainter {
@@ -209,7 +211,7 @@ impl SkiaPainter {
             Primitive::Polygon { points, fill } => {
                 // Shaded rods and the sky by distance (`shade`); solid areas (the floor) and
                 // whatever `shade` leaves, by tiny-skia.
-                if matches!(fill, Fill::Solid(_)) || !self.shader.fill_convex(pixmap, points, fill) {
+                if matches!(fill, Fill::Solid(_)) || !self.shading.fill_convex(pixmap, points, fill) {
                     if let Some(rect) = pixel_rect(points).and_then(|(a, b)| Rect::from_ltrb(a.x, a.y, b.x, b.y)) {
                         // tiny-skia fills rectangles much faster than paths (the pole view's sky).
                         pixmap.fill_rect(rect, &paint_of(fill), id, None);
@@ -220,7 +222,7 @@ impl SkiaPainter {
                 touched.add(covering(&mut points.iter().map(|p| (p.x, p.y)), 0.0));
             }
             Primitive::Disc { centre, radius, fill } => {
-                if !self.shader.fill_disc(pixmap, *centre, *radius, fill)
+                if !self.shading.fill_disc(pixmap, *centre, *radius, fill)
                     && let Some(path) = PathBuilder::from_circle(centre.x, centre.y, *radius)
                 {
                     pixmap.fill_path(&path, &paint_of(fill), FillRule::Winding, id, None);

@@ -29,13 +29,15 @@ pub struct Shading {
 
 /// A gradient's colours at `STEPS` offsets from 0 to 1.
 struct Table {
+    /// `colors[k]`: the colour at offset `k / (STEPS − 1)`.
     colors: [Rgba; STEPS],
     /// Whether every colour is opaque.
     opaque: bool,
 }
 
 impl Table {
-    /// [`gradient_at`](crate::primitive::gradient_at) at the table's steps, walking the stops once.
+    /// [`gradient_at`](crate::primitive::gradient_at) at the table's steps, walking the stops once
+    /// (so for stops in increasing order, as [`Stop`] asks).
     fn of(stops: &[Stop]) -> Self {
         let mut colors = [[0u8; 4]; STEPS];
         if let (Some(first), Some(last)) = (stops.first(), stops.last()) {
@@ -66,22 +68,14 @@ impl Table {
 
 /// A fill as a colour at every pixel centre.
 enum Paint<'t> {
+    /// One colour everywhere.
     Solid(Rgba),
     /// Offset `(p − from) · along`, clamped to [0, 1].
-    Linear {
-        from: Pt,
-        along: Pt,
-        table: &'t Table,
-    },
+    Linear { from: Pt, along: Pt, table: &'t Table },
     /// The offset `s` of the circle of radius `s · radius` centred `s` of the way from `focus` to
     /// `centre` through the pixel: the positive root of `|q − s e|² = s² r²`, `q = p − focus`,
     /// `e = centre − focus`.
-    Radial {
-        focus: Pt,
-        e: Pt,
-        a: f32,
-        table: &'t Table,
-    },
+    Radial { focus: Pt, e: Pt, a: f32, table: &'t Table },
 }
 
 impl Shading {
@@ -134,6 +128,7 @@ impl Shading {
 
 impl Paint<'_> {
     #[inline(always)]
+    /// The colour at the point `(x, y)`, px.
     fn at(&self, x: f32, y: f32) -> Rgba {
         match self {
             Paint::Solid(c) => *c,
@@ -183,39 +178,77 @@ struct HalfPlane {
     c: f32,
 }
 
+/// The half-planes whose intersection is the convex polygon `points`: its edges, and at each
+/// corner the bevel square to the corner's bisector (so that the largest signed distance, which
+/// is the coverage's, does not reach far past a sharp corner). `None` when the polygon has fewer
+/// than three corners, a coordinate or size that is not finite, is not convex (every turn the
+/// same way and once round in all), or is thinner than a pixel somewhere across (left to
+/// tiny-skia, whose coverage of thin shapes is exact).
+fn half_planes(points: &[Pt]) -> Option<Vec<HalfPlane>> {
+    let n = points.len();
+    if n < 3 || !points.iter().all(|p| p.x.is_finite() && p.y.is_finite()) {
+        return None;
+    }
+    let edge = |i: usize| (points[(i + 1) % n].x - points[i].x, points[(i + 1) % n].y - points[i].y);
+    // Twice the signed area, and every turn of its sign (or straight), adding up to one turn.
+    let area2: f32 = (0..n).map(|i| points[i].x * points[(i + 1) % n].y - points[(i + 1) % n].x * points[i].y).sum();
+    if area2 == 0.0 || !area2.is_finite() {
+        return None;
+    }
+    let mut turning = 0.0f64;
+    for i in 0..n {
+        let ((ax, ay), (bx, by)) = (edge(i), edge((i + 1) % n));
+        let (cross, dot) = (ax * by - ay * bx, ax * bx + ay * by);
+        if cross * area2 < 0.0 {
+            return None;
+        }
+        turning += f64::from(cross).atan2(f64::from(dot));
+    }
+    if (turning.abs() - std::f64::consts::TAU).abs() > 1e-3 {
+        return None;
+    }
+    let sign = area2.signum();
+    let mut edges = Vec::with_capacity(2 * n);
+    for (i, a) in points.iter().enumerate() {
+        let (dx, dy) = edge(i);
+        let len = (dx * dx + dy * dy).sqrt();
+        if len > 0.0 && len.is_finite() {
+            // With y down, a positive area runs clockwise on screen: (dy, −dx) points out.
+            let (nx, ny) = (sign * dy / len, -sign * dx / len);
+            edges.push(HalfPlane { nx, ny, c: nx * a.x + ny * a.y });
+        }
+    }
+    // Across each edge the polygon reaches as far as its farthest corner.
+    let across = |e: &HalfPlane| points.iter().map(|p| e.c - (e.nx * p.x + e.ny * p.y)).fold(0.0f32, f32::max);
+    if edges.iter().any(|e| across(e) < 1.0) {
+        return None;
+    }
+    for i in 0..edges.len() {
+        let (e, f) = (edges[i], edges[(i + 1) % edges.len()]);
+        let (bx, by) = (e.nx + f.nx, e.ny + f.ny);
+        let len = (bx * bx + by * by).sqrt();
+        if len > 1e-6 {
+            // The corner between them is the polygon's farthest point along the bisector.
+            let (nx, ny) = (bx / len, by / len);
+            let c = points.iter().map(|p| nx * p.x + ny * p.y).fold(f32::NEG_INFINITY, f32::max);
+            edges.push(HalfPlane { nx, ny, c });
+        }
+    }
+    Some(edges)
+}
+
 impl Shading {
-    /// Paints the convex polygon `points` with `fill` over `pixmap` (its pixels lie within a pixel
-    /// of the corners' bounds); `false`, having painted nothing, when the polygon is not convex, has
-    /// fewer than three corners, has a coordinate that is not finite, or its fill has no direction.
+    /// Paints the convex polygon `points` with `fill` over `pixmap` (the centres of its pixels lie
+    /// within half a pixel of the corners' bounds); `false`, having painted nothing, for a polygon
+    /// [`half_planes`] leaves, or a fill with no direction.
     pub fn fill_convex(&mut self, pixmap: &mut Pixmap, points: &[Pt], fill: &Fill) -> bool {
-        let n = points.len();
-        if n < 3 || !points.iter().all(|p| p.x.is_finite() && p.y.is_finite()) {
-            return false;
-        }
+        let Some(edges) = half_planes(points) else { return false };
         let Some(paint) = self.paint(fill) else { return false };
-        // Twice the signed area, and every turn of the same sign as it (or straight).
-        let cross = |i: usize| {
-            let (a, b, c) = (points[i], points[(i + 1) % n], points[(i + 2) % n]);
-            (b.x - a.x) * (c.y - b.y) - (b.y - a.y) * (c.x - b.x)
-        };
-        let area2: f32 =
-            (0..n).map(|i| points[i].x * points[(i + 1) % n].y - points[(i + 1) % n].x * points[i].y).sum();
-        if area2 == 0.0 || (0..n).any(|i| cross(i) * area2 < 0.0) {
-            return false;
-        }
-        let sign = area2.signum();
-        let mut edges = Vec::with_capacity(n);
-        for i in 0..n {
-            let (a, b) = (points[i], points[(i + 1) % n]);
-            let (dx, dy) = (b.x - a.x, b.y - a.y);
-            let len = (dx * dx + dy * dy).sqrt();
-            if len > 0.0 {
-                // With y down, a positive area runs clockwise on screen: (dy, −dx) points out.
-                let (nx, ny) = (sign * dy / len, -sign * dx / len);
-                edges.push(HalfPlane { nx, ny, c: nx * a.x + ny * a.y });
-            }
-        }
         let (w, h) = (pixmap.width(), pixmap.height());
+        // Nothing is painted beyond half a pixel of the corners' bounds.
+        let (left, right) =
+            points.iter().fold((f32::INFINITY, f32::NEG_INFINITY), |(l, r), p| (l.min(p.x), r.max(p.x)));
+        let (left, right) = (left - 0.5, right + 0.5);
         let data = pixmap.data_mut();
         for y in rows_of(points.iter().map(|p| p.y), h) {
             let yc = y as f32 + 0.5;
@@ -241,7 +274,7 @@ impl Shading {
                     }
                 }
             }
-            let xs = centres_within(outer.0, outer.1, w);
+            let xs = centres_within(outer.0.max(left), outer.1.min(right), w);
             let whole = centres_within(inner.0, inner.1, w);
             let (i0, i1) = (whole.start.clamp(xs.start, xs.end), whole.end.clamp(xs.start, xs.end));
             let i1 = i1.max(i0);
@@ -260,11 +293,12 @@ impl Shading {
         true
     }
 
-    /// Paints the disc of `radius` px about `centre` with `fill` over `pixmap` (its pixels lie within
-    /// a pixel of the disc); `false`, having painted nothing, for a centre or radius that is not
-    /// finite or a fill with no direction.
+    /// Paints the disc of `radius` px about `centre` with `fill` over `pixmap` (the centres of its
+    /// pixels lie within half a pixel of the disc); `false`, having painted nothing, for a centre or radius that is
+    /// not finite, a radius under half a pixel, or a fill with no direction.
     pub fn fill_disc(&mut self, pixmap: &mut Pixmap, centre: Pt, radius: f32, fill: &Fill) -> bool {
-        if !(centre.x.is_finite() && centre.y.is_finite() && radius.is_finite() && radius > 0.0) {
+        // A disc under a pixel across is left to tiny-skia, whose coverage of it is exact.
+        if !(centre.x.is_finite() && centre.y.is_finite() && radius.is_finite() && radius >= 0.5) {
             return false;
         }
         let Some(paint) = self.paint(fill) else { return false };
@@ -425,6 +459,21 @@ mod tests {
     }
 
     #[test]
+    fn a_sharp_corner_is_not_painted_past_its_corner() {
+        // A sliver: its corner at x = 10 is 5.7° wide.
+        let sliver = [Pt::new(10.0, 50.5), Pt::new(110.0, 45.5), Pt::new(110.0, 55.5)];
+        let mut p = Pixmap::new(130, 100).unwrap();
+        let fill = Fill::Linear { from: Pt::new(0.0, 45.0), to: Pt::new(0.0, 56.0), stops: stops() };
+        assert!(Shading::new().fill_convex(&mut p, &sliver, &fill));
+        for (i, px) in p.data().chunks_exact(4).enumerate() {
+            let x = (i % 130) as f32 + 0.5;
+            assert!(px[3] == 0 || x >= 9.5, "pixel at {x} painted past the corner at 10");
+        }
+        // 100 × 10 / 2 px², within what antialiasing at the tip can shift.
+        assert!((ink(&p) - 500.0).abs() < 10.0, "{} px²", ink(&p));
+    }
+
+    #[test]
     fn shapes_it_cannot_paint_are_left_to_the_caller() {
         let mut p = Pixmap::new(50, 50).unwrap();
         let solid = Fill::Solid([255, 0, 0, 255]);
@@ -439,6 +488,18 @@ mod tests {
             Fill::Radial { focus: Pt::new(0.0, 0.0), centre: Pt::new(20.0, 20.0), radius: 5.0, stops: stops() };
         assert!(!Shading::new().fill_disc(&mut p, Pt::new(20.0, 20.0), 5.0, &outside));
         assert!(!Shading::new().fill_disc(&mut p, Pt::new(20.0, 20.0), f32::INFINITY, &solid));
+        assert!(!Shading::new().fill_disc(&mut p, Pt::new(20.0, 20.0), 0.3, &solid));
+        // A pentagram turns the same way at every corner, but twice round.
+        let star: Vec<Pt> = (0..5)
+            .map(|k| std::f32::consts::TAU * (2 * k) as f32 / 5.0)
+            .map(|a| Pt::new(25.0 + 20.0 * a.sin(), 25.0 - 20.0 * a.cos()))
+            .collect();
+        assert!(!Shading::new().fill_convex(&mut p, &star, &solid));
+        // Thinner than a pixel across, and too large to compute with.
+        let thin = [Pt::new(5.0, 5.0), Pt::new(40.0, 5.0), Pt::new(40.0, 5.6), Pt::new(5.0, 5.6)];
+        assert!(!Shading::new().fill_convex(&mut p, &thin, &solid));
+        let huge = [Pt::new(-2e19, -2e19), Pt::new(2e19, -2e19), Pt::new(2e19, 2e19), Pt::new(-2e19, 2e19)];
+        assert!(!Shading::new().fill_convex(&mut p, &huge, &solid));
         assert!(p.data().iter().all(|&b| b == 0));
         // Either winding is one shape.
         let cw = [Pt::new(5.0, 5.0), Pt::new(30.0, 5.0), Pt::new(30.0, 20.0), Pt::new(5.0, 20.0)];
