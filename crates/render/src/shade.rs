@@ -239,8 +239,9 @@ fn half_planes(points: &[Pt]) -> Option<Vec<HalfPlane>> {
 
 impl Shading {
     /// Paints the convex polygon `points` with `fill` over `pixmap` (the centres of its pixels lie
-    /// within half a pixel of the corners' bounds); `false`, having painted nothing, for a polygon
-    /// [`half_planes`] leaves, or a fill with no direction.
+    /// within half a pixel of the corners' bounds); `false`, having painted nothing, when the
+    /// polygon has fewer than three corners, a coordinate or size that is not finite, is not
+    /// convex, or is thinner than a pixel somewhere across, or the fill has no direction.
     pub fn fill_convex(&mut self, pixmap: &mut Pixmap, points: &[Pt], fill: &Fill) -> bool {
         let Some(edges) = half_planes(points) else { return false };
         let Some(paint) = self.paint(fill) else { return false };
