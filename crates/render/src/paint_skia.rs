@@ -1,5 +1,7 @@
-//! The tiny-skia painter: a [`DisplayList`] into an RGBA pixmap, for the GIF and MP4 frames.
-//! [`SceneRenderer`] puts the scene and this painter together for one run.
+//! The frame painter: a [`DisplayList`] into a tiny-skia RGBA pixmap, for the GIF and MP4
+//! frames. Strokes and shaded shapes are painted by distance ([`crate::stroke`],
+//! [`crate::shade`]), text by [`crate::text`], the rest (the floor, and what those leave) by
+//! tiny-skia. [`SceneRenderer`] puts the scene and this painter together for one run.
 //!
 //! Frame after frame on a [`Canvas`], the painter restores only the pixels the previous frame's
 //! foreground covered (from the kept backdrop) and says which pixels may have changed, so that
@@ -113,7 +115,7 @@ pub struct SkiaPainter {
     text: Option<(f32, TextRenderer)>,
     /// The last backdrop painted, and its pixels once it was painted twice in a row.
     backdrop: Option<(Vec<Primitive>, Option<KeptLayer>)>,
-    /// Polylines: painted by distance, not through tiny-skia's path filler.
+    /// Polylines and grids: painted by distance, not through tiny-skia's path filler.
     strokes: StrokeMask,
     /// Shaded rods, balls and the sky, likewise, with their gradients' tables.
     shading: Shading,
@@ -213,7 +215,7 @@ impl SkiaPainter {
                 // whatever `shade` leaves, by tiny-skia.
                 if matches!(fill, Fill::Solid(_)) || !self.shading.fill_convex(pixmap, points, fill) {
                     if let Some(rect) = pixel_rect(points).and_then(|(a, b)| Rect::from_ltrb(a.x, a.y, b.x, b.y)) {
-                        // tiny-skia fills rectangles much faster than paths (the pole view's sky).
+                        // tiny-skia fills whole-pixel rectangles much faster than paths.
                         pixmap.fill_rect(rect, &paint_of(fill), id, None);
                     } else if let Some(path) = polygon(points) {
                         pixmap.fill_path(&path, &paint_of(fill), FillRule::Winding, id, None);
