@@ -3,6 +3,7 @@
 use std::f64::consts::PI;
 
 use rotpend_core::model::{Damping, Model, ModelParams};
+use rotpend_core::ode::controller::{Powers, StepController};
 use rotpend_core::ode::ensemble::{Trajectory, lane_width, lane_widths, solve_ensemble, solve_ensemble_with};
 use rotpend_core::ode::{Method, SolveError, Solver, SolverOptions};
 
@@ -105,4 +106,15 @@ fn other_methods_and_drives_run_the_scalar_solver() {
         ..ModelParams::default()
     };
     check(&model(dry), options(1e-8), 10);
+}
+
+#[test]
+fn lanes_give_the_scalar_bits_with_a_controller_of_the_users() {
+    // A PI controller with other bounds runs on lanes; one with libm's powers (which lanes
+    // cannot repeat) is called lane by lane: the scalar solver's bits either way.
+    let wide = StepController { safety: 0.8, fac_min: 0.05, fac_max: 40.0, ..StepController::VERN9 };
+    let libm = StepController { powers: Powers::Libm, ..StepController::VERN9 };
+    for controller in [wide, libm] {
+        check(&preset3(), SolverOptions { controller: Some(controller), ..options(1e-8) }, 40);
+    }
 }

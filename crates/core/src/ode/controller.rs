@@ -39,8 +39,8 @@ pub enum Powers {
     Libm,
     /// `exp2(−a log2 err + b log2 err_prev)` from the series of `ode/powers.rs` (Vern7, Vern9):
     /// about a third of the time of libm's `pow`, and ratios within 2e-15 of libm's, from plain
-    /// additions, multiplications and bit operations, so that a controller computed on the
-    /// ensemble's lanes could repeat them exactly (the lanes still call this one lane by lane).
+    /// additions, multiplications and bit operations, so that the ensemble's lanes repeat them
+    /// exactly, all lanes in one register (`ode/ensemble/controller.rs`).
     Series,
 }
 

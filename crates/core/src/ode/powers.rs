@@ -6,9 +6,8 @@
 //! 16–18 % of a step of the ensemble's lanes and ~10 % of a scalar Vern7 step on the report's
 //! problem. Both kernels reduce the argument exactly and sum a short series; each agrees with
 //! libm to 3 units in the last place (tests below), far below what step control needs. Being
-//! plain arithmetic, they can also be computed on the ensemble's lanes with the same bits (the
-//! lanes still call the scalar controller lane by lane; a controller in one register is the
-//! next step there). The only branches are on special arguments (NaN, 0, ∞, subnormals, the
+//! plain arithmetic, they are also computed on the ensemble's lanes with the same bits
+//! (`ode/ensemble/controller.rs`, all lanes in one register). The only branches are on special arguments (NaN, 0, ∞, subnormals, the
 //! range of `exp2`), never on ordinary values.
 
 use std::f64::consts::{FRAC_1_SQRT_2, LN_2, LOG2_E};
@@ -44,8 +43,8 @@ pub fn log2(x: f64) -> f64 {
     e as f64 + 2.0 * s * series * LOG2_E
 }
 
-/// `1/k!` for k = 0 … 13.
-const C: [f64; 14] = {
+/// `1/k!` for k = 0 … 13 (also the lanes' `exp2`, `ode/ensemble/controller.rs`).
+pub(crate) const C: [f64; 14] = {
     let mut c = [1.0; 14];
     let mut k = 1;
     while k < 14 {

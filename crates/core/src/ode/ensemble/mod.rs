@@ -17,6 +17,7 @@
 //! sweep's tolerances of 1e-6 and below); any other method, and a system without lanes
 //! ([`LaneSystem::has_lanes`]), runs the scalar solver trajectory by trajectory.
 
+mod controller;
 mod lanes;
 mod vern9;
 

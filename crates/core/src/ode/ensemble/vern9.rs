@@ -1,10 +1,12 @@
 //! Vern9 on lanes: the scalar solver's adaptive step (`solver.rs`, `step_adaptive`), stage loop
 //! (`stages.rs`) and error norm, written once more for [`Lanes`], operation for operation.
-//! Whatever is per trajectory and scalar in the solver (the step-size controller's powers, the
-//! accept/reject logic, the end time) stays scalar here, lane by lane.
+//! The step-size controller's ratios are computed for all lanes at once (`controller.rs`, the
+//! scalar controller's bits); what else is per trajectory and scalar in the solver (the
+//! accept/reject logic, the end time, the step budget) stays scalar here, lane by lane.
 
 use pulp::Simd;
 
+use super::controller::LaneController;
 use super::{LaneSystem, Lanes, MAX_LANES, Trajectory, scalar};
 use crate::ode::controller::{ERR_PREV_FLOOR, StepController};
 use crate::ode::methods::vern9::{ERROR, TABLEAU};
@@ -58,6 +60,9 @@ pub(super) fn solve<Sd: Simd, S: LaneSystem<N>, const N: usize>(
     let mut f = y;
     let mut next = 0;
     let (rtol, atol) = (options.rtol, options.atol);
+    // The controller of every lane (the same options give the same one) on lanes, once the
+    // first lane has started: `Some(None)` where it has no lane version.
+    let mut on_lanes: Option<Option<LaneController>> = None;
     loop {
         // Each lane's step: a trajectory loaded where a lane is idle, the solver's checks and
         // the clip to the end time; a lane that fails a check goes to the scalar solver.
@@ -73,6 +78,11 @@ pub(super) fn solve<Sd: Simd, S: LaneSystem<N>, const N: usize>(
                     let i = next - 1;
                     match start(sys, &jobs[i], options) {
                         Ok(Some((lane, f0))) => {
+                            match on_lanes {
+                                None => on_lanes = Some(LaneController::new(lane.controller)),
+                                Some(Some(c)) if c.controller() != lane.controller => on_lanes = Some(None),
+                                _ => {}
+                            }
                             lanes[j] = Lane { job: Some(i), ..lane };
                             set(&mut y, j, &jobs[i].y0);
                             set(&mut f, j, &f0);
@@ -94,8 +104,17 @@ pub(super) fn solve<Sd: Simd, S: LaneSystem<N>, const N: usize>(
         if lanes[..lanes_count].iter().all(|l| l.job.is_none()) {
             return results;
         }
-        let (y_new, err, f_new) = trial(sys, &y, &f, Lanes::load(simd, &h), rtol, atol);
-        let err = err.to_array();
+        let (y_new, err_lanes, f_new) = trial(sys, &y, &f, Lanes::load(simd, &h), rtol, atol);
+        let err = err_lanes.to_array();
+        // Every lane's step-size ratios at once, where the controller runs on lanes.
+        let ratios = on_lanes.flatten().map(|c| {
+            let mut err_prev = [1.0; MAX_LANES];
+            for j in 0..lanes_count {
+                err_prev[j] = lanes[j].err_prev;
+            }
+            let r = c.ratios(err_lanes, Lanes::load(simd, &err_prev));
+            (r.accepted.to_array(), r.rejected.to_array())
+        });
         let mut y_new_lanes = [[0.0; MAX_LANES]; N];
         let mut f_new_lanes = [[0.0; MAX_LANES]; N];
         for n in 0..N {
@@ -118,7 +137,11 @@ pub(super) fn solve<Sd: Simd, S: LaneSystem<N>, const N: usize>(
                     continue;
                 }
                 let (h, err) = (h[j], err[j]);
-                let mut h_new = h * lane.controller.accepted(err, lane.err_prev);
+                let ratio = match &ratios {
+                    Some((accepted, _)) => accepted[j],
+                    None => lane.controller.accepted(err, lane.err_prev),
+                };
+                let mut h_new = h * ratio;
                 if lane.last_rejected {
                     h_new = h_new.min(h);
                 }
@@ -132,7 +155,12 @@ pub(super) fn solve<Sd: Simd, S: LaneSystem<N>, const N: usize>(
                     *lane = IDLE;
                 }
             } else {
-                lane.h = h[j] * if finite { lane.controller.rejected(err[j]) } else { 0.1 };
+                let ratio = match &ratios {
+                    Some((_, rejected)) if finite => rejected[j],
+                    _ if finite => lane.controller.rejected(err[j]),
+                    _ => 0.1,
+                };
+                lane.h = h[j] * ratio;
                 lane.last_rejected = true;
                 if !finite && lane.h <= lane.t.abs() * f64::EPSILON * 10.0 {
                     fall_back(sys, jobs, options, lane, &mut results);

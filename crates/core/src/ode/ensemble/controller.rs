@@ -1,0 +1,248 @@
+//! The step-size controller on lanes: [`StepController::accepted`] and
+//! [`StepController::rejected`] for every lane of a register at once, bit for bit the scalar
+//! ratios.
+//!
+//! The scalar controller (with [`Powers::Series`]) takes its powers as
+//! `exp2(a · log2 err + b · log2 err_prev)` from the plain arithmetic of `ode/powers.rs`; here
+//! the same operations run on lanes. Two things differ, neither in the result:
+//! - `log2`'s exponent `e = (bits(x) − bits(√½)) >> 52` (an arithmetic shift of 64-bit lanes,
+//!   which pulp's portable instruction set lacks) is taken lane by lane through memory; the
+//!   arguments here are normal and positive (errors are floored at 1e-10), so the scalar code's
+//!   special branches never apply.
+//! - `exp2`'s argument is first clamped to `[y_lo, y_hi]`, a range just wider than the one in
+//!   which the controller's own clamp `[fac_min, fac_max]` does not bind; outside it both the
+//!   scalar and the lane ratio are that bound. Inside, `2^n` for the integer part is built as
+//!   `(n + 1023) · 2^52` (a 64-bit multiplication instead of the scalar shift: the same bits).
+//!
+//! A controller for which that range is not within ±1000 (absurd `fac_min`, `fac_max` or
+//! `safety`), or which takes libm's powers, gets no lane version ([`LaneController::new`] says
+//! `None`): the lanes then call the scalar controller lane by lane.
+
+use std::f64::consts::{FRAC_1_SQRT_2, LN_2, LOG2_E};
+
+use pulp::Simd;
+
+use super::{Lanes, MAX_LANES};
+use crate::ode::controller::{Powers, StepController};
+use crate::ode::powers;
+
+/// A step-size controller that can run on lanes (see the module's documentation).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct LaneController {
+    controller: StepController,
+    /// `exp2`'s arguments are clamped to `[y_lo, y_hi]`: beyond, the ratio is clamped anyway.
+    y_lo: f64,
+    y_hi: f64,
+}
+
+/// Step-size ratios of every lane: after acceptance, and after rejection (meaningful where the
+/// lane's error is finite and above 1).
+pub(super) struct Ratios<S: Simd> {
+    pub(super) accepted: Lanes<S>,
+    pub(super) rejected: Lanes<S>,
+}
+
+impl LaneController {
+    /// The lane version of `controller`, if it has one.
+    pub(super) fn new(controller: StepController) -> Option<Self> {
+        if controller.powers != Powers::Series {
+            return None;
+        }
+        let StepController { safety, fac_min, fac_max, .. } = controller;
+        // safety · 2^y ≥ fac_max (and > safety, the rejected ratio's ceiling) above y_hi,
+        // ≤ fac_min below y_lo: one octave of margin on either side.
+        let y_hi = (fac_max / safety).max(1.0).log2() + 1.0;
+        let y_lo = (fac_min / safety).log2() - 1.0;
+        let sane = |y: f64| y.is_finite() && y.abs() <= 1000.0;
+        (sane(y_hi) && sane(y_lo) && safety > 0.0 && fac_min > 0.0).then_some(Self { controller, y_lo, y_hi })
+    }
+
+    /// The controller it runs.
+    pub(super) fn controller(&self) -> StepController {
+        self.controller
+    }
+
+    /// Lane by lane `controller.accepted(err, err_prev)` and, where `err` is finite and above 1,
+    /// `controller.rejected(err)`; `err_prev` is at least the controller's floor, as in the
+    /// solver. Lanes whose `err` is not finite get meaningless but finite ratios.
+    #[inline(always)]
+    pub(super) fn ratios<S: Simd>(&self, err: Lanes<S>, err_prev: Lanes<S>) -> Ratios<S> {
+        let simd = err.simd();
+        let c = &self.controller;
+        let k = |x: f64| Lanes::splat(simd, x);
+        // `err.max(1e-10)` (a non-finite error replaced by 1 first: its ratio is not used).
+        let finite = simd.less_than_or_equal_f64s(err.vector(), simd.splat_f64s(f64::MAX));
+        let err = Lanes::from_vector(simd, simd.select_f64s(finite, err.vector(), simd.splat_f64s(1.0)));
+        let err = err.max(k(1e-10));
+        let log_err = log2(err);
+        let exponent = -(c.alpha - 0.75 * c.beta);
+        let accepted = k(c.safety) * self.exp2(k(exponent) * log_err + k(c.beta) * log2(err_prev));
+        // `powers::pow(err, −α)`: exp2(−α · log2 err).
+        let rejected = k(c.safety) * self.exp2(k(-c.alpha) * log_err);
+        Ratios { accepted: clamp(accepted, c.fac_min, c.fac_max), rejected: clamp(rejected, c.fac_min, c.safety) }
+    }
+
+    /// `powers::exp2(y)` for `y` in `[y_lo, y_hi]`, and the value at the nearer end outside.
+    #[inline(always)]
+    fn exp2<S: Simd>(&self, y: Lanes<S>) -> Lanes<S> {
+        let simd = y.simd();
+        let k = |x: f64| Lanes::splat(simd, x);
+        let y = Lanes::from_vector(
+            simd,
+            simd.min_f64s(simd.max_f64s(y.vector(), k(self.y_lo).vector()), k(self.y_hi).vector()),
+        );
+        exp2_in_range(y)
+    }
+}
+
+/// `f64::clamp(x, lo, hi)` for numbers that are not NaN, `lo ≤ hi`.
+#[inline(always)]
+fn clamp<S: Simd>(x: Lanes<S>, lo: f64, hi: f64) -> Lanes<S> {
+    let simd = x.simd();
+    let v = simd.max_f64s(simd.min_f64s(x.vector(), simd.splat_f64s(hi)), simd.splat_f64s(lo));
+    Lanes::from_vector(simd, v)
+}
+
+/// `powers::log2(x)` for normal positive finite `x`, operation for operation.
+#[inline(always)]
+fn log2<S: Simd>(x: Lanes<S>) -> Lanes<S> {
+    let simd = x.simd();
+    let k = |c: f64| Lanes::splat(simd, c);
+    let bits = simd.transmute_u64s_f64s(x.vector());
+    let below = simd.sub_u64s(bits, simd.splat_u64s(FRAC_1_SQRT_2.to_bits()));
+    let m = simd.sub_u64s(bits, simd.and_u64s(below, simd.splat_u64s(0xFFF << 52)));
+    let m = Lanes::from_vector(simd, simd.transmute_f64s_u64s(m));
+    // e = (below as i64) >> 52, lane by lane through memory (pulp's portable instruction set
+    // has no 64-bit shift; once a step, this costs nothing that shows).
+    let mut below_lanes = [0u64; MAX_LANES];
+    simd.partial_store_u64s(&mut below_lanes[..Lanes::<S>::COUNT], below);
+    let e = Lanes::load(simd, &below_lanes.map(|b| ((b as i64) >> 52) as f64));
+
+    let s = (m - k(1.0)) / (m + k(1.0));
+    let s2 = s * s;
+    let s4 = s2 * s2;
+    let odd = |n: f64| k(1.0 / n);
+    let low = (k(1.0) + s2 * odd(3.0)) + s4 * (odd(5.0) + s2 * odd(7.0));
+    let high = (odd(9.0) + s2 * odd(11.0)) + s4 * (odd(13.0) + s2 * odd(15.0));
+    let top = odd(17.0) + s2 * odd(19.0);
+    let s8 = s4 * s4;
+    let series = low + s8 * (high + s8 * top);
+    e + k(2.0) * s * series * k(LOG2_E)
+}
+
+/// `powers::exp2(y)` for `|y| ≤ 1000`, operation for operation.
+#[inline(always)]
+fn exp2_in_range<S: Simd>(y: Lanes<S>) -> Lanes<S> {
+    let simd = y.simd();
+    let k = |c: f64| Lanes::splat(simd, c);
+    const ROUNDER: f64 = 6_755_399_441_055_744.0;
+    let shifted = y + k(ROUNDER);
+    let r = (y - (shifted - k(ROUNDER))) * k(LN_2);
+    let r2 = r * r;
+    let r4 = r2 * r2;
+    let pair = |i: usize| k(powers::C[i]) + k(powers::C[i + 1]) * r;
+    let low = (pair(0) + pair(2) * r2) + (pair(4) + pair(6) * r2) * r4;
+    let high = (pair(8) + pair(10) * r2) + pair(12) * r4;
+    let series = low + high * (r4 * r4);
+    // 2^n = from_bits((n + 1023) << 52), n = bits(shifted) − bits(ROUNDER) in [−1000, 1000].
+    let n_biased = simd.add_u64s(
+        simd.sub_u64s(simd.transmute_u64s_f64s(shifted.vector()), simd.splat_u64s(ROUNDER.to_bits())),
+        simd.splat_u64s(1023),
+    );
+    let pow2 = simd.transmute_f64s_u64s(simd.mul_u64s(n_biased, simd.splat_u64s(1 << 52)));
+    // The scalar code's `· twice` is `· 1.0` in this range: exact, left out.
+    Lanes::from_vector(simd, pow2) * series
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ode::controller::ERR_PREV_FLOOR;
+
+    /// Errors over the controller's whole range, a register's lanes at a time, with the lane
+    /// ratios compared bit for bit to the scalar controller's.
+    fn agrees<S: Simd>(simd: S, c: StepController) {
+        let lc = LaneController::new(c).expect("a series controller has lanes");
+        let mut errs: Vec<f64> = (0..=3000).map(|i| 10f64.powf(-14.0 + 30.0 * i as f64 / 3000.0)).collect();
+        errs.extend([0.0, 1e-10, 1.0, 1.0 + f64::EPSILON, 1e300, f64::MAX, f64::MIN_POSITIVE, 5e-324]);
+        let prevs = [ERR_PREV_FLOOR, 2e-3, 0.37, 1.0];
+        let lanes = Lanes::<S>::COUNT;
+        for (chunk_index, chunk) in errs.chunks(lanes).enumerate() {
+            let mut e = [1.0; MAX_LANES];
+            let mut p = [1.0; MAX_LANES];
+            for (j, &x) in chunk.iter().enumerate() {
+                e[j] = x;
+                p[j] = prevs[(chunk_index + j) % prevs.len()];
+            }
+            let r = lc.ratios(Lanes::load(simd, &e), Lanes::load(simd, &p));
+            let (acc, rej) = (r.accepted.to_array(), r.rejected.to_array());
+            for j in 0..chunk.len() {
+                let want = c.accepted(e[j], p[j]);
+                assert_eq!(
+                    acc[j].to_bits(),
+                    want.to_bits(),
+                    "accepted({:e}, {}) = {} against {want}",
+                    e[j],
+                    p[j],
+                    acc[j]
+                );
+                if e[j] > 1.0 {
+                    let want = c.rejected(e[j]);
+                    assert_eq!(rej[j].to_bits(), want.to_bits(), "rejected({:e}) = {} against {want}", e[j], rej[j]);
+                }
+            }
+        }
+    }
+
+    struct Agrees(StepController);
+    impl pulp::WithSimd for Agrees {
+        type Output = ();
+        #[inline(always)]
+        fn with_simd<S: Simd>(self, simd: S) {
+            agrees(simd, self.0)
+        }
+    }
+
+    /// `agrees` in AVX2's 128-bit registers (two lanes).
+    #[cfg(target_arch = "x86_64")]
+    struct In128(pulp::x86::V3, StepController);
+    #[cfg(target_arch = "x86_64")]
+    impl pulp::WithSimd for In128 {
+        type Output = ();
+        #[inline(always)]
+        fn with_simd<S: Simd>(self, _simd: S) {
+            agrees(pulp::x86::V3_128b(self.0), self.1)
+        }
+    }
+
+    #[test]
+    fn lane_ratios_are_the_scalar_controllers_bits() {
+        let controllers = [
+            StepController::VERN7,
+            StepController::VERN9,
+            StepController { beta: 0.0, ..StepController::VERN9 },
+            StepController { powers: Powers::Series, ..StepController::DOP853 },
+            StepController { powers: Powers::Series, ..StepController::DOPRI5 },
+            StepController { safety: 0.5, fac_min: 1e-3, fac_max: 1e4, ..StepController::VERN9 },
+        ];
+        for c in controllers {
+            Simd::vectorize(pulp::Scalar::new(), Agrees(c));
+            pulp::Arch::new().dispatch(Agrees(c));
+            #[cfg(target_arch = "x86_64")]
+            if let Some(v3) = pulp::x86::V3::try_new() {
+                Simd::vectorize(v3, Agrees(c));
+                Simd::vectorize(v3, In128(v3, c));
+            }
+        }
+    }
+
+    #[test]
+    fn only_series_controllers_with_sane_bounds_have_lanes() {
+        assert!(LaneController::new(StepController::DOP853).is_none(), "libm's pow cannot run on lanes");
+        assert!(LaneController::new(StepController::VERN9).is_some());
+        let absurd = StepController { fac_min: 1e-320, ..StepController::VERN9 };
+        assert!(LaneController::new(absurd).is_none());
+        let zero = StepController { fac_min: 0.0, ..StepController::VERN9 };
+        assert!(LaneController::new(zero).is_none());
+    }
+}
