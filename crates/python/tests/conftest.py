@@ -11,10 +11,13 @@ REPO = pathlib.Path(__file__).resolve().parents[3]
 
 def _binary() -> pathlib.Path:
     given = os.environ.get("ROTPEND_BIN")
-    path = pathlib.Path(given) if given else REPO / "target" / "release" / "rotpend"
-    if not path.is_file():
-        pytest.fail(f"the rotpend binary is needed to compare against: build it (cargo build --release) or set ROTPEND_BIN (looked at {path})")
-    return path
+    # `cargo build --release`'s, else the one the README's test command builds (profile `ci`).
+    candidates = [pathlib.Path(given)] if given else [REPO / "target" / p / "rotpend" for p in ("release", "ci")]
+    for path in candidates:
+        if path.is_file():
+            return path
+    looked = ", ".join(str(p) for p in candidates)
+    pytest.fail(f"the rotpend binary is needed to compare against: build it (cargo build --release) or set ROTPEND_BIN (looked at {looked})")
 
 
 @pytest.fixture(scope="session")
