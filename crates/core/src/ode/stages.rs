@@ -38,6 +38,27 @@ pub(crate) fn run_stages<Sys: OdeSystem<N>, const N: usize, const S: usize>(
     combine(y, h, &tab.a[S - 1], k)
 }
 
+/// [`run_stages`] for a constant tableau, written out stage by stage (`$i` lists stages
+/// `1 … S − 2`): every row is then a constant, so the terms of zero weights are left out at
+/// compile time and no weight is loaded or tested at run time. The same operations in the same
+/// order as the loop, so the same bits.
+macro_rules! unrolled_stages {
+    ($tab:expr, $sys:expr, $t:expr, $y:expr, $h:expr, $k:expr, $closing:expr; $($i:literal)*) => {{
+        let (sys, t, y, h, k) = ($sys, $t, $y, $h, $k);
+        const S: usize = $tab.c.len();
+        $(
+            let y_stage = $crate::ode::stages::combine(y, h, &$tab.a[$i], k);
+            k[$i] = sys.rhs(t + $tab.c[$i] * h, &y_stage);
+        )*
+        let y_new = $crate::ode::stages::combine(y, h, &$tab.a[S - 1], k);
+        if $closing {
+            k[S - 1] = sys.rhs(t + $tab.c[S - 1] * h, &y_new);
+        }
+        y_new
+    }};
+}
+pub(crate) use unrolled_stages;
+
 /// `y + h Σ_j w_j k_j` over the first `W` stages, skipping zero weights.
 #[inline(always)]
 pub(crate) fn combine<const N: usize, const W: usize>(y: &[f64; N], h: f64, w: &[f64; W], k: &Stages<N>) -> [f64; N] {

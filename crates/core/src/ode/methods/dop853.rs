@@ -5,7 +5,7 @@ use super::Scheme;
 use crate::ode::OdeSystem;
 use crate::ode::controller::StepController;
 use crate::ode::dense::DenseSegment;
-use crate::ode::stages::{Stages, combine, extra_stages, run_stages, scale};
+use crate::ode::stages::{Stages, combine, extra_stages, scale, unrolled_stages};
 use crate::ode::tableau::ButcherTableau;
 
 /// Hairer's DOP853: the explicit 8(5,3) pair of Dormand & Prince (Prince & Dormand 1981,
@@ -383,7 +383,8 @@ impl Scheme for Dop853 {
         k: &mut Stages<N>,
         closing: bool,
     ) -> [f64; N] {
-        run_stages(sys, &TABLEAU, t, y, h, k, closing)
+        const _: () = assert!(TABLEAU.c.len() == 13, "the stages listed are 1 … 11");
+        unrolled_stages!(TABLEAU, sys, t, y, h, k, closing; 1 2 3 4 5 6 7 8 9 10 11)
     }
 
     /// `|h| err5² / sqrt(N (err5² + 0.01 err3²))` (Hairer's `dop853.f`).

@@ -10,7 +10,7 @@ use super::Scheme;
 use crate::ode::OdeSystem;
 use crate::ode::controller::StepController;
 use crate::ode::dense::DenseSegment;
-use crate::ode::stages::{Stages, extra_stages, power_segment, rms_error, run_stages};
+use crate::ode::stages::{Stages, extra_stages, power_segment, rms_error, unrolled_stages};
 use crate::ode::tableau::ButcherTableau;
 
 /// The Vern7 tableau: 10 stages plus the closing evaluation (row 10 is `b`).
@@ -398,7 +398,8 @@ impl Scheme for Vern7 {
         k: &mut Stages<N>,
         closing: bool,
     ) -> [f64; N] {
-        run_stages(sys, &TABLEAU, t, y, h, k, closing)
+        const _: () = assert!(TABLEAU.c.len() == 11, "the stages listed are 1 … 9");
+        unrolled_stages!(TABLEAU, sys, t, y, h, k, closing; 1 2 3 4 5 6 7 8 9)
     }
 
     #[inline(always)]
