@@ -10,7 +10,7 @@ pub trait OdeSystem<const N: usize> {
 }
 
 impl<const N: usize, S: OdeSystem<N> + ?Sized> OdeSystem<N> for &S {
-    #[inline]
+    #[inline(always)]
     fn rhs(&self, t: f64, y: &[f64; N]) -> [f64; N] {
         (**self).rhs(t, y)
     }
