@@ -69,17 +69,29 @@ impl StepController {
         Self { alpha: 1.0 / 9.0, beta: 0.4 / 9.0, safety: 0.9, fac_min: 0.2, fac_max: 10.0, powers: Powers::Series };
 
     /// Step-size ratio after an accepted step with error `err`, the previous accepted step
-    /// having had `err_prev`.
+    /// having had `err_prev` (at least [`ERR_PREV_FLOOR`]).
     pub fn accepted(&self, err: f64, err_prev: f64) -> f64 {
+        let prev = Previous { err: err_prev, log2: powers::log2(err_prev) };
+        self.accept(err, &prev).0
+    }
+
+    /// [`StepController::accepted`] with what the last accepted step left, and what this one
+    /// leaves for the next: with the series powers the logarithm of this step's error is
+    /// the next step's `log2 err_prev` (taken once, not twice), the same bits as taking it again.
+    pub(crate) fn accept(&self, err: f64, prev: &Previous) -> (f64, Previous) {
         let err = err.max(1e-10);
         let exponent = -(self.alpha - 0.75 * self.beta);
-        let fac = match self.powers {
-            Powers::Libm => self.safety * err.powf(exponent) * err_prev.powf(self.beta),
+        let (fac, log2_err) = match self.powers {
+            Powers::Libm => (self.safety * err.powf(exponent) * prev.err.powf(self.beta), f64::NAN),
             Powers::Series => {
-                self.safety * powers::exp2(exponent * powers::log2(err) + self.beta * powers::log2(err_prev))
+                let log2_err = powers::log2(err);
+                (self.safety * powers::exp2(exponent * log2_err + self.beta * prev.log2), log2_err)
             }
         };
-        fac.clamp(self.fac_min, self.fac_max)
+        // err_prev = max(err, floor): above the floor its logarithm is this one (the same
+        // argument), below it the floor's.
+        let next = if err >= ERR_PREV_FLOOR { Previous { err, log2: log2_err } } else { Previous::START };
+        (fac.clamp(self.fac_min, self.fac_max), next)
     }
 
     /// Step-size ratio after a rejected step with error `err > 1` (always < 1).
@@ -94,6 +106,22 @@ impl StepController {
 
 /// Floor of the previous error in the PI term (`facold` of `dopri5.f`).
 pub const ERR_PREV_FLOOR: f64 = 1e-4;
+
+/// What the PI term keeps of the last accepted step: its error, at least [`ERR_PREV_FLOOR`],
+/// and that error's `powers::log2` (used by the series powers only).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Previous {
+    pub(crate) err: f64,
+    pub(crate) log2: f64,
+}
+
+impl Previous {
+    /// Before the first step (and after a restart): the floor.
+    pub(crate) const START: Self = Self { err: ERR_PREV_FLOOR, log2: LOG2_ERR_PREV_FLOOR };
+}
+
+/// `powers::log2(ERR_PREV_FLOOR)`, bit for bit (a test checks it).
+const LOG2_ERR_PREV_FLOOR: f64 = -13.287712379549449;
 
 #[cfg(test)]
 mod tests {
@@ -124,6 +152,27 @@ mod tests {
                     let (a, b) = (series.rejected(err), libm.rejected(err));
                     assert!((a - b).abs() <= 2e-15 * b, "rejected({err:e}): {a} against {b}");
                 }
+            }
+        }
+    }
+
+    #[test]
+    fn the_floors_logarithm_is_the_series_own() {
+        assert_eq!(LOG2_ERR_PREV_FLOOR.to_bits(), powers::log2(ERR_PREV_FLOOR).to_bits());
+    }
+
+    #[test]
+    fn a_remembered_logarithm_gives_the_ratios_of_taking_it_again() {
+        // A run of accepted errors, some below the floor: `accept` carrying `Previous` along
+        // gives, step after step, the bits of `accepted(err, max(err_prev, floor))`.
+        for c in [StepController::VERN7, StepController::VERN9, StepController::DOP853] {
+            let (mut prev, mut err_prev) = (Previous::START, ERR_PREV_FLOOR);
+            for i in 0..2000 {
+                let err = 10f64.powf(-12.0 + 12.0 * ((i as f64 * 0.618_033_988_75).fract()));
+                let (ratio, next) = c.accept(err, &prev);
+                assert_eq!(ratio.to_bits(), c.accepted(err, err_prev).to_bits(), "{c:?}, step {i}, err {err:e}");
+                (prev, err_prev) = (next, err.max(ERR_PREV_FLOOR));
+                assert_eq!(prev.err, err_prev);
             }
         }
     }

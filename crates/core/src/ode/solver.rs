@@ -1,6 +1,6 @@
 //! The pull-style solver: `step`, `advance_to`, `interpolate`.
 
-use super::controller::{ERR_PREV_FLOOR, StepController};
+use super::controller::{Previous, StepController};
 use super::dense::DenseSegment;
 use super::methods::{Scheme, with_scheme};
 use super::stages::{MAX_STAGES, Stages};
@@ -52,7 +52,8 @@ pub struct Solver<S, const N: usize> {
     /// Stages of the last accepted step (`k[0]` at its start).
     k: Stages<N>,
     dense: Option<DenseSegment<N>>,
-    err_prev: f64,
+    /// What the PI term keeps of the last accepted step.
+    prev: Previous,
     last_rejected: bool,
     stats: SolverStats,
 }
@@ -95,7 +96,7 @@ impl<S: OdeSystem<N>, const N: usize> Solver<S, N> {
             h_last: 0.0,
             k: [[0.0; N]; MAX_STAGES],
             dense: None,
-            err_prev: ERR_PREV_FLOOR,
+            prev: Previous::START,
             last_rejected: false,
             stats: SolverStats { rhs_evals: 1, ..SolverStats::default() },
         };
@@ -159,7 +160,7 @@ impl<S: OdeSystem<N>, const N: usize> Solver<S, N> {
         self.y_prev = y;
         self.h_last = 0.0;
         self.dense = None;
-        self.err_prev = ERR_PREV_FLOOR;
+        self.prev = Previous::START;
         self.last_rejected = false;
         self.h_next = self.initial_step();
     }
@@ -313,11 +314,12 @@ impl<S: OdeSystem<N>, const N: usize> Solver<S, N> {
                         return Err(SolveError::NonFinite { t: self.t + h, h });
                     }
                 }
-                let mut h_new = h * controller.accepted(err, self.err_prev);
+                let (ratio, prev) = controller.accept(err, &self.prev);
+                let mut h_new = h * ratio;
                 if self.last_rejected {
                     h_new = h_new.min(h);
                 }
-                self.err_prev = err.max(ERR_PREV_FLOOR);
+                self.prev = prev;
                 self.last_rejected = false;
                 self.accept(h, ends_on_bound, y_new, last);
                 self.h_next = h_new;

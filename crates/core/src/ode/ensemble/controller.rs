@@ -36,10 +36,12 @@ pub(super) struct LaneController {
 }
 
 /// Step-size ratios of every lane: after acceptance, and after rejection (meaningful where the
-/// lane's error is finite and above 1).
+/// lane's error is finite and above 1); and `log2 max(err, 1e-10)`, the next step's
+/// `log2 err_prev` where the error is at least the floor (as `StepController::accept`).
 pub(super) struct Ratios<S: Simd> {
     pub(super) accepted: Lanes<S>,
     pub(super) rejected: Lanes<S>,
+    pub(super) log2_err: Lanes<S>,
 }
 
 impl LaneController {
@@ -62,11 +64,12 @@ impl LaneController {
         self.controller
     }
 
-    /// Lane by lane `controller.accepted(err, err_prev)` and, where `err` is finite and above 1,
-    /// `controller.rejected(err)`; `err_prev` is at least the controller's floor, as in the
-    /// solver. Lanes whose `err` is not finite get meaningless but finite ratios.
+    /// Lane by lane `controller.accept(err, prev)` and, where `err` is finite and above 1,
+    /// `controller.rejected(err)`, given each lane's `prev.log2` (`log2 err_prev`, `err_prev`
+    /// at least the controller's floor). Lanes whose `err` is not finite get meaningless but
+    /// finite ratios.
     #[inline(always)]
-    pub(super) fn ratios<S: Simd>(&self, err: Lanes<S>, err_prev: Lanes<S>) -> Ratios<S> {
+    pub(super) fn ratios<S: Simd>(&self, err: Lanes<S>, log2_err_prev: Lanes<S>) -> Ratios<S> {
         let simd = err.simd();
         let c = &self.controller;
         let k = |x: f64| Lanes::splat(simd, x);
@@ -76,10 +79,14 @@ impl LaneController {
         let err = err.max(k(1e-10));
         let log_err = log2(err);
         let exponent = -(c.alpha - 0.75 * c.beta);
-        let accepted = k(c.safety) * self.exp2(k(exponent) * log_err + k(c.beta) * log2(err_prev));
+        let accepted = k(c.safety) * self.exp2(k(exponent) * log_err + k(c.beta) * log2_err_prev);
         // `powers::pow(err, −α)`: exp2(−α · log2 err).
         let rejected = k(c.safety) * self.exp2(k(-c.alpha) * log_err);
-        Ratios { accepted: clamp(accepted, c.fac_min, c.fac_max), rejected: clamp(rejected, c.fac_min, c.safety) }
+        Ratios {
+            accepted: clamp(accepted, c.fac_min, c.fac_max),
+            rejected: clamp(rejected, c.fac_min, c.safety),
+            log2_err: log_err,
+        }
     }
 
     /// `powers::exp2(y)` for `y` in `[y_lo, y_hi]`, and the value at the nearer end outside.
@@ -174,8 +181,8 @@ mod tests {
                 e[j] = x;
                 p[j] = prevs[(chunk_index + j) % prevs.len()];
             }
-            let r = lc.ratios(Lanes::load(simd, &e), Lanes::load(simd, &p));
-            let (acc, rej) = (r.accepted.to_array(), r.rejected.to_array());
+            let r = lc.ratios(Lanes::load(simd, &e), Lanes::load(simd, &p.map(powers::log2)));
+            let (acc, rej, logs) = (r.accepted.to_array(), r.rejected.to_array(), r.log2_err.to_array());
             for j in 0..chunk.len() {
                 let want = c.accepted(e[j], p[j]);
                 assert_eq!(
@@ -186,6 +193,8 @@ mod tests {
                     p[j],
                     acc[j]
                 );
+                let log2 = powers::log2(e[j].max(1e-10));
+                assert_eq!(logs[j].to_bits(), log2.to_bits(), "log2({:e}) = {} against {log2}", e[j], logs[j]);
                 if e[j] > 1.0 {
                     let want = c.rejected(e[j]);
                     assert_eq!(rej[j].to_bits(), want.to_bits(), "rejected({:e}) = {} against {want}", e[j], rej[j]);

@@ -8,7 +8,7 @@ use pulp::Simd;
 
 use super::controller::LaneController;
 use super::{LaneSystem, Lanes, MAX_LANES, Trajectory, scalar};
-use crate::ode::controller::{ERR_PREV_FLOOR, StepController};
+use crate::ode::controller::{ERR_PREV_FLOOR, Previous, StepController};
 use crate::ode::methods::vern9::{ERROR, TABLEAU};
 use crate::ode::{SolveError, Solver, SolverOptions};
 
@@ -27,7 +27,8 @@ struct Lane {
     t_bound: f64,
     /// The next step to try (the solver's `h_next`, or the shrunk `h` after a rejection).
     h: f64,
-    err_prev: f64,
+    /// What the PI term keeps of the last accepted step.
+    prev: Previous,
     last_rejected: bool,
     /// Accepted plus rejected steps.
     tries: u64,
@@ -39,7 +40,7 @@ const IDLE: Lane = Lane {
     t: 0.0,
     t_bound: 0.0,
     h: 0.0,
-    err_prev: ERR_PREV_FLOOR,
+    prev: Previous::START,
     last_rejected: false,
     tries: 0,
     controller: StepController::VERN9,
@@ -108,12 +109,12 @@ pub(super) fn solve<Sd: Simd, S: LaneSystem<N>, const N: usize>(
         let err = err_lanes.to_array();
         // Every lane's step-size ratios at once, where the controller runs on lanes.
         let ratios = on_lanes.flatten().map(|c| {
-            let mut err_prev = [1.0; MAX_LANES];
+            let mut log2_err_prev = [0.0; MAX_LANES];
             for j in 0..lanes_count {
-                err_prev[j] = lanes[j].err_prev;
+                log2_err_prev[j] = lanes[j].prev.log2;
             }
-            let r = c.ratios(err_lanes, Lanes::load(simd, &err_prev));
-            (r.accepted.to_array(), r.rejected.to_array())
+            let r = c.ratios(err_lanes, Lanes::load(simd, &log2_err_prev));
+            (r.accepted.to_array(), r.rejected.to_array(), r.log2_err.to_array())
         });
         let mut y_new_lanes = [[0.0; MAX_LANES]; N];
         let mut f_new_lanes = [[0.0; MAX_LANES]; N];
@@ -137,15 +138,20 @@ pub(super) fn solve<Sd: Simd, S: LaneSystem<N>, const N: usize>(
                     continue;
                 }
                 let (h, err) = (h[j], err[j]);
-                let ratio = match &ratios {
-                    Some((accepted, _)) => accepted[j],
-                    None => lane.controller.accepted(err, lane.err_prev),
+                let (ratio, prev) = match &ratios {
+                    // As `StepController::accept`: err_prev = max(err, floor), and its log2.
+                    Some((accepted, _, log2_err)) => {
+                        let next =
+                            if err >= ERR_PREV_FLOOR { Previous { err, log2: log2_err[j] } } else { Previous::START };
+                        (accepted[j], next)
+                    }
+                    None => lane.controller.accept(err, &lane.prev),
                 };
                 let mut h_new = h * ratio;
                 if lane.last_rejected {
                     h_new = h_new.min(h);
                 }
-                lane.err_prev = err.max(ERR_PREV_FLOOR);
+                lane.prev = prev;
                 lane.last_rejected = false;
                 lane.t = if ends[j] { lane.t_bound } else { lane.t + h };
                 lane.h = h_new;
@@ -156,7 +162,7 @@ pub(super) fn solve<Sd: Simd, S: LaneSystem<N>, const N: usize>(
                 }
             } else {
                 let ratio = match &ratios {
-                    Some((_, rejected)) if finite => rejected[j],
+                    Some((_, rejected, _)) if finite => rejected[j],
                     _ if finite => lane.controller.rejected(err[j]),
                     _ => 0.1,
                 };
