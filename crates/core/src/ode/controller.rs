@@ -88,10 +88,7 @@ impl StepController {
                 (self.safety * powers::exp2(exponent * log2_err + self.beta * prev.log2), log2_err)
             }
         };
-        // err_prev = max(err, floor): above the floor its logarithm is this one (the same
-        // argument), below it the floor's.
-        let next = if err >= ERR_PREV_FLOOR { Previous { err, log2: log2_err } } else { Previous::START };
-        (fac.clamp(self.fac_min, self.fac_max), next)
+        (fac.clamp(self.fac_min, self.fac_max), Previous::after(err, log2_err))
     }
 
     /// Step-size ratio after a rejected step with error `err > 1` (always < 1).
@@ -118,6 +115,13 @@ pub(crate) struct Previous {
 impl Previous {
     /// Before the first step (and after a restart): the floor.
     pub(crate) const START: Self = Self { err: ERR_PREV_FLOOR, log2: LOG2_ERR_PREV_FLOOR };
+
+    /// After an accepted step with error `err` whose `log2 max(err, 1e-10)` is `log2_err`:
+    /// err_prev = max(err, floor), so above the floor its logarithm is this one (the same
+    /// argument), below it the floor's.
+    pub(crate) fn after(err: f64, log2_err: f64) -> Self {
+        if err >= ERR_PREV_FLOOR { Self { err, log2: log2_err } } else { Self::START }
+    }
 }
 
 /// `powers::log2(ERR_PREV_FLOOR)`, bit for bit (a test checks it).

@@ -8,7 +8,7 @@ use pulp::Simd;
 
 use super::controller::LaneController;
 use super::{LaneSystem, Lanes, MAX_LANES, Trajectory, scalar};
-use crate::ode::controller::{ERR_PREV_FLOOR, Previous, StepController};
+use crate::ode::controller::{Previous, StepController};
 use crate::ode::methods::vern9::{ERROR, TABLEAU};
 use crate::ode::{SolveError, Solver, SolverOptions};
 
@@ -139,12 +139,7 @@ pub(super) fn solve<Sd: Simd, S: LaneSystem<N>, const N: usize>(
                 }
                 let (h, err) = (h[j], err[j]);
                 let (ratio, prev) = match &ratios {
-                    // As `StepController::accept`: err_prev = max(err, floor), and its log2.
-                    Some((accepted, _, log2_err)) => {
-                        let next =
-                            if err >= ERR_PREV_FLOOR { Previous { err, log2: log2_err[j] } } else { Previous::START };
-                        (accepted[j], next)
-                    }
+                    Some((accepted, _, log2_err)) => (accepted[j], Previous::after(err, log2_err[j])),
                     None => lane.controller.accept(err, &lane.prev),
                 };
                 let mut h_new = h * ratio;
