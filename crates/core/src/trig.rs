@@ -55,8 +55,7 @@ pub fn sin_cos2(a: f64, b: f64) -> ((f64, f64), (f64, f64)) {
 /// which sends both of its angles to the standard library.
 #[inline(always)]
 pub(crate) fn sin_cos2_simd<S: pulp::Simd>(simd: S, a: S::f64s, b: S::f64s) -> [S::f64s; 4] {
-    let (sa, ca) = kernel_simd(simd, a);
-    let (sb, cb) = kernel_simd(simd, b);
+    let ([sa, sb], [ca, cb]) = kernel_simd(simd, [a, b]);
     let limit = simd.splat_f64s(INLINE_LIMIT);
     let inline =
         simd.and_m64s(simd.less_than_f64s(simd.abs_f64s(a), limit), simd.less_than_f64s(simd.abs_f64s(b), limit));
@@ -81,17 +80,19 @@ pub(crate) fn sin_cos2_simd<S: pulp::Simd>(simd: S, a: S::f64s, b: S::f64s) -> [
 /// The most lanes of a register (see `ode::ensemble::MAX_LANES`).
 const MAX_LANES: usize = 8;
 
-/// [`kernel_lanes`] in the instruction set `S`, operation for operation (valid for
-/// |x| < [`INLINE_LIMIT`]).
+/// [`kernel_lanes`] in the instruction set `S`, operation for operation, on `R` registers at
+/// once (valid for |x| < [`INLINE_LIMIT`]). Each step is written for all registers before the
+/// next, so that their independent chains interleave in the instruction stream and the CPU
+/// overlaps their latencies.
 #[inline(always)]
-fn kernel_simd<S: pulp::Simd>(simd: S, x: S::f64s) -> (S::f64s, S::f64s) {
-    let k = |c: f64| simd.splat_f64s(c);
-    let add = |a, b| simd.add_f64s(a, b);
-    let sub = |a, b| simd.sub_f64s(a, b);
-    let mul = |a, b| simd.mul_f64s(a, b);
+fn kernel_simd<S: pulp::Simd, const R: usize>(simd: S, x: [S::f64s; R]) -> ([S::f64s; R], [S::f64s; R]) {
+    type V<S> = <S as pulp::Simd>::f64s;
+    let k = |c: f64| [simd.splat_f64s(c); R];
+    let add = |a: [V<S>; R], b: [V<S>; R]| -> [V<S>; R] { std::array::from_fn(|i| simd.add_f64s(a[i], b[i])) };
+    let sub = |a: [V<S>; R], b: [V<S>; R]| -> [V<S>; R] { std::array::from_fn(|i| simd.sub_f64s(a[i], b[i])) };
+    let mul = |a: [V<S>; R], b: [V<S>; R]| -> [V<S>; R] { std::array::from_fn(|i| simd.mul_f64s(a[i], b[i])) };
     let shifted = add(mul(x, k(INV_PIO2)), k(ROUNDER));
     let n = sub(shifted, k(ROUNDER));
-    let q = simd.transmute_u64s_f64s(shifted);
     let r = sub(x, mul(n, k(PIO2_1)));
     let w = mul(n, k(PIO2_2));
     let r2 = sub(r, w);
@@ -115,12 +116,17 @@ fn kernel_simd<S: pulp::Simd>(simd: S, x: S::f64s) -> (S::f64s, S::f64s) {
     // Quadrant q = n mod 4: (sin, cos) → (s, c), (c, −s), (−s, −c), (−c, s): a select on bit 0,
     // the sign bit flipped on bit 1 of q (sin) and of q + 1 (cos).
     let bit = |m: u64, v: S::u64s| simd.equal_u64s(simd.and_u64s(v, simd.splat_u64s(m)), simd.splat_u64s(m));
-    let sign = |m| simd.select_f64s(m, k(-0.0), k(0.0));
-    let swap = bit(1, q);
-    let a = simd.select_f64s(swap, cos, sin);
-    let b = simd.select_f64s(swap, sin, cos);
-    let s = simd.xor_f64s(a, sign(bit(2, q)));
-    let c = simd.xor_f64s(b, sign(bit(2, simd.add_u64s(q, simd.splat_u64s(1)))));
+    let sign = |m| simd.select_f64s(m, simd.splat_f64s(-0.0), simd.splat_f64s(0.0));
+    let mut s = x;
+    let mut c = x;
+    for i in 0..R {
+        let q = simd.transmute_u64s_f64s(shifted[i]);
+        let swap = bit(1, q);
+        let a = simd.select_f64s(swap, cos[i], sin[i]);
+        let b = simd.select_f64s(swap, sin[i], cos[i]);
+        s[i] = simd.xor_f64s(a, sign(bit(2, q)));
+        c[i] = simd.xor_f64s(b, sign(bit(2, simd.add_u64s(q, simd.splat_u64s(1)))));
+    }
     (s, c)
 }
 
