@@ -259,8 +259,8 @@ fn compare() {
         }
     }
 
-    let scipy = scipy_peer(&m3);
-    print_table(&figures, &peer_rows, &scipy, &ours);
+    let scipy = scipy_compare(&m3, &ours);
+    print_table(&figures, &peer_rows, &scipy);
     controller_study();
 }
 
@@ -303,15 +303,61 @@ fn auto_rule() -> String {
     format!("vern9 up to rtol {AUTO_VERN9_MAX_RTOL:e}, vern7 up to {AUTO_VERN7_MAX_RTOL:e}, dop853 above")
 }
 
-/// Runs `benches/scipy_peer.py` and returns `(tol, seconds, error)` per tolerance, or `None`
-/// (with a line saying why) when python3 with scipy is not available.
-fn scipy_peer(m: &Model) -> Option<Vec<(f64, f64, f64)>> {
+/// How many times each tolerance alternates one scipy run with a median of our runs.
+const SCIPY_ALTERNATIONS: usize = 7;
+
+/// Our runs in each of those medians.
+const SCIPY_OURS_SAMPLES: usize = 11;
+
+/// scipy's DOP853 at one tolerance against the fastest of ours at equal or better final error.
+struct ScipyRow {
+    tol: f64,
+    /// Median of scipy's [`SCIPY_ALTERNATIONS`] timed runs, s.
+    secs: f64,
+    error: f64,
+    /// The fastest of ours at ≤ `error` and scipy's time over its time (both medians of the
+    /// same alternating runs), if any of ours reaches that error.
+    best: Option<(String, f64)>,
+}
+
+/// `benches/scipy_peer.py --serve`: one scipy run per tolerance written to its stdin.
+struct ScipyPeer {
+    child: std::process::Child,
+    input: std::process::ChildStdin,
+    output: std::io::BufReader<std::process::ChildStdout>,
+}
+
+impl ScipyPeer {
+    /// `(seconds, evaluations, final state)` of one `solve_ivp` run at `tol`.
+    fn run(&mut self, tol: f64) -> Result<(f64, u64, [f64; 4]), String> {
+        use std::io::{BufRead, Write};
+        writeln!(self.input, "{tol:e}").map_err(|e| e.to_string())?;
+        let mut line = String::new();
+        self.output.read_line(&mut line).map_err(|e| e.to_string())?;
+        let v: Vec<f64> = line.split_whitespace().filter_map(|x| x.parse().ok()).collect();
+        if v.len() != 7 {
+            return Err(format!("unexpected answer {line:?}"));
+        }
+        Ok((v[1], v[2] as u64, [v[3], v[4], v[5], v[6]]))
+    }
+}
+
+impl Drop for ScipyPeer {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+/// Starts `benches/scipy_peer.py` on preset 3, or `None` (with a line saying why) when python3
+/// with scipy is not available.
+fn start_scipy(m: &Model) -> Option<ScipyPeer> {
+    use std::process::Stdio;
     let has_scipy = Command::new("python3").args(["-c", "import scipy"]).output().is_ok_and(|o| o.status.success());
     if !has_scipy {
         println!("scipy_dop853: skipped (python3 with scipy not found)");
         return None;
     }
-    let (reference, _) = solve(m, Method::Vern9, REFERENCE_TOL, None);
     let p = m.params();
     let (l1, l2) = (p.link1, p.link2);
     // The model's constants (PHYSICS.md §4), as `Model::from_valid` computes them.
@@ -329,22 +375,78 @@ fn scipy_peer(m: &Model) -> Option<Vec<(f64, f64, f64)>> {
     cmd.arg(concat!(env!("CARGO_MANIFEST_DIR"), "/benches/scipy_peer.py")).arg("--constants");
     cmd.args(constants.iter().map(|c| format!("{c:e}")));
     cmd.arg("--y0").args(start().iter().map(|v| format!("{v:e}")));
-    cmd.args(["--t-end", &T_END.to_string(), "--repeats", "3", "--tols"]);
-    cmd.args(TOLS.iter().map(|t| format!("{t:e}")));
-    let out = cmd.output().expect("python3 runs");
-    if !out.status.success() {
-        println!("scipy_dop853: failed ({})", String::from_utf8_lossy(&out.stderr).trim());
-        return None;
-    }
-    println!("# scipy solve_ivp DOP853, numpy right-hand side, best of 3 runs");
+    cmd.args(["--t-end", &T_END.to_string(), "--serve"]);
+    cmd.stdin(Stdio::piped()).stdout(Stdio::piped());
+    let mut child = match cmd.spawn() {
+        Ok(child) => child,
+        Err(e) => {
+            println!("scipy_dop853: failed ({e})");
+            return None;
+        }
+    };
+    let (input, output) = (child.stdin.take()?, child.stdout.take()?);
+    Some(ScipyPeer { child, input, output: std::io::BufReader::new(output) })
+}
+
+/// scipy's DOP853 at each of [`TOLS`] against the fastest of `ours` at equal or better final
+/// error: after one untimed run (its error picks our candidates, the fastest of which by a
+/// median of our runs is the one compared), [`SCIPY_ALTERNATIONS`] times one scipy run then a
+/// median of [`SCIPY_OURS_SAMPLES`] of ours, so that both are timed in the same minutes of a
+/// shared machine; the figure is the ratio of the two medians.
+fn scipy_compare(m: &Model, ours: &[Figure]) -> Option<Vec<ScipyRow>> {
+    let mut scipy = start_scipy(m)?;
+    let (reference, _) = solve(m, Method::Vern9, REFERENCE_TOL, None);
+    println!(
+        "# scipy solve_ivp DOP853, numpy right-hand side: median of {SCIPY_ALTERNATIONS} runs, \
+         each followed by a median of {SCIPY_OURS_SAMPLES} of ours"
+    );
+    let time_ours = |best: &Figure, samples: usize| {
+        median_time_of(samples, || {
+            black_box(solve(m, best.method, best.tol, None));
+        })
+    };
     let mut rows = Vec::new();
-    for line in String::from_utf8_lossy(&out.stdout).lines() {
-        let v: Vec<f64> = line.split_whitespace().map(|x| x.parse().unwrap()).collect();
-        let (tol, secs, nfev) = (v[0], v[1], v[2]);
-        let error = max_abs_diff(&[v[3], v[4], v[5], v[6]], &reference);
+    for tol in TOLS {
+        let (_, nfev, y) = match scipy.run(tol) {
+            Ok(answer) => answer,
+            Err(e) => {
+                println!("scipy_dop853: failed ({e})");
+                return None;
+            }
+        };
+        let error = max_abs_diff(&y, &reference);
+        let best = fastest_within(ours, error)
+            .into_iter()
+            .map(|f| (f, time_ours(f, SCIPY_OURS_SAMPLES)))
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+            .map(|(f, _)| f);
+        let mut scipy_times = Vec::new();
+        let mut our_times = Vec::new();
+        for _ in 0..SCIPY_ALTERNATIONS {
+            match scipy.run(tol) {
+                Ok((secs, _, _)) => scipy_times.push(secs),
+                Err(e) => {
+                    println!("scipy_dop853: failed ({e})");
+                    return None;
+                }
+            }
+            if let Some(best) = best {
+                our_times.push(time_ours(best, SCIPY_OURS_SAMPLES));
+            }
+        }
+        let median = |mut v: Vec<f64>| {
+            v.sort_by(f64::total_cmp);
+            v[v.len() / 2]
+        };
+        let secs = median(scipy_times);
         print_run(&format!("scipy_dop853_{tol:.0e}"), secs, error, None);
         println!("scipy_dop853_{tol:.0e}_rhs_evals: {nfev} evals");
-        rows.push((tol, secs, error));
+        let best = best.map(|f| {
+            let speedup = secs / median(our_times);
+            println!("scipy_dop853_{tol:.0e}_over_best_speedup: {speedup:.0} x");
+            (f.label.clone(), speedup)
+        });
+        rows.push(ScipyRow { tol, secs, error, best });
     }
     Some(rows)
 }
@@ -352,8 +454,7 @@ fn scipy_peer(m: &Model) -> Option<Vec<(f64, f64, f64)>> {
 fn print_table(
     figures: &[(String, f64, f64, f64, SolverStats)],
     peer_rows: &[(f64, f64, f64, String, f64)],
-    scipy: &Option<Vec<(f64, f64, f64)>>,
-    ours: &[Figure],
+    scipy: &Option<Vec<ScipyRow>>,
 ) {
     println!("# table (markdown)");
     println!("# | method | tol | time (µs) | final error | RHS evals | rejected/all steps |");
@@ -373,28 +474,17 @@ fn print_table(
             time_s * 1e6
         );
     }
-    if let Some(rows) = scipy {
-        for (tol, secs, error) in rows {
-            // Each candidate timed again, right after scipy's runs (scipy runs in its own
-            // process, before); the fastest is timed once more for the figure.
-            let m3 = preset3();
-            let time_of = |best: &Figure| {
-                median_time(|| {
-                    black_box(solve(&m3, best.method, best.tol, None));
-                })
-            };
-            let timed = fastest_within(ours, *error).into_iter().map(|best| (best, time_of(best)));
-            let line = match timed.min_by(|a, b| a.1.total_cmp(&b.1)) {
-                Some((best, _)) => {
-                    let t_best = time_of(best);
-                    let speedup = secs / t_best;
-                    println!("scipy_dop853_{tol:.0e}_over_best_speedup: {speedup:.0} x");
-                    format!("fastest of ours at ≤ that error: {}, {speedup:.0}× faster", best.label)
-                }
-                None => "none of ours reaches that error".to_string(),
-            };
-            println!("# | scipy DOP853 (numpy RHS) | {tol:.0e} | {:.0} | {error:.1e} | {line} | |", secs * 1e6);
-        }
+    for row in scipy.iter().flatten() {
+        let line = match &row.best {
+            Some((label, speedup)) => format!("fastest of ours at ≤ that error: {label}, {speedup:.0}× faster"),
+            None => "none of ours reaches that error".to_string(),
+        };
+        println!(
+            "# | scipy DOP853 (numpy RHS) | {:.0e} | {:.0} | {:.1e} | {line} | |",
+            row.tol,
+            row.secs * 1e6,
+            row.error
+        );
     }
 }
 

@@ -4,10 +4,13 @@ The right-hand side is PHYSICS.md §4 (the model's `acceleration_formula` in
 crates/core/src/model/dynamics.rs) with numpy, no friction; the bench passes the model's
 constants (I1, I2, B, G1, G2, A1, A2, Ω²), the start and the tolerances. For each tolerance it
 prints one line: `tol seconds nfev y0 y1 y2 y3` (the best time of --repeats runs, the final
-state at --t-end). The bench computes the errors against its own reference.
+state at --t-end). With --serve it reads one tolerance per line on stdin instead and answers
+each with one such line for a single run, so that the bench can alternate scipy's runs with its
+own. The bench computes the errors against its own reference.
 """
 
 import argparse
+import sys
 import time
 
 import numpy as np
@@ -34,20 +37,34 @@ def main():
     p.add_argument("--constants", type=float, nargs=8, required=True, help="I1 I2 B G1 G2 A1 A2 Omega^2")
     p.add_argument("--y0", type=float, nargs=4, required=True)
     p.add_argument("--t-end", type=float, required=True)
-    p.add_argument("--tols", type=float, nargs="+", required=True)
+    p.add_argument("--tols", type=float, nargs="+")
     p.add_argument("--repeats", type=int, default=3)
+    p.add_argument("--serve", action="store_true", help="read tolerances from stdin, one run each")
     args = p.parse_args()
+    if args.serve == (args.tols is not None):
+        p.error("give either --tols or --serve")
     rhs = rhs_factory(*args.constants)
-    for tol in args.tols:
-        best = float("inf")
-        for _ in range(args.repeats):
-            start = time.perf_counter()
-            sol = solve_ivp(rhs, (0.0, args.t_end), args.y0, method="DOP853", rtol=tol, atol=tol)
-            best = min(best, time.perf_counter() - start)
+
+    def run(tol):
+        start = time.perf_counter()
+        sol = solve_ivp(rhs, (0.0, args.t_end), args.y0, method="DOP853", rtol=tol, atol=tol)
+        elapsed = time.perf_counter() - start
         if not sol.success:
             raise SystemExit(f"solve_ivp failed at tol {tol}: {sol.message}")
+        return elapsed, sol
+
+    def answer(tol, seconds, sol):
         y = sol.y[:, -1]
-        print(f"{tol:.3e} {best:.6e} {sol.nfev} " + " ".join(f"{v:.17e}" for v in y), flush=True)
+        print(f"{tol:.3e} {seconds:.6e} {sol.nfev} " + " ".join(f"{v:.17e}" for v in y), flush=True)
+
+    if args.serve:
+        for line in sys.stdin:
+            tol = float(line)
+            answer(tol, *run(tol))
+        return
+    for tol in args.tols:
+        runs = [run(tol) for _ in range(args.repeats)]
+        answer(tol, min(t for t, _ in runs), runs[-1][1])
 
 
 if __name__ == "__main__":
