@@ -3,9 +3,11 @@
 //! Preset 3 (Ω = π, no friction) over 20 s at rtol = atol = 1e-8 (`auto`, which runs Vern9 there)
 //! from starts at rest over the whole torus (a 16 × 16 grid of θ1, θ2 in [−π, π)), on one thread:
 //! the scalar solver trajectory by trajectory, then `solve_ensemble` on SIMD lanes (and each lane
-//! width by name), and `ode_solvers`' DOP853 trajectory by trajectory at the same tolerance as
-//! the peer. Prints `NAME: VALUE UNIT` lines; the lanes' results are checked to be bit for bit
-//! the scalar solver's first.
+//! width by name), `ode_solvers`' DOP853 trajectory by trajectory at the same tolerance as
+//! the peer, and our own DOP853 trajectory by trajectory (the baseline: the speed of the
+//! shared machine varies about 3× from hour to hour, so the ratio to it, timed in the same run,
+//! says more than the rate). Prints `NAME: VALUE UNIT` lines; the lanes' results are checked to
+//! be bit for bit the scalar solver's first.
 
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
@@ -82,7 +84,11 @@ fn peer(model: &Model, trs: &[Trajectory<4>]) -> Results {
 }
 
 fn scalar(model: &Model, trs: &[Trajectory<4>]) -> Results {
-    trs.iter().map(|tr| Solver::new(model, tr.t0, tr.y0, tr.t_end, options())?.advance_to(tr.t_end)).collect()
+    scalar_with(model, trs, options())
+}
+
+fn scalar_with(model: &Model, trs: &[Trajectory<4>], options: SolverOptions) -> Results {
+    trs.iter().map(|tr| Solver::new(model, tr.t0, tr.y0, tr.t_end, options)?.advance_to(tr.t_end)).collect()
 }
 
 /// Trajectories per second (best of [`SAMPLES`] runs) and the last run's results.
@@ -120,6 +126,13 @@ fn main() {
     assert!(peer_results.iter().all(|r| r.as_ref().is_ok_and(|y| y.iter().all(|v| v.is_finite()))));
     println!("{name}_ode_solvers_dop853: {peer_rate:.0} traj/s/core");
     println!("{name}_lanes_over_ode_solvers: {:.2} x", lanes_rate / peer_rate);
+    // The baseline: a sweep with our DOP853 (what the presets name), trajectory by
+    // trajectory, in the same minutes; it measured 1 900–2 800 traj/s/core then, against a
+    // target of 10 000 for the lanes.
+    let dop853 = SolverOptions { method: Method::Dop853, ..options() };
+    let (dop_rate, _) = throughput(|| scalar_with(&model, &trs, dop853), n);
+    println!("{name}_scalar_dop853: {dop_rate:.0} traj/s/core");
+    println!("{name}_lanes_over_scalar_dop853: {:.2} x", lanes_rate / dop_rate);
     println!("ensemble_lane_width: {} lanes", lane_width());
     for lanes in lane_widths() {
         let (rate, got) = throughput(|| solve_ensemble_with(&model, &trs, options(), lanes).unwrap(), n);
