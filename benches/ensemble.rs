@@ -5,8 +5,9 @@
 //! the scalar solver trajectory by trajectory, then `solve_ensemble` on SIMD lanes (and each lane
 //! width by name), `ode_solvers`' DOP853 trajectory by trajectory at the same tolerance as
 //! the peer, and our own DOP853 trajectory by trajectory (the baseline: the speed of the
-//! shared machine varies about 3× from hour to hour, so the ratio to it, timed in the same run,
-//! says more than the rate). Prints `NAME: VALUE UNIT` lines; the lanes' results are checked to
+//! shared machine varies about 3× from hour to hour, so the ratio to it says more than the
+//! rate). Each of the three comparisons alternates the lanes' runs with the other's, so that a
+//! ratio is of the same minutes. Prints `NAME: VALUE UNIT` lines; the lanes' results are checked to
 //! be bit for bit the scalar solver's first.
 
 #![allow(clippy::unwrap_used, clippy::expect_used)]
@@ -103,6 +104,17 @@ fn throughput(run: impl Fn() -> Results, count: usize) -> (f64, Results) {
     (rates.into_iter().fold(0.0, f64::max), last)
 }
 
+/// [`throughput`] of `a` and of `b`, their runs alternating (so that both see the same minutes
+/// of a shared machine): the best rate of each.
+fn throughputs_alternating(a: impl Fn() -> Results, b: impl Fn() -> Results, count: usize) -> (f64, f64) {
+    let rate = |run: &dyn Fn() -> Results| {
+        let t = Instant::now();
+        black_box(run());
+        count as f64 / t.elapsed().as_secs_f64()
+    };
+    (0..SAMPLES).map(|_| (rate(&a), rate(&b))).fold((0.0, 0.0), |(ba, bb), (ra, rb)| (ba.max(ra), bb.max(rb)))
+}
+
 fn bits(r: &Results) -> Vec<Option<[u64; 4]>> {
     r.iter().map(|y| y.as_ref().ok().map(|y| y.map(f64::to_bits))).collect()
 }
@@ -114,23 +126,27 @@ fn main() {
     println!("# preset 3, 20 s, rtol = atol = 1e-8 ({}), {n} starts at rest over the torus, one thread", {
         Method::Auto.resolve(TOL).name()
     });
-    let (scalar_rate, want) = throughput(|| scalar(&model, &trs), n);
-    let (lanes_rate, got) = throughput(|| solve_ensemble(&model, &trs, options()), n);
-    assert_eq!(bits(&got), bits(&want), "the lanes must give the scalar solver's bits");
+    let want = scalar(&model, &trs);
+    let lanes = || solve_ensemble(&model, &trs, options());
+    assert_eq!(bits(&lanes()), bits(&want), "the lanes must give the scalar solver's bits");
     assert!(want.iter().all(|r| r.is_ok()));
+    let peer_results = peer(&model, &trs);
+    assert!(peer_results.iter().all(|r| r.as_ref().is_ok_and(|y| y.iter().all(|v| v.is_finite()))));
+    // Each comparison alternates the lanes' runs with the other's, so that its ratio is of the
+    // same minutes.
+    let (lanes_rate, scalar_rate) = throughputs_alternating(lanes, || scalar(&model, &trs), n);
     println!("{name}_scalar: {scalar_rate:.0} traj/s/core");
     println!("{name}_lanes: {lanes_rate:.0} traj/s/core");
     println!("{name}_lanes_over_scalar: {:.2} x", lanes_rate / scalar_rate);
     // At the same tolerance, not at equal error (DOP853's error there is larger than Vern9's).
-    let (peer_rate, peer_results) = throughput(|| peer(&model, &trs), n);
-    assert!(peer_results.iter().all(|r| r.as_ref().is_ok_and(|y| y.iter().all(|v| v.is_finite()))));
+    let (lanes_rate, peer_rate) = throughputs_alternating(lanes, || peer(&model, &trs), n);
     println!("{name}_ode_solvers_dop853: {peer_rate:.0} traj/s/core");
     println!("{name}_lanes_over_ode_solvers: {:.2} x", lanes_rate / peer_rate);
     // The baseline: a sweep with our DOP853 (what the presets name), trajectory by
-    // trajectory, in the same minutes; it measured 1 900–2 800 traj/s/core then, against a
-    // target of 10 000 for the lanes.
+    // trajectory; it measured 1 900–2 800 traj/s/core then, against a target of 10 000 for the
+    // lanes.
     let dop853 = SolverOptions { method: Method::Dop853, ..options() };
-    let (dop_rate, _) = throughput(|| scalar_with(&model, &trs, dop853), n);
+    let (lanes_rate, dop_rate) = throughputs_alternating(lanes, || scalar_with(&model, &trs, dop853), n);
     println!("{name}_scalar_dop853: {dop_rate:.0} traj/s/core");
     println!("{name}_lanes_over_scalar_dop853: {:.2} x", lanes_rate / dop_rate);
     println!("ensemble_lane_width: {} lanes", lane_width());
