@@ -395,49 +395,40 @@ fn start_scipy(m: &Model) -> Option<ScipyPeer> {
 /// shared machine; the figure is the ratio of the two medians.
 fn scipy_compare(m: &Model, ours: &[Figure]) -> Option<Vec<ScipyRow>> {
     let mut scipy = start_scipy(m)?;
-    let (reference, _) = solve(m, Method::Vern9, REFERENCE_TOL, None);
     println!(
         "# scipy solve_ivp DOP853, numpy right-hand side: median of {SCIPY_ALTERNATIONS} runs, \
          each followed by a median of {SCIPY_OURS_SAMPLES} of ours"
     );
-    let time_ours = |best: &Figure, samples: usize| {
-        median_time_of(samples, || {
+    scipy_rows(m, ours, &mut scipy).map_err(|e| println!("scipy_dop853: failed ({e})")).ok()
+}
+
+/// The rows of [`scipy_compare`], printing each figure as it comes.
+fn scipy_rows(m: &Model, ours: &[Figure], scipy: &mut ScipyPeer) -> Result<Vec<ScipyRow>, String> {
+    let (reference, _) = solve(m, Method::Vern9, REFERENCE_TOL, None);
+    let time_ours = |best: &Figure| {
+        median_time_of(SCIPY_OURS_SAMPLES, || {
             black_box(solve(m, best.method, best.tol, None));
         })
     };
+    let median = |mut v: Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        v[v.len() / 2]
+    };
     let mut rows = Vec::new();
     for tol in TOLS {
-        let (_, nfev, y) = match scipy.run(tol) {
-            Ok(answer) => answer,
-            Err(e) => {
-                println!("scipy_dop853: failed ({e})");
-                return None;
-            }
-        };
+        let (_, nfev, y) = scipy.run(tol)?;
         let error = max_abs_diff(&y, &reference);
         let best = fastest_within(ours, error)
             .into_iter()
-            .map(|f| (f, time_ours(f, SCIPY_OURS_SAMPLES)))
+            .map(|f| (f, time_ours(f)))
             .min_by(|a, b| a.1.total_cmp(&b.1))
             .map(|(f, _)| f);
         let mut scipy_times = Vec::new();
         let mut our_times = Vec::new();
         for _ in 0..SCIPY_ALTERNATIONS {
-            match scipy.run(tol) {
-                Ok((secs, _, _)) => scipy_times.push(secs),
-                Err(e) => {
-                    println!("scipy_dop853: failed ({e})");
-                    return None;
-                }
-            }
-            if let Some(best) = best {
-                our_times.push(time_ours(best, SCIPY_OURS_SAMPLES));
-            }
+            scipy_times.push(scipy.run(tol)?.0);
+            our_times.extend(best.map(time_ours));
         }
-        let median = |mut v: Vec<f64>| {
-            v.sort_by(f64::total_cmp);
-            v[v.len() / 2]
-        };
         let secs = median(scipy_times);
         print_run(&format!("scipy_dop853_{tol:.0e}"), secs, error, None);
         println!("scipy_dop853_{tol:.0e}_rhs_evals: {nfev} evals");
@@ -448,7 +439,7 @@ fn scipy_compare(m: &Model, ours: &[Figure]) -> Option<Vec<ScipyRow>> {
         });
         rows.push(ScipyRow { tol, secs, error, best });
     }
-    Some(rows)
+    Ok(rows)
 }
 
 fn print_table(
