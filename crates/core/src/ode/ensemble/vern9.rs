@@ -237,56 +237,76 @@ fn trial<Sd: Simd, S: LaneSystem<N>, const N: usize>(
     let mut k: LaneStages<Sd, N> = [[Lanes::splat(h.simd(), 0.0); N]; STAGES];
     k[0] = *f;
     // `run_stages` without the closing stage: stages 1 … 15, then the solution from row 16.
-    // Written out stage by stage and weight by weight, so that each row's zero weights are
-    // skipped at compile time.
-    macro_rules! stages {
-        ($($i:literal)*) => {$(
-            let y_stage = combine!(y, h, TABLEAU.a[$i], k);
-            k[$i] = sys.rhs_lanes(&y_stage);
-        )*};
+    for (i, row) in ROWS.iter().enumerate().take(STAGES - 1).skip(1) {
+        k[i] = sys.rhs_lanes(&combine(y, h, row, &k));
     }
-    stages!(1 2 3 4 5 6 7 8 9 10 11 12 13 14 15);
-    const _: () = assert!(STAGES == 17, "the stages written out above are Vern9's");
-    let y_new = combine!(y, h, TABLEAU.a[STAGES - 1], k);
+    let y_new = combine(y, h, &ROWS[STAGES - 1], &k);
     let err = rms_error(h, y, &y_new, &k, rtol, atol);
     let f_new = sys.rhs_lanes(&y_new);
     (y_new, err, f_new)
 }
 
-/// `stages::combine` on lanes: `y + h Σ_j w_j k_j` for constant weights `w` (at most 17),
-/// the terms of zero weights left out at compile time.
-macro_rules! combine {
-    ($y:expr, $h:expr, $w:expr, $k:expr) => {
-        combine!(@ $y, $h, $w, $k; 0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16)
-    };
-    (@ $y:expr, $h:expr, $w:expr, $k:expr; $($j:literal)*) => {{
-        const W: [f64; 17] = pad($w);
-        let (y, h, k) = ($y, $h, &$k);
-        let mut sum = [Lanes::splat(h.simd(), 0.0); N];
-        $(
-            if W[$j] != 0.0 {
-                let wj = Lanes::splat(h.simd(), W[$j]);
-                for n in 0..N {
-                    sum[n] = sum[n] + wj * k[$j][n];
-                }
-            }
-        )*
-        let mut out = *y;
-        for n in 0..N {
-            out[n] = out[n] + h * sum[n];
-        }
-        out
-    }};
+/// The nonzero weights of a row (of the tableau's `a`, or the error weights), in column order.
+#[derive(Debug, Clone, Copy)]
+struct Row {
+    columns: [usize; STAGES],
+    weights: [f64; STAGES],
+    len: usize,
 }
-use combine;
 
-/// Weights padded with zeros to 17.
-const fn pad<const W: usize>(w: [f64; W]) -> [f64; 17] {
-    let mut out = [0.0; 17];
-    let mut j = 0;
-    while j < W {
-        out[j] = w[j];
-        j += 1;
+impl Row {
+    /// The row of `w` without its zero weights.
+    const fn of<const W: usize>(w: &[f64; W]) -> Row {
+        let mut row = Row { columns: [0; STAGES], weights: [0.0; STAGES], len: 0 };
+        let mut j = 0;
+        while j < W {
+            if w[j] != 0.0 {
+                row.columns[row.len] = j;
+                row.weights[row.len] = w[j];
+                row.len += 1;
+            }
+            j += 1;
+        }
+        row
+    }
+}
+
+/// Vern9's rows of `a`, zero weights left out (85 of them remain in rows 1 … 16).
+const ROWS: [Row; STAGES] = {
+    let mut rows = [Row::of(&[0.0]); STAGES];
+    let mut i = 0;
+    while i < STAGES {
+        rows[i] = Row::of(&TABLEAU.a[i]);
+        i += 1;
+    }
+    rows
+};
+
+/// Vern9's error weights, zero weights left out.
+const ERROR_ROW: Row = Row::of(&ERROR);
+
+/// `stages::combine` on lanes: `y + h Σ_j w_j k_j` over the row's nonzero weights, in the
+/// scalar loop's order (which skips zero weights too). A loop over the stages rather than each
+/// stage written out: as fast (medians of fourteen alternating runs within 2 %), and the
+/// right-hand side is compiled once instead of fifteen times.
+#[inline(always)]
+fn combine<Sd: Simd, const N: usize>(
+    y: &[Lanes<Sd>; N],
+    h: Lanes<Sd>,
+    row: &Row,
+    k: &LaneStages<Sd, N>,
+) -> [Lanes<Sd>; N] {
+    let simd = h.simd();
+    let mut sum = [Lanes::splat(simd, 0.0); N];
+    for (&j, &w) in row.columns.iter().zip(&row.weights).take(row.len) {
+        let w = Lanes::splat(simd, w);
+        for n in 0..N {
+            sum[n] = sum[n] + w * k[j][n];
+        }
+    }
+    let mut out = *y;
+    for n in 0..N {
+        out[n] = out[n] + h * sum[n];
     }
     out
 }
@@ -304,7 +324,7 @@ fn rms_error<Sd: Simd, const N: usize>(
 ) -> Lanes<Sd> {
     let simd = h.simd();
     let zero = [Lanes::splat(simd, 0.0); N];
-    let est = combine!(&zero, h, ERROR, *k);
+    let est = combine(&zero, h, &ERROR_ROW, k);
     let (rtol, atol) = (Lanes::splat(simd, rtol), Lanes::splat(simd, atol));
     let mut sum = Lanes::splat(simd, 0.0);
     for n in 0..N {
