@@ -4,8 +4,10 @@ use std::f64::consts::PI;
 
 use rotpend_core::model::{Damping, Model, ModelParams};
 use rotpend_core::ode::controller::{Powers, StepController};
-use rotpend_core::ode::ensemble::{Trajectory, lane_width, lane_widths, solve_ensemble, solve_ensemble_with};
-use rotpend_core::ode::{Method, SolveError, Solver, SolverOptions};
+use rotpend_core::ode::ensemble::{
+    LaneSystem, Lanes, Trajectory, lane_width, lane_widths, solve_ensemble, solve_ensemble_with,
+};
+use rotpend_core::ode::{Method, OdeSystem, SolveError, Solver, SolverOptions};
 
 /// Random starts over the whole torus with rates up to ±4 rad/s, and end times of 0 to 6 s
 /// (some trajectories end where they start), from a fixed seed.
@@ -27,27 +29,35 @@ fn trajectories(count: usize) -> Vec<Trajectory<4>> {
         .collect()
 }
 
-fn scalar(model: &Model, tr: &Trajectory<4>, options: SolverOptions) -> Result<[f64; 4], SolveError> {
-    Solver::new(model, tr.t0, tr.y0, tr.t_end, options)?.advance_to(tr.t_end)
+fn scalar<S: OdeSystem<N>, const N: usize>(
+    system: &S,
+    tr: &Trajectory<N>,
+    options: SolverOptions,
+) -> Result<[f64; N], SolveError> {
+    Solver::new(system, tr.t0, tr.y0, tr.t_end, options)?.advance_to(tr.t_end)
 }
 
-fn bits(r: &Result<[f64; 4], SolveError>) -> Result<[u64; 4], String> {
+fn bits<const N: usize>(r: &Result<[f64; N], SolveError>) -> Result<[u64; N], String> {
     r.as_ref().map(|y| y.map(f64::to_bits)).map_err(|e| e.to_string())
 }
 
 /// Every lane count this CPU has gives, trajectory by trajectory, the scalar solver's bits (or
 /// its error).
 fn check(model: &Model, options: SolverOptions, count: usize) {
-    let trs = trajectories(count);
-    let want: Vec<_> = trs.iter().map(|tr| bits(&scalar(model, tr, options))).collect();
+    check_these(model, options, &trajectories(count));
+}
+
+/// [`check`] on the given trajectories of any system.
+fn check_these<S: LaneSystem<N>, const N: usize>(system: &S, options: SolverOptions, trs: &[Trajectory<N>]) {
+    let want: Vec<_> = trs.iter().map(|tr| bits(&scalar(system, tr, options))).collect();
     let mut runs: Vec<_> = lane_widths()
         .into_iter()
         .map(|lanes| {
-            let run = solve_ensemble_with(model, &trs, options, lanes);
+            let run = solve_ensemble_with(system, trs, options, lanes);
             (lanes.to_string(), run.unwrap_or_else(|| panic!("lane_widths lists {lanes}")))
         })
         .collect();
-    runs.push(("auto".to_string(), solve_ensemble(model, &trs, options)));
+    runs.push(("auto".to_string(), solve_ensemble(system, trs, options)));
     for (lanes, run) in &runs {
         let got: Vec<_> = run.iter().map(bits).collect();
         for (i, (g, w)) in got.iter().zip(&want).enumerate() {
@@ -95,6 +105,42 @@ fn a_trajectory_the_lanes_cannot_finish_gets_the_scalar_solvers_error() {
     check(&preset3(), opts, 40);
     let errors = solve_ensemble(&preset3(), &trajectories(40), opts).iter().filter(|r| r.is_err()).count();
     assert!(errors > 0 && errors < 40, "{errors} of 40 ran out of steps");
+}
+
+/// `y' = y²` (blowing up at t = 1/y(0)) beside `z' = 1`: on lanes as in the scalar solver.
+struct BlowUp;
+
+impl OdeSystem<2> for BlowUp {
+    fn rhs(&self, _t: f64, y: &[f64; 2]) -> [f64; 2] {
+        [y[0] * y[0], 1.0]
+    }
+}
+
+impl LaneSystem<2> for BlowUp {
+    fn has_lanes(&self) -> bool {
+        true
+    }
+
+    fn rhs_lanes<S: pulp::Simd>(&self, y: &[Lanes<S>; 2]) -> [Lanes<S>; 2] {
+        [y[0] * y[0], Lanes::splat(y[0].simd(), 1.0)]
+    }
+}
+
+#[test]
+fn a_trajectory_that_blows_up_gets_the_scalar_solvers_error_and_its_neighbours_their_states() {
+    // Over 0 … 3 s, starts from 0.4 up blow up before the end: the solution, its error estimate
+    // or its closing evaluation turns infinite or NaN, the steps shrink to nothing, and the
+    // scalar solver stops with its error; the others end with their states.
+    let trs: Vec<_> = [0.1, 1.0, -2.0, 0.5, 0.3, 3.0, 0.2, 1e100, 0.0, 0.9, -0.5, 0.33, 2.0]
+        .iter()
+        .map(|&y| Trajectory { t0: 0.0, y0: [y, 0.0], t_end: 3.0 })
+        .collect();
+    for tol in [1e-6, 1e-10] {
+        check_these(&BlowUp, options(tol), &trs);
+        let results = solve_ensemble(&BlowUp, &trs, options(tol));
+        let failed = results.iter().filter(|r| r.is_err()).count();
+        assert!(failed >= 5 && failed < trs.len(), "{failed} of {} failed at {tol}", trs.len());
+    }
 }
 
 #[test]

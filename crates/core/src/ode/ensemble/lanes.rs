@@ -84,6 +84,19 @@ impl<S: Simd> Lanes<S> {
         Self { v: self.simd.sqrt_f64s(self.v), ..self }
     }
 
+    /// Whether each lane of every one of `values` is finite (neither infinite nor NaN).
+    #[inline(always)]
+    pub fn finite_in_all<const N: usize>(values: &[Self; N]) -> [bool; MAX_LANES] {
+        let simd = values[0].simd;
+        let infinity = simd.splat_f64s(f64::INFINITY);
+        let mut all = simd.less_than_f64s(simd.abs_f64s(values[0].v), infinity);
+        for x in &values[1..] {
+            all = simd.and_m64s(all, simd.less_than_f64s(simd.abs_f64s(x.v), infinity));
+        }
+        let ones = Self { simd, v: simd.select_f64s(all, simd.splat_f64s(1.0), simd.splat_f64s(0.0)) };
+        ones.to_array().map(|x| x == 1.0)
+    }
+
     /// Lane by lane `if mask { a } else { b }`, the mask given as numbers: 1.0 takes `a`.
     #[inline(always)]
     pub fn select(pick_a: &[f64; MAX_LANES], a: Self, b: Self) -> Self {

@@ -59,6 +59,9 @@ pub(super) fn solve<Sd: Simd, S: LaneSystem<N>, const N: usize>(
     let mut lanes = [IDLE; MAX_LANES];
     let mut y = [Lanes::splat(simd, 0.0); N];
     let mut f = y;
+    // The stages of a trial step, kept from one step to the next (each is written before it
+    // is read).
+    let mut k: LaneStages<Sd, N> = [[Lanes::splat(simd, 0.0); N]; STAGES];
     let mut next = 0;
     let (rtol, atol) = (options.rtol, options.atol);
     // The controller of every lane (the same options give the same one) on lanes, once the
@@ -105,7 +108,7 @@ pub(super) fn solve<Sd: Simd, S: LaneSystem<N>, const N: usize>(
         if lanes[..lanes_count].iter().all(|l| l.job.is_none()) {
             return results;
         }
-        let (y_new, err_lanes, f_new) = trial(sys, &y, &f, Lanes::load(simd, &h), rtol, atol);
+        let (y_new, err_lanes, f_new) = trial(sys, &y, &f, Lanes::load(simd, &h), rtol, atol, &mut k);
         let err = err_lanes.to_array();
         // Every lane's step-size ratios at once, where the controller runs on lanes.
         let ratios = on_lanes.flatten().map(|c| {
@@ -116,24 +119,18 @@ pub(super) fn solve<Sd: Simd, S: LaneSystem<N>, const N: usize>(
             let r = c.ratios(err_lanes, Lanes::load(simd, &log2_err_prev));
             (r.accepted.to_array(), r.rejected.to_array(), r.log2_err.to_array())
         });
-        let mut y_new_lanes = [[0.0; MAX_LANES]; N];
-        let mut f_new_lanes = [[0.0; MAX_LANES]; N];
-        for n in 0..N {
-            (y_new_lanes[n], f_new_lanes[n]) = (y_new[n].to_array(), f_new[n].to_array());
-        }
+        let (y_new_finite, f_new_finite) = (Lanes::finite_in_all(&y_new), Lanes::finite_in_all(&f_new));
+        // The lanes' new states as numbers, once a lane has finished.
+        let mut y_new_lanes = None;
         // 1.0 where a lane takes its step: its state and closing evaluation become the new ones.
         let mut accept = [0.0; MAX_LANES];
         for j in 0..lanes_count {
             let Some(i) = lanes[j].job else { continue };
-            let mut y_j = [0.0; N];
-            for n in 0..N {
-                y_j[n] = y_new_lanes[n][j];
-            }
-            let finite = err[j].is_finite() && y_j.iter().all(|v| v.is_finite());
+            let finite = err[j].is_finite() && y_new_finite[j];
             let lane = &mut lanes[j];
             lane.tries += 1;
             if finite && err[j] <= 1.0 {
-                if !(0..N).all(|n| f_new_lanes[n][j].is_finite()) {
+                if !f_new_finite[j] {
                     fall_back(sys, jobs, options, lane, &mut results);
                     continue;
                 }
@@ -152,7 +149,8 @@ pub(super) fn solve<Sd: Simd, S: LaneSystem<N>, const N: usize>(
                 lane.h = h_new;
                 accept[j] = 1.0;
                 if ends[j] {
-                    results[i] = Ok(y_j);
+                    let y_new = y_new_lanes.get_or_insert_with(|| y_new.map(Lanes::to_array));
+                    results[i] = Ok(std::array::from_fn(|n| y_new[n][j]));
                     *lane = IDLE;
                 }
             } else {
@@ -233,15 +231,15 @@ fn trial<Sd: Simd, S: LaneSystem<N>, const N: usize>(
     h: Lanes<Sd>,
     rtol: f64,
     atol: f64,
+    k: &mut LaneStages<Sd, N>,
 ) -> ([Lanes<Sd>; N], Lanes<Sd>, [Lanes<Sd>; N]) {
-    let mut k: LaneStages<Sd, N> = [[Lanes::splat(h.simd(), 0.0); N]; STAGES];
     k[0] = *f;
     // `run_stages` without the closing stage: stages 1 … 15, then the solution from row 16.
     for (i, row) in ROWS.iter().enumerate().take(STAGES - 1).skip(1) {
-        k[i] = sys.rhs_lanes(&combine(y, h, row, &k));
+        k[i] = sys.rhs_lanes(&combine(y, h, row, k));
     }
-    let y_new = combine(y, h, &ROWS[STAGES - 1], &k);
-    let err = rms_error(h, y, &y_new, &k, rtol, atol);
+    let y_new = combine(y, h, &ROWS[STAGES - 1], k);
+    let err = rms_error(h, y, &y_new, k, rtol, atol);
     let f_new = sys.rhs_lanes(&y_new);
     (y_new, err, f_new)
 }
