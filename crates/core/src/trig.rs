@@ -48,23 +48,35 @@ pub fn sin_cos2(a: f64, b: f64) -> ((f64, f64), (f64, f64)) {
     ((sa, ca), (sb, cb))
 }
 
-/// [`sin_cos2`] of a register of pairs of angles at once, lane `j` bit for bit
-/// `sin_cos2(a[j], b[j])`: `(sin a, cos a, sin b, cos b)`. The kernel runs branch-free on all
-/// lanes in the instruction set `S`; a lane with an angle outside the inline range (rare: a
-/// trajectory gone non-finite or spun up a million turns) is then redone by the scalar pair,
-/// which sends both of its angles to the standard library.
+/// [`sin_cos2`] of two registers of pairs of angles at once, lane `j` of register `r` bit for
+/// bit `sin_cos2(a[r][j], b[r][j])`: `(sin a, cos a, sin b, cos b)`, two registers each. The
+/// kernel runs branch-free on all lanes in the instruction set `S`, the four registers'
+/// operations interleaved; a lane with an angle outside the inline range (rare: a trajectory
+/// gone non-finite or spun up a million turns) is then redone by the scalar pair, which sends
+/// both of its angles to the standard library.
 #[inline(always)]
-pub(crate) fn sin_cos2_simd<S: pulp::Simd>(simd: S, a: S::f64s, b: S::f64s) -> [S::f64s; 4] {
-    let ([sa, sb], [ca, cb]) = kernel_simd(simd, [a, b]);
+pub(crate) fn sin_cos2_simd<S: pulp::Simd>(simd: S, a: [S::f64s; 2], b: [S::f64s; 2]) -> [[S::f64s; 2]; 4] {
+    let ([sa0, sa1, sb0, sb1], [ca0, ca1, cb0, cb1]) = kernel_simd(simd, [a[0], a[1], b[0], b[1]]);
+    let mut out = [[sa0, sa1], [ca0, ca1], [sb0, sb1], [cb0, cb1]];
     let limit = simd.splat_f64s(INLINE_LIMIT);
-    let inline =
-        simd.and_m64s(simd.less_than_f64s(simd.abs_f64s(a), limit), simd.less_than_f64s(simd.abs_f64s(b), limit));
-    if simd.first_true_m64s(simd.not_m64s(inline)) >= S::F64_LANES {
-        return [sa, ca, sb, cb];
+    for r in 0..2 {
+        let inline = simd
+            .and_m64s(simd.less_than_f64s(simd.abs_f64s(a[r]), limit), simd.less_than_f64s(simd.abs_f64s(b[r]), limit));
+        if simd.first_true_m64s(simd.not_m64s(inline)) < S::F64_LANES {
+            let [s_a, c_a, s_b, c_b] = redo_outside(simd, [out[0][r], out[1][r], out[2][r], out[3][r]], a[r], b[r]);
+            (out[0][r], out[1][r], out[2][r], out[3][r]) = (s_a, c_a, s_b, c_b);
+        }
     }
+    out
+}
+
+/// The kernel's `(sin a, cos a, sin b, cos b)` in one register, with the lanes whose angles lie
+/// outside the inline range recomputed by the scalar pair.
+#[inline(always)]
+fn redo_outside<S: pulp::Simd>(simd: S, kernel: [S::f64s; 4], a: S::f64s, b: S::f64s) -> [S::f64s; 4] {
     let lanes = S::F64_LANES;
     let mut out = [[0.0; MAX_LANES]; 6];
-    for (slot, v) in out.iter_mut().zip([sa, ca, sb, cb, a, b]) {
+    for (slot, v) in out.iter_mut().zip([kernel[0], kernel[1], kernel[2], kernel[3], a, b]) {
         simd.partial_store_f64s(&mut slot[..lanes], v);
     }
     for j in 0..lanes {
@@ -77,7 +89,7 @@ pub(crate) fn sin_cos2_simd<S: pulp::Simd>(simd: S, a: S::f64s, b: S::f64s) -> [
     [load(&out[0]), load(&out[1]), load(&out[2]), load(&out[3])]
 }
 
-/// The most lanes of a register (see `ode::ensemble::MAX_LANES`).
+/// The most lanes of a register.
 const MAX_LANES: usize = 8;
 
 /// [`kernel_lanes`] in the instruction set `S`, operation for operation, on `R` registers at
@@ -241,15 +253,17 @@ mod tests {
         }
     }
 
-    /// `sin_cos2_simd` in `simd`'s registers, over `a` and `b` a register at a time.
-    fn on_registers<S: pulp::Simd>(simd: S, a: &[f64; 8], b: &[f64; 8]) -> [[f64; 8]; 4] {
+    /// `sin_cos2_simd` in `simd`'s registers, over `a` and `b` two registers at a time.
+    fn on_registers<S: pulp::Simd>(simd: S, a: &[f64; 16], b: &[f64; 16]) -> [[f64; 16]; 4] {
         let lanes = S::F64_LANES;
-        let mut out = [[0.0; 8]; 4];
-        for start in (0..8).step_by(lanes) {
-            let load = |x: &[f64; 8]| S::as_simd_f64s(&x[start..start + lanes]).0[0];
-            let got = super::sin_cos2_simd(simd, load(a), load(b));
+        let mut out = [[0.0; 16]; 4];
+        for start in (0..16).step_by(2 * lanes) {
+            let load = |x: &[f64; 16], r: usize| S::as_simd_f64s(&x[start + r * lanes..start + (r + 1) * lanes]).0[0];
+            let got = super::sin_cos2_simd(simd, [load(a, 0), load(a, 1)], [load(b, 0), load(b, 1)]);
             for (o, v) in out.iter_mut().zip(got) {
-                S::as_mut_simd_f64s(&mut o[start..start + lanes]).0[0] = v;
+                for r in 0..2 {
+                    S::as_mut_simd_f64s(&mut o[start + r * lanes..start + (r + 1) * lanes]).0[0] = v[r];
+                }
             }
         }
         out
@@ -257,9 +271,10 @@ mod tests {
 
     #[test]
     fn many_pairs_equal_one_pair_bit_for_bit() {
-        // Out-of-range and non-finite angles in some lanes only: each lane as the scalar pair.
-        let a = [0.3, 1e5, 1e9, f64::NAN, -2.5, 7.0, 1.6e6, -1e-300];
-        let b = [-2.0, 3.0, 0.1, 1.0, 1e7, f64::INFINITY, 0.5, 4.0];
+        // Out-of-range and non-finite angles in some lanes only (in the first register of a
+        // pair, in the second, in both): each lane as the scalar pair.
+        let a = [0.3, 1e5, 1e9, f64::NAN, -2.5, 7.0, 1.6e6, -1e-300, 0.1, 0.2, 0.3, 0.4, 0.5, -3.0, 2e6, 1.0];
+        let b = [-2.0, 3.0, 0.1, 1.0, 1e7, f64::INFINITY, 0.5, 4.0, 1.5, -1.5, 2.5, -2.5, 9.0, -1e8, 0.0, -0.0];
         let mut runs = vec![on_registers(pulp::Scalar::new(), &a, &b)];
         #[cfg(target_arch = "x86_64")]
         {
@@ -268,7 +283,7 @@ mod tests {
             runs.extend(pulp::x86::V4::try_new().map(|v4| on_registers(v4, &a, &b)));
         }
         for [sa, ca, sb, cb] in runs {
-            for j in 0..8 {
+            for j in 0..16 {
                 let ((ra, rca), (rb, rcb)) = super::sin_cos2(a[j], b[j]);
                 let got = [sa[j], ca[j], sb[j], cb[j]].map(f64::to_bits);
                 assert_eq!(got, [ra, rca, rb, rcb].map(f64::to_bits), "lane {j}");

@@ -82,8 +82,9 @@ fn options(tol: f64) -> SolverOptions {
 fn lanes_give_the_scalar_solvers_bits_for_every_lane_count() {
     check(&preset3(), options(1e-8), 120);
     check(&preset3(), SolverOptions { method: Method::Auto, ..options(1e-6) }, 60);
-    assert!([1, 2, 4, 8].contains(&lane_width()));
+    assert!([2, 4, 8, 16].contains(&lane_width()));
     assert!(lane_widths().contains(&lane_width()) && solve_ensemble_with(&preset3(), &[], options(1e-8), 3).is_none());
+    assert!(solve_ensemble_with(&preset3(), &[], options(1e-8), 1).is_none());
 }
 
 #[test]

@@ -17,8 +17,8 @@ impl LaneSystem<4> for Model {
     #[inline(always)]
     fn rhs_lanes<S: pulp::Simd>(&self, y: &[Lanes<S>; 4]) -> [Lanes<S>; 4] {
         let simd = y[0].simd();
-        let [s1, c1, s2, c2] = sin_cos2_simd(simd, y[0].vector(), y[1].vector());
-        let lanes = |v| Lanes::from_vector(simd, v);
+        let [s1, c1, s2, c2] = sin_cos2_simd(simd, y[0].vectors(), y[1].vectors());
+        let lanes = |v| Lanes::from_vectors(simd, v);
         let trig = [lanes(s1), lanes(c1), lanes(s2), lanes(c2)];
         let k = |x| Lanes::splat(simd, x);
         let [a1, a2] = self.acceleration_formula_in(k, trig, y[2], y[3], k(self.omega2));

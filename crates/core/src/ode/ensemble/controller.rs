@@ -74,8 +74,10 @@ impl LaneController {
         let c = &self.controller;
         let k = |x: f64| Lanes::splat(simd, x);
         // `err.max(1e-10)` (a non-finite error replaced by 1 first: its ratio is not used).
-        let finite = simd.less_than_or_equal_f64s(err.vector(), simd.splat_f64s(f64::MAX));
-        let err = Lanes::from_vector(simd, simd.select_f64s(finite, err.vector(), simd.splat_f64s(1.0)));
+        let err = err.map(|v| {
+            let finite = simd.less_than_or_equal_f64s(v, simd.splat_f64s(f64::MAX));
+            simd.select_f64s(finite, v, simd.splat_f64s(1.0))
+        });
         let err = err.max(k(1e-10));
         let log_err = log2(err);
         let exponent = -(c.alpha - 0.75 * c.beta);
@@ -93,11 +95,8 @@ impl LaneController {
     #[inline(always)]
     fn exp2<S: Simd>(&self, y: Lanes<S>) -> Lanes<S> {
         let simd = y.simd();
-        let k = |x: f64| Lanes::splat(simd, x);
-        let y = Lanes::from_vector(
-            simd,
-            simd.min_f64s(simd.max_f64s(y.vector(), k(self.y_lo).vector()), k(self.y_hi).vector()),
-        );
+        let (lo, hi) = (simd.splat_f64s(self.y_lo), simd.splat_f64s(self.y_hi));
+        let y = y.map(|v| simd.min_f64s(simd.max_f64s(v, lo), hi));
         exp2_in_range(y)
     }
 }
@@ -106,8 +105,7 @@ impl LaneController {
 #[inline(always)]
 fn clamp<S: Simd>(x: Lanes<S>, lo: f64, hi: f64) -> Lanes<S> {
     let simd = x.simd();
-    let v = simd.max_f64s(simd.min_f64s(x.vector(), simd.splat_f64s(hi)), simd.splat_f64s(lo));
-    Lanes::from_vector(simd, v)
+    x.map(|v| simd.max_f64s(simd.min_f64s(v, simd.splat_f64s(hi)), simd.splat_f64s(lo)))
 }
 
 /// `powers::log2(x)` for normal positive finite `x`, operation for operation.
@@ -115,14 +113,17 @@ fn clamp<S: Simd>(x: Lanes<S>, lo: f64, hi: f64) -> Lanes<S> {
 fn log2<S: Simd>(x: Lanes<S>) -> Lanes<S> {
     let simd = x.simd();
     let k = |c: f64| Lanes::splat(simd, c);
-    let bits = simd.transmute_u64s_f64s(x.vector());
-    let below = simd.sub_u64s(bits, simd.splat_u64s(FRAC_1_SQRT_2.to_bits()));
-    let m = simd.sub_u64s(bits, simd.and_u64s(below, simd.splat_u64s(0xFFF << 52)));
-    let m = Lanes::from_vector(simd, simd.transmute_f64s_u64s(m));
+    let below = |v| simd.sub_u64s(simd.transmute_u64s_f64s(v), simd.splat_u64s(FRAC_1_SQRT_2.to_bits()));
+    let m = x.map(|v| {
+        let bits = simd.transmute_u64s_f64s(v);
+        simd.transmute_f64s_u64s(simd.sub_u64s(bits, simd.and_u64s(below(v), simd.splat_u64s(0xFFF << 52))))
+    });
     // e = (below as i64) >> 52, lane by lane through memory (pulp's portable instruction set
     // has no 64-bit shift; once a step, this costs nothing that shows).
     let mut below_lanes = [0u64; MAX_LANES];
-    simd.partial_store_u64s(&mut below_lanes[..Lanes::<S>::COUNT], below);
+    for (chunk, v) in below_lanes[..Lanes::<S>::COUNT].chunks_exact_mut(S::F64_LANES).zip(x.vectors()) {
+        simd.partial_store_u64s(chunk, below(v));
+    }
     let e = Lanes::load(simd, &below_lanes.map(|b| ((b as i64) >> 52) as f64));
 
     let s = (m - k(1.0)) / (m + k(1.0));
@@ -152,13 +153,15 @@ fn exp2_in_range<S: Simd>(y: Lanes<S>) -> Lanes<S> {
     let high = (pair(8) + pair(10) * r2) + pair(12) * r4;
     let series = low + high * (r4 * r4);
     // 2^n = from_bits((n + 1023) << 52), n = bits(shifted) − bits(ROUNDER) in [−1000, 1000].
-    let n_biased = simd.add_u64s(
-        simd.sub_u64s(simd.transmute_u64s_f64s(shifted.vector()), simd.splat_u64s(ROUNDER.to_bits())),
-        simd.splat_u64s(1023),
-    );
-    let pow2 = simd.transmute_f64s_u64s(simd.mul_u64s(n_biased, simd.splat_u64s(1 << 52)));
+    let pow2 = shifted.map(|v| {
+        let n_biased = simd.add_u64s(
+            simd.sub_u64s(simd.transmute_u64s_f64s(v), simd.splat_u64s(ROUNDER.to_bits())),
+            simd.splat_u64s(1023),
+        );
+        simd.transmute_f64s_u64s(simd.mul_u64s(n_biased, simd.splat_u64s(1 << 52)))
+    });
     // The scalar code's `· twice` is `· 1.0` in this range: exact, left out.
-    Lanes::from_vector(simd, pow2) * series
+    pow2 * series
 }
 
 #[cfg(test)]

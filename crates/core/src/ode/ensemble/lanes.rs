@@ -1,50 +1,62 @@
-//! Doubles in the lanes of one SIMD register: the number type the ensemble integrator computes
-//! with.
+//! Doubles in the lanes of two SIMD registers: the number type the ensemble integrator
+//! computes with.
 
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
 use pulp::Simd;
 
-/// The most lanes any instruction set gives (AVX-512: eight doubles in a register); buffers that
-/// hold one register's lanes as plain numbers have this length.
-pub const MAX_LANES: usize = 8;
+/// How many SIMD registers one [`Lanes`] spans. Every operation is issued for all of them
+/// before the next, so that their independent chains of dependent operations overlap in the
+/// CPU: a right-hand side is one long such chain, and one register's operations alone leave
+/// the arithmetic units idle much of the time. Two registers against one, same lanes' work
+/// (`cargo bench --bench ensemble`'s problem, medians of ten alternating runs): 1.10× with
+/// AVX-512, 1.22× with AVX2, 1.14× in plain scalar code.
+pub const REGISTERS: usize = 2;
+const _: () = assert!(REGISTERS == 2, "Lanes' operations are written out for two registers");
 
-/// One register of `S::F64_LANES` independent `f64` values (eight with AVX-512, four with AVX2,
-/// one with `pulp::Scalar`), operated on lane by lane with the instruction set `S`: every
-/// operation is the IEEE operation of each lane, in the same order as the scalar code (no fused
-/// multiply–add, no sums across lanes), so lane `j` of a result is bit for bit the scalar
-/// computation on lane `j`'s inputs. It carries the instruction set's (zero-sized) token, which
-/// proves that the CPU has it.
+/// The most lanes any instruction set gives (AVX-512: eight doubles in a register, in
+/// [`REGISTERS`] registers); buffers that hold the lanes as plain numbers have this length.
+pub const MAX_LANES: usize = 8 * REGISTERS;
+
+/// [`REGISTERS`] registers of `S::F64_LANES` independent `f64` values each (sixteen lanes with
+/// AVX-512, eight with AVX2, two with `pulp::Scalar`), operated on lane by lane with the
+/// instruction set `S`: every operation is the IEEE operation of each lane, in the same order
+/// as the scalar code (no fused multiply–add, no sums across lanes), so lane `j` of a result
+/// is bit for bit the scalar computation on lane `j`'s inputs. It carries the instruction
+/// set's (zero-sized) token, which proves that the CPU has it.
 #[derive(Debug, Clone, Copy)]
 pub struct Lanes<S: Simd> {
     simd: S,
-    v: S::f64s,
+    v: [S::f64s; REGISTERS],
 }
 
 impl<S: Simd> Lanes<S> {
-    /// How many lanes a register holds.
+    /// How many lanes it holds.
     pub const COUNT: usize = {
-        assert!(S::F64_LANES <= MAX_LANES);
-        S::F64_LANES
+        assert!(REGISTERS * S::F64_LANES <= MAX_LANES);
+        REGISTERS * S::F64_LANES
     };
 
     /// Every lane `x`.
     #[inline(always)]
     pub fn splat(simd: S, x: f64) -> Self {
-        Self { simd, v: simd.splat_f64s(x) }
+        let v = simd.splat_f64s(x);
+        Self { simd, v: [v, v] }
     }
 
     /// Lanes `0 … COUNT − 1` from `x` (which holds at least [`Lanes::COUNT`] numbers).
     #[inline(always)]
     pub fn load(simd: S, x: &[f64; MAX_LANES]) -> Self {
-        Self { simd, v: S::as_simd_f64s(&x[..Self::COUNT]).0[0] }
+        let registers = S::as_simd_f64s(&x[..Self::COUNT]).0;
+        Self { simd, v: [registers[0], registers[1]] }
     }
 
     /// The lanes as plain numbers (the entries past [`Lanes::COUNT`] are zero).
     #[inline(always)]
     pub fn to_array(self) -> [f64; MAX_LANES] {
         let mut out = [0.0; MAX_LANES];
-        S::as_mut_simd_f64s(&mut out[..Self::COUNT]).0[0] = self.v;
+        let registers = S::as_mut_simd_f64s(&mut out[..Self::COUNT]).0;
+        (registers[0], registers[1]) = (self.v[0], self.v[1]);
         out
     }
 
@@ -54,34 +66,50 @@ impl<S: Simd> Lanes<S> {
         self.simd
     }
 
-    /// The register.
+    /// The registers (lanes `r · S::F64_LANES …` in register `r`).
     #[inline(always)]
-    pub fn vector(self) -> S::f64s {
+    pub fn vectors(self) -> [S::f64s; REGISTERS] {
         self.v
     }
 
-    /// Lanes from a register.
+    /// Lanes from registers.
     #[inline(always)]
-    pub fn from_vector(simd: S, v: S::f64s) -> Self {
+    pub fn from_vectors(simd: S, v: [S::f64s; REGISTERS]) -> Self {
         Self { simd, v }
+    }
+
+    /// `f` applied to each register.
+    #[inline(always)]
+    pub fn map(self, f: impl Fn(S::f64s) -> S::f64s) -> Self {
+        // Written out: `array::map` and `from_fn` are not always inlined into SIMD code.
+        Self { v: [f(self.v[0]), f(self.v[1])], ..self }
+    }
+
+    /// `f` applied to each pair of registers.
+    #[inline(always)]
+    pub fn zip(self, other: Self, f: impl Fn(S::f64s, S::f64s) -> S::f64s) -> Self {
+        Self { v: [f(self.v[0], other.v[0]), f(self.v[1], other.v[1])], ..self }
     }
 
     /// Lane by lane `|x|`.
     #[inline(always)]
     pub fn abs(self) -> Self {
-        Self { v: self.simd.abs_f64s(self.v), ..self }
+        let (simd, v) = (self.simd, self.v);
+        Self { simd, v: [simd.abs_f64s(v[0]), simd.abs_f64s(v[1])] }
     }
 
     /// Lane by lane the larger of the two, for numbers that are not NaN (`f64::max` there).
     #[inline(always)]
     pub fn max(self, other: Self) -> Self {
-        Self { v: self.simd.max_f64s(self.v, other.v), ..self }
+        let (simd, a, b) = (self.simd, self.v, other.v);
+        Self { simd, v: [simd.max_f64s(a[0], b[0]), simd.max_f64s(a[1], b[1])] }
     }
 
     /// Lane by lane `√x` (correctly rounded, as `f64::sqrt`).
     #[inline(always)]
     pub fn sqrt(self) -> Self {
-        Self { v: self.simd.sqrt_f64s(self.v), ..self }
+        let (simd, v) = (self.simd, self.v);
+        Self { simd, v: [simd.sqrt_f64s(v[0]), simd.sqrt_f64s(v[1])] }
     }
 
     /// Whether each lane of every one of `values` is finite (neither infinite nor NaN).
@@ -89,20 +117,33 @@ impl<S: Simd> Lanes<S> {
     pub fn finite_in_all<const N: usize>(values: &[Self; N]) -> [bool; MAX_LANES] {
         let simd = values[0].simd;
         let infinity = simd.splat_f64s(f64::INFINITY);
-        let mut all = simd.less_than_f64s(simd.abs_f64s(values[0].v), infinity);
-        for x in &values[1..] {
-            all = simd.and_m64s(all, simd.less_than_f64s(simd.abs_f64s(x.v), infinity));
+        let mut ones = Self::splat(simd, 0.0);
+        for r in 0..REGISTERS {
+            let mut all = simd.less_than_f64s(simd.abs_f64s(values[0].v[r]), infinity);
+            for x in &values[1..] {
+                all = simd.and_m64s(all, simd.less_than_f64s(simd.abs_f64s(x.v[r]), infinity));
+            }
+            ones.v[r] = simd.select_f64s(all, simd.splat_f64s(1.0), simd.splat_f64s(0.0));
         }
-        let ones = Self { simd, v: simd.select_f64s(all, simd.splat_f64s(1.0), simd.splat_f64s(0.0)) };
-        ones.to_array().map(|x| x == 1.0)
+        let ones = ones.to_array();
+        let mut finite = [false; MAX_LANES];
+        for j in 0..MAX_LANES {
+            finite[j] = ones[j] == 1.0;
+        }
+        finite
     }
 
     /// Lane by lane `if mask { a } else { b }`, the mask given as numbers: 1.0 takes `a`.
     #[inline(always)]
     pub fn select(pick_a: &[f64; MAX_LANES], a: Self, b: Self) -> Self {
         let simd = a.simd;
-        let mask = simd.equal_f64s(Self::load(simd, pick_a).v, simd.splat_f64s(1.0));
-        Self { simd, v: simd.select_f64s(mask, a.v, b.v) }
+        let mask = Self::load(simd, pick_a);
+        let one = simd.splat_f64s(1.0);
+        let mut out = a;
+        for r in 0..REGISTERS {
+            out.v[r] = simd.select_f64s(simd.equal_f64s(mask.v[r], one), a.v[r], b.v[r]);
+        }
+        out
     }
 }
 
@@ -112,7 +153,10 @@ macro_rules! lane_op {
             type Output = Self;
             #[inline(always)]
             fn $fn(self, other: Self) -> Self {
-                Self { v: self.simd.$simd_fn(self.v, other.v), ..self }
+                // Written out rather than through `zip`: a closure is not always inlined, and
+                // then neither is the instruction it calls.
+                let (simd, a, b) = (self.simd, self.v, other.v);
+                Self { simd, v: [simd.$simd_fn(a[0], b[0]), simd.$simd_fn(a[1], b[1])] }
             }
         }
     };
@@ -127,7 +171,8 @@ impl<S: Simd> Neg for Lanes<S> {
     /// The sign bit flipped, as the scalar `-x`.
     #[inline(always)]
     fn neg(self) -> Self {
-        let simd = self.simd;
-        Self { v: simd.xor_f64s(self.v, simd.splat_f64s(-0.0)), ..self }
+        let (simd, v) = (self.simd, self.v);
+        let sign = simd.splat_f64s(-0.0);
+        Self { simd, v: [simd.xor_f64s(v[0], sign), simd.xor_f64s(v[1], sign)] }
     }
 }

@@ -1,9 +1,9 @@
 //! Many trajectories of one system at once, in SIMD lanes.
 //!
 //! A sweep integrates thousands of trajectories of the same system from different starts.
-//! [`solve_ensemble`] runs several of them side by side, one per lane of a [`Lanes`] register
-//! (8 with AVX-512, 4 with AVX2; the instruction set is chosen at run time for the CPU, see
-//! [`lane_width`]):
+//! [`solve_ensemble`] runs several of them side by side, one per lane of a [`Lanes`] pair of
+//! registers (16 with AVX-512, 8 with AVX2; the instruction set is chosen at run time for the
+//! CPU, see [`lane_width`]):
 //! the stages and the right-hand side are computed for all lanes at once, while each lane keeps
 //! its own step size, error, accept/reject, end time and step budget. A lane that finishes takes
 //! the next trajectory of the list.
@@ -21,7 +21,7 @@ mod controller;
 mod lanes;
 mod vern9;
 
-pub use lanes::{Lanes, MAX_LANES};
+pub use lanes::{Lanes, MAX_LANES, REGISTERS};
 
 use super::{Method, OdeSystem, SolveError, Solver, SolverOptions};
 
@@ -58,8 +58,9 @@ pub struct Trajectory<const N: usize> {
     pub t_end: f64,
 }
 
-/// The lane width [`solve_ensemble`] uses on this CPU: 8 where AVX-512 is available (one
-/// register), 4 with AVX2, else what the CPU's widest register holds (1 without SIMD).
+/// The lane width [`solve_ensemble`] uses on this CPU: 16 where AVX-512 is available (two
+/// registers of eight), 8 with AVX2, else twice what the CPU's widest register holds (2
+/// without SIMD).
 pub fn lane_width() -> usize {
     struct Width;
     impl pulp::WithSimd for Width {
@@ -72,18 +73,18 @@ pub fn lane_width() -> usize {
     pulp::Arch::new().dispatch(Width)
 }
 
-/// The lane widths [`solve_ensemble_with`] can run on this CPU: 1 always; 2 and 4 with AVX2; 8
-/// with AVX-512.
+/// The lane widths [`solve_ensemble_with`] can run on this CPU: 2 always; 4 and 8 with AVX2;
+/// 16 with AVX-512.
 pub fn lane_widths() -> Vec<usize> {
     #[allow(unused_mut)]
-    let mut widths = vec![1];
+    let mut widths = vec![REGISTERS];
     #[cfg(target_arch = "x86_64")]
     {
         if pulp::x86::V3::try_new().is_some() {
-            widths.extend([2, 4]);
+            widths.extend([2 * REGISTERS, 4 * REGISTERS]);
         }
         if pulp::x86::V4::try_new().is_some() {
-            widths.push(8);
+            widths.push(8 * REGISTERS);
         }
     }
     widths
@@ -101,8 +102,8 @@ pub fn solve_ensemble<S: LaneSystem<N>, const N: usize>(
 }
 
 /// [`solve_ensemble`] with `lanes` lanes (one of [`lane_widths`]; the results do not depend on
-/// it): 1 without SIMD, 2 and 4 in AVX2's 128- and 256-bit registers, 8 in AVX-512's. `None`
-/// where this CPU has no such register.
+/// it), in [`REGISTERS`] registers: 2 without SIMD, 4 and 8 in AVX2's 128- and 256-bit
+/// registers, 16 in AVX-512's. `None` where this CPU has no such registers.
 pub fn solve_ensemble_with<S: LaneSystem<N>, const N: usize>(
     system: &S,
     trajectories: &[Trajectory<N>],
@@ -111,14 +112,15 @@ pub fn solve_ensemble_with<S: LaneSystem<N>, const N: usize>(
 ) -> Option<Vec<Result<[f64; N], SolveError>>> {
     use pulp::Simd;
     let op = OnLanes { system, trajectories, options };
+    const _: () = assert!(REGISTERS == 2, "the widths below are for two registers");
     match lanes {
-        1 => Some(Simd::vectorize(pulp::Scalar::new(), op)),
+        2 => Some(Simd::vectorize(pulp::Scalar::new(), op)),
         #[cfg(target_arch = "x86_64")]
-        2 => pulp::x86::V3::try_new().map(|v3| Simd::vectorize(v3, In(pulp::x86::V3_128b(v3), op))),
+        4 => pulp::x86::V3::try_new().map(|v3| Simd::vectorize(v3, In(pulp::x86::V3_128b(v3), op))),
         #[cfg(target_arch = "x86_64")]
-        4 => pulp::x86::V3::try_new().map(|v3| Simd::vectorize(v3, op)),
+        8 => pulp::x86::V3::try_new().map(|v3| Simd::vectorize(v3, op)),
         #[cfg(target_arch = "x86_64")]
-        8 => pulp::x86::V4::try_new().map(|v4| Simd::vectorize(v4, op)),
+        16 => pulp::x86::V4::try_new().map(|v4| Simd::vectorize(v4, op)),
         _ => None,
     }
 }

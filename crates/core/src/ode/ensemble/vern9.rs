@@ -111,14 +111,19 @@ pub(super) fn solve<Sd: Simd, S: LaneSystem<N>, const N: usize>(
         let (y_new, err_lanes, f_new) = trial(sys, &y, &f, Lanes::load(simd, &h), rtol, atol, &mut k);
         let err = err_lanes.to_array();
         // Every lane's step-size ratios at once, where the controller runs on lanes.
-        let ratios = on_lanes.flatten().map(|c| {
-            let mut log2_err_prev = [0.0; MAX_LANES];
-            for j in 0..lanes_count {
-                log2_err_prev[j] = lanes[j].prev.log2;
+        // (A `match` rather than `Option::map`: a closure is compiled without the instruction
+        // set's features, and where it is not inlined, neither are the instructions it calls.)
+        let ratios = match on_lanes.flatten() {
+            Some(c) => {
+                let mut log2_err_prev = [0.0; MAX_LANES];
+                for j in 0..lanes_count {
+                    log2_err_prev[j] = lanes[j].prev.log2;
+                }
+                let r = c.ratios(err_lanes, Lanes::load(simd, &log2_err_prev));
+                Some((r.accepted.to_array(), r.rejected.to_array(), r.log2_err.to_array()))
             }
-            let r = c.ratios(err_lanes, Lanes::load(simd, &log2_err_prev));
-            (r.accepted.to_array(), r.rejected.to_array(), r.log2_err.to_array())
-        });
+            None => None,
+        };
         let (y_new_finite, f_new_finite) = (Lanes::finite_in_all(&y_new), Lanes::finite_in_all(&f_new));
         // The lanes' new states as numbers, once a lane has finished.
         let mut y_new_lanes = None;
@@ -149,7 +154,10 @@ pub(super) fn solve<Sd: Simd, S: LaneSystem<N>, const N: usize>(
                 lane.h = h_new;
                 accept[j] = 1.0;
                 if ends[j] {
-                    let y_new = y_new_lanes.get_or_insert_with(|| y_new.map(Lanes::to_array));
+                    if y_new_lanes.is_none() {
+                        y_new_lanes = Some(std::array::from_fn::<_, N, _>(|n| y_new[n].to_array()));
+                    }
+                    let Some(y_new) = &y_new_lanes else { unreachable!() };
                     results[i] = Ok(std::array::from_fn(|n| y_new[n][j]));
                     *lane = IDLE;
                 }
