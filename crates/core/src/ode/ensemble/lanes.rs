@@ -78,17 +78,13 @@ impl<S: Simd> Lanes<S> {
         Self { simd, v }
     }
 
-    /// `f` applied to each register.
+    /// `f` applied to each register. Keep `f` to a few operations: a closure is compiled
+    /// without the instruction set's features, so where LLVM does not inline it, each SIMD
+    /// operation in it becomes a function call.
     #[inline(always)]
     pub fn map(self, f: impl Fn(S::f64s) -> S::f64s) -> Self {
-        // Written out: `array::map` and `from_fn` are not always inlined into SIMD code.
+        // Written out: `array::map` is not always inlined into SIMD code.
         Self { v: [f(self.v[0]), f(self.v[1])], ..self }
-    }
-
-    /// `f` applied to each pair of registers.
-    #[inline(always)]
-    pub fn zip(self, other: Self, f: impl Fn(S::f64s, S::f64s) -> S::f64s) -> Self {
-        Self { v: [f(self.v[0], other.v[0]), f(self.v[1], other.v[1])], ..self }
     }
 
     /// Lane by lane `|x|`.
@@ -153,8 +149,8 @@ macro_rules! lane_op {
             type Output = Self;
             #[inline(always)]
             fn $fn(self, other: Self) -> Self {
-                // Written out rather than through `zip`: a closure is not always inlined, and
-                // then neither is the instruction it calls.
+                // Written out rather than through a closure, which is not always inlined (and
+                // then neither is the instruction it calls).
                 let (simd, a, b) = (self.simd, self.v, other.v);
                 Self { simd, v: [simd.$simd_fn(a[0], b[0]), simd.$simd_fn(a[1], b[1])] }
             }
