@@ -1,5 +1,5 @@
 //! The step-size controller on lanes: [`StepController::accepted`] and
-//! [`StepController::rejected`] for every lane of a register at once, bit for bit the scalar
+//! [`StepController::rejected`] for all lanes of a [`Lanes`] at once, bit for bit the scalar
 //! ratios.
 //!
 //! The scalar controller (with [`Powers::Series`]) takes its powers as
@@ -169,7 +169,7 @@ mod tests {
     use super::*;
     use crate::ode::controller::ERR_PREV_FLOOR;
 
-    /// Errors over the controller's whole range, a register's lanes at a time, with the lane
+    /// Errors over the controller's whole range, a `Lanes` at a time, with the lane
     /// ratios compared bit for bit to the scalar controller's.
     fn agrees<S: Simd>(simd: S, c: StepController) {
         let lc = LaneController::new(c).expect("a series controller has lanes");
@@ -215,7 +215,7 @@ mod tests {
         }
     }
 
-    /// `agrees` in AVX2's 128-bit registers (two lanes).
+    /// `agrees` in AVX2's 128-bit registers (four lanes in two).
     #[cfg(target_arch = "x86_64")]
     struct In128(pulp::x86::V3, StepController);
     #[cfg(target_arch = "x86_64")]

@@ -31,7 +31,7 @@ pub trait LaneSystem<const N: usize>: OdeSystem<N> {
     /// (an autonomous system: the lanes carry no time). When not, ensembles run the scalar solver.
     fn has_lanes(&self) -> bool;
 
-    /// `f(y)` for a register of states at once (component `n` of lane `j` in lane `j` of `y[n]`).
+    /// `f(y)` for a `Lanes` of states at once (component `n` of lane `j` in lane `j` of `y[n]`).
     fn rhs_lanes<S: pulp::Simd>(&self, y: &[Lanes<S>; N]) -> [Lanes<S>; N];
 }
 

@@ -46,7 +46,7 @@ const IDLE: Lane = Lane {
     controller: StepController::VERN9,
 };
 
-/// Integrates every trajectory, a register's lanes at a time (see the module `ensemble`).
+/// Integrates every trajectory, a `Lanes` at a time (see the module `ensemble`).
 #[inline(always)]
 pub(super) fn solve<Sd: Simd, S: LaneSystem<N>, const N: usize>(
     simd: Sd,
@@ -125,8 +125,6 @@ pub(super) fn solve<Sd: Simd, S: LaneSystem<N>, const N: usize>(
             None => None,
         };
         let (y_new_finite, f_new_finite) = (Lanes::finite_in_all(&y_new), Lanes::finite_in_all(&f_new));
-        // The lanes' new states as numbers, once a lane has finished.
-        let mut y_new_lanes = None;
         // 1.0 where a lane takes its step: its state and closing evaluation become the new ones.
         let mut accept = [0.0; MAX_LANES];
         for j in 0..lanes_count {
@@ -154,11 +152,7 @@ pub(super) fn solve<Sd: Simd, S: LaneSystem<N>, const N: usize>(
                 lane.h = h_new;
                 accept[j] = 1.0;
                 if ends[j] {
-                    if y_new_lanes.is_none() {
-                        y_new_lanes = Some(std::array::from_fn::<_, N, _>(|n| y_new[n].to_array()));
-                    }
-                    let Some(y_new) = &y_new_lanes else { unreachable!() };
-                    results[i] = Ok(std::array::from_fn(|n| y_new[n][j]));
+                    results[i] = Ok(get(&y_new, j));
                     *lane = IDLE;
                 }
             } else {
@@ -341,6 +335,16 @@ fn rms_error<Sd: Simd, const N: usize>(
         sum = sum + e * e;
     }
     (sum / Lanes::splat(simd, N as f64)).sqrt()
+}
+
+/// Lane `j` of a state on lanes.
+#[inline(always)]
+fn get<Sd: Simd, const N: usize>(v: &[Lanes<Sd>; N], j: usize) -> [f64; N] {
+    let mut x = [0.0; N];
+    for n in 0..N {
+        x[n] = v[n].to_array()[j];
+    }
+    x
 }
 
 /// Sets lane `j` of a state on lanes.
