@@ -7,13 +7,22 @@
 //! the peer, and our own DOP853 trajectory by trajectory (the issue's baseline: the speed of the
 //! shared machine varies about 3× from hour to hour, so the ratio to it says more than the
 //! rate). Each of the three comparisons alternates the lanes' runs with the other's, so that a
-//! ratio is of the same minutes. Prints `NAME: VALUE UNIT` lines; the lanes' results are checked to
-//! be bit for bit the scalar solver's first.
+//! ratio is of the same minutes. Then what a user types: `rotpend sweep` over a 64 × 64 grid of
+//! the same starts, `auto` against `dop853`, the process's wall time. Prints `NAME: VALUE UNIT`
+//! lines; the lanes' results are checked to be bit for bit the scalar solver's first.
+//!
+//! Last, `objdump -dC` of this bench and of the `rotpend` binary: SIMD intrinsics or closures
+//! called out of line from code on lanes (LLVM did not inline them, so they run without the
+//! instruction set's features, at a fraction of the speed; ARCHITECTURE.md, "Code on SIMD
+//! lanes"). Each binary should show none; the bench fails if one does.
 
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
+use std::collections::BTreeSet;
 use std::f64::consts::PI;
 use std::hint::black_box;
+use std::path::Path;
+use std::process::{Command, Stdio};
 use std::time::Instant;
 
 use rotpend_core::model::{Model, ModelParams};
@@ -155,4 +164,89 @@ fn main() {
         assert_eq!(bits(&got), bits(&want));
         println!("{name}_lanes{lanes}: {rate:.0} traj/s/core");
     }
+    cli_sweeps();
+    let cli = Path::new(env!("CARGO_BIN_EXE_rotpend"));
+    let this = std::env::current_exe().expect("the bench's own path");
+    let mut clean = true;
+    for (label, binary) in [("bench", this.as_path()), ("cli", cli)] {
+        match out_of_line_simd_calls(binary) {
+            Some(calls) => {
+                println!("ensemble_simd_calls_out_of_line_{label}: {} calls", calls.len());
+                for call in &calls {
+                    eprintln!("  out of line in {}: {call}", binary.display());
+                }
+                clean &= calls.is_empty();
+            }
+            None => println!("# objdump not found: the out-of-line SIMD calls of {label} not counted"),
+        }
+    }
+    assert!(clean, "SIMD code called out of line (listed above): see ARCHITECTURE.md, \"Code on SIMD lanes\"");
+}
+
+/// `rotpend sweep --preset 3` over a 64 × 64 grid of starts at rest on the torus (final states,
+/// rtol = atol = 1e-8, one thread) with `auto` (the lanes) and with `dop853`, their runs
+/// alternating: trajectories per second of the process's wall time, the best of each.
+fn cli_sweeps() {
+    let side = 64;
+    let dir = std::env::temp_dir().join(format!("rotpend-ensemble-bench-{}", std::process::id()));
+    let sweep = |integrator: &str| {
+        let t = Instant::now();
+        let status = Command::new(env!("CARGO_BIN_EXE_rotpend"))
+            .args(["sweep", "--preset", "3", "--metric", "final-state", "--threads", "1"])
+            .args([
+                "--grid",
+                &format!("initial.theta1=-pi:pi:{side}"),
+                "--grid",
+                &format!("initial.theta2=-pi:pi:{side}"),
+            ])
+            .args(["--set", "simulate.rtol=1e-8", "--set", "simulate.atol=1e-8"])
+            .args(["--set", &format!("simulate.integrator=\"{integrator}\"")])
+            .arg("--out")
+            .arg(dir.join(integrator))
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .status()
+            .expect("rotpend runs");
+        assert!(status.success(), "rotpend sweep --set simulate.integrator={integrator} failed");
+        (side * side) as f64 / t.elapsed().as_secs_f64()
+    };
+    let (mut auto, mut dop853) = (0.0f64, 0.0f64);
+    for _ in 0..SAMPLES {
+        auto = auto.max(sweep("auto"));
+        dop853 = dop853.max(sweep("dop853"));
+    }
+    assert!(["auto", "dop853"].iter().all(|m| dir.join(m).join("sweep.csv").is_file()), "both sweeps wrote sweep.csv");
+    std::fs::remove_dir_all(&dir).ok();
+    let name = "ensemble_cli_sweep_preset3_64x64_1e-8";
+    println!("{name}_auto: {auto:.0} traj/s/core");
+    println!("{name}_dop853: {dop853:.0} traj/s/core");
+    println!("{name}_auto_over_dop853: {:.2} x", auto / dop853);
+}
+
+/// The out-of-line calls in `binary` that code on lanes should never make, as `caller -> callee`
+/// (see the module's documentation): calls of `core::core_arch` functions (the CPU-feature
+/// probes aside), and calls of closures from pulp's dispatched functions. `None` where objdump
+/// cannot be run.
+fn out_of_line_simd_calls(binary: &Path) -> Option<Vec<String>> {
+    let out = Command::new("objdump").args(["-dC", "--no-show-raw-insn"]).arg(binary).output().ok()?;
+    if !out.status.success() {
+        return None;
+    }
+    let text = String::from_utf8_lossy(&out.stdout);
+    let mut calls = BTreeSet::new();
+    let mut function = "";
+    for line in text.lines() {
+        if let Some(name) = line.strip_suffix(">:").and_then(|l| l.split_once(" <")).map(|(_, name)| name) {
+            function = name;
+            continue;
+        }
+        let Some((_, callee)) = line.split_once("call").and_then(|(_, rest)| rest.split_once('<')) else { continue };
+        let callee = callee.trim_end_matches('>');
+        let intrinsic = callee.contains("core::core_arch") && !callee.contains("xgetbv") && !callee.contains("cpuid");
+        let closure = callee.contains("closure") && function.contains("vectorize");
+        if intrinsic || closure {
+            calls.insert(format!("{function} -> {callee}"));
+        }
+    }
+    Some(calls.into_iter().collect())
 }

@@ -9,6 +9,8 @@
 //! against `f64::sin_cos` in the tests.
 #![allow(clippy::excessive_precision)]
 
+use crate::ode::ensemble::{Lanes, REGISTERS, Splat};
+
 /// Largest |x| handled inline (2²⁰·π/2); beyond, `f64::sin_cos`.
 const INLINE_LIMIT: f64 = 1.647e6;
 
@@ -48,18 +50,28 @@ pub fn sin_cos2(a: f64, b: f64) -> ((f64, f64), (f64, f64)) {
     ((sa, ca), (sb, cb))
 }
 
-/// [`sin_cos2`] of two registers of pairs of angles at once, lane `j` of register `r` bit for
-/// bit `sin_cos2(a[r][j], b[r][j])`: `(sin a, cos a, sin b, cos b)`, two registers each. The
-/// kernel runs branch-free on all lanes in the instruction set `S`, the four registers'
-/// operations interleaved; a lane with an angle outside the inline range (rare: a trajectory
-/// gone non-finite or spun up a million turns) is then redone by the scalar pair, which sends
-/// both of its angles to the standard library.
+/// [`sin_cos2`] of a [`Lanes`] of pairs of angles at once, lane `j` bit for bit
+/// `sin_cos2(a[j], b[j])`: `(sin a, cos a, sin b, cos b)`. The kernel runs branch-free on all
+/// lanes in the instruction set `S`, the registers of both angles interleaved; a lane with an
+/// angle outside the inline range (rare: a trajectory gone non-finite or spun up a million
+/// turns) is then redone by the scalar pair, which sends both of its angles to the standard
+/// library.
 #[inline(always)]
-pub(crate) fn sin_cos2_simd<S: pulp::Simd>(simd: S, a: [S::f64s; 2], b: [S::f64s; 2]) -> [[S::f64s; 2]; 4] {
-    let ([sa0, sa1, sb0, sb1], [ca0, ca1, cb0, cb1]) = kernel_simd(simd, [a[0], a[1], b[0], b[1]]);
-    let mut out = [[sa0, sa1], [ca0, ca1], [sb0, sb1], [cb0, cb1]];
+pub(crate) fn sin_cos2_simd<S: pulp::Simd>(a: Lanes<S>, b: Lanes<S>) -> [Lanes<S>; 4] {
+    let simd = a.simd();
+    let (a, b) = (a.vectors(), b.vectors());
+    let mut both = [a[0]; 2 * REGISTERS];
+    both[..REGISTERS].copy_from_slice(&a);
+    both[REGISTERS..].copy_from_slice(&b);
+    let (sin, cos) = kernel_simd(Lanes::from_vectors(simd, both));
+    let (sin, cos) = (sin.vectors(), cos.vectors());
+    let mut out = [[a[0]; REGISTERS]; 4];
+    out[0].copy_from_slice(&sin[..REGISTERS]);
+    out[1].copy_from_slice(&cos[..REGISTERS]);
+    out[2].copy_from_slice(&sin[REGISTERS..]);
+    out[3].copy_from_slice(&cos[REGISTERS..]);
     let limit = simd.splat_f64s(INLINE_LIMIT);
-    for r in 0..2 {
+    for r in 0..REGISTERS {
         let inline = simd
             .and_m64s(simd.less_than_f64s(simd.abs_f64s(a[r]), limit), simd.less_than_f64s(simd.abs_f64s(b[r]), limit));
         if simd.first_true_m64s(simd.not_m64s(inline)) < S::F64_LANES {
@@ -67,7 +79,9 @@ pub(crate) fn sin_cos2_simd<S: pulp::Simd>(simd: S, a: [S::f64s; 2], b: [S::f64s
             (out[0][r], out[1][r], out[2][r], out[3][r]) = (s_a, c_a, s_b, c_b);
         }
     }
-    out
+    let [s_a, c_a, s_b, c_b] = out;
+    let lanes = Lanes::from_vectors;
+    [lanes(simd, s_a), lanes(simd, c_a), lanes(simd, s_b), lanes(simd, c_b)]
 }
 
 /// The kernel's `(sin a, cos a, sin b, cos b)` in one register, with the lanes whose angles lie
@@ -85,61 +99,61 @@ fn redo_outside<S: pulp::Simd>(simd: S, kernel: [S::f64s; 4], a: S::f64s, b: S::
             ((out[0][j], out[1][j]), (out[2][j], out[3][j])) = sin_cos2(x, y);
         }
     }
-    let load = |x: &[f64; MAX_LANES]| simd.partial_load_f64s(&x[..lanes]);
-    [load(&out[0]), load(&out[1]), load(&out[2]), load(&out[3])]
+    let mut v = kernel;
+    for (v, x) in v.iter_mut().zip(&out) {
+        *v = simd.partial_load_f64s(&x[..lanes]);
+    }
+    v
 }
 
 /// The most lanes of a register.
 const MAX_LANES: usize = 8;
 
-/// [`kernel_lanes`] in the instruction set `S`, operation for operation, on `R` registers at
-/// once (valid for |x| < [`INLINE_LIMIT`]). Each step is written for all registers before the
-/// next, so that their independent chains interleave in the instruction stream and the CPU
-/// overlaps their latencies.
+/// [`kernel_lanes`] on lanes of `R` registers, operation for operation (valid for
+/// |x| < [`INLINE_LIMIT`]). Each operation is issued for all registers before the next, so that
+/// their independent chains interleave in the instruction stream and the CPU overlaps their
+/// latencies.
 #[inline(always)]
-fn kernel_simd<S: pulp::Simd, const R: usize>(simd: S, x: [S::f64s; R]) -> ([S::f64s; R], [S::f64s; R]) {
-    type V<S> = <S as pulp::Simd>::f64s;
-    let k = |c: f64| [simd.splat_f64s(c); R];
-    let add = |a: [V<S>; R], b: [V<S>; R]| -> [V<S>; R] { std::array::from_fn(|i| simd.add_f64s(a[i], b[i])) };
-    let sub = |a: [V<S>; R], b: [V<S>; R]| -> [V<S>; R] { std::array::from_fn(|i| simd.sub_f64s(a[i], b[i])) };
-    let mul = |a: [V<S>; R], b: [V<S>; R]| -> [V<S>; R] { std::array::from_fn(|i| simd.mul_f64s(a[i], b[i])) };
-    let shifted = add(mul(x, k(INV_PIO2)), k(ROUNDER));
-    let n = sub(shifted, k(ROUNDER));
-    let r = sub(x, mul(n, k(PIO2_1)));
-    let w = mul(n, k(PIO2_2));
-    let r2 = sub(r, w);
-    let w2 = sub(mul(n, k(PIO2_2T)), sub(sub(r, r2), w));
-    let y0 = sub(r2, w2);
-    let y1 = sub(sub(r2, y0), w2);
+fn kernel_simd<S: pulp::Simd, const R: usize>(x: Lanes<S, R>) -> (Lanes<S, R>, Lanes<S, R>) {
+    let simd = x.simd();
+    let k = Splat(simd);
+    let shifted = x * k.of(INV_PIO2) + k.of(ROUNDER);
+    let n = shifted - k.of(ROUNDER);
+    let r = x - n * k.of(PIO2_1);
+    let w = n * k.of(PIO2_2);
+    let r2 = r - w;
+    let w2 = n * k.of(PIO2_2T) - ((r - r2) - w);
+    let y0 = r2 - w2;
+    let y1 = (r2 - y0) - w2;
 
-    let z = mul(y0, y0);
-    let zz = mul(z, z);
-    let rs = add(add(k(S2), mul(z, add(k(S3), mul(z, k(S4))))), mul(mul(z, zz), add(k(S5), mul(z, k(S6)))));
-    let v = mul(z, y0);
-    let sin = sub(y0, sub(sub(mul(z, sub(mul(k(0.5), y1), mul(v, rs))), y1), mul(v, k(S1))));
-    let rc = add(
-        mul(z, add(k(C1), mul(z, add(k(C2), mul(z, k(C3)))))),
-        mul(mul(zz, zz), add(k(C4), mul(z, add(k(C5), mul(z, k(C6)))))),
-    );
-    let hz = mul(k(0.5), z);
-    let one_minus = sub(k(1.0), hz);
-    let cos = add(one_minus, add(sub(sub(k(1.0), one_minus), hz), sub(mul(z, rc), mul(y0, y1))));
+    let z = y0 * y0;
+    let zz = z * z;
+    let rs = k.of(S2) + z * (k.of(S3) + z * k.of(S4)) + z * zz * (k.of(S5) + z * k.of(S6));
+    let v = z * y0;
+    let sin = y0 - ((z * (k.of(0.5) * y1 - v * rs) - y1) - v * k.of(S1));
+    let rc = z * (k.of(C1) + z * (k.of(C2) + z * k.of(C3))) + zz * zz * (k.of(C4) + z * (k.of(C5) + z * k.of(C6)));
+    let hz = k.of(0.5) * z;
+    let one_minus = k.of(1.0) - hz;
+    let cos = one_minus + (((k.of(1.0) - one_minus) - hz) + (z * rc - y0 * y1));
 
     // Quadrant q = n mod 4: (sin, cos) → (s, c), (c, −s), (−s, −c), (−c, s): a select on bit 0,
     // the sign bit flipped on bit 1 of q (sin) and of q + 1 (cos).
-    let bit = |m: u64, v: S::u64s| simd.equal_u64s(simd.and_u64s(v, simd.splat_u64s(m)), simd.splat_u64s(m));
-    let sign = |m| simd.select_f64s(m, simd.splat_f64s(-0.0), simd.splat_f64s(0.0));
-    let mut s = x;
-    let mut c = x;
+    let (shifted, sin, cos) = (shifted.vectors(), sin.vectors(), cos.vectors());
+    let (minus, plus) = (simd.splat_f64s(-0.0), simd.splat_f64s(0.0));
+    let (one, two) = (simd.splat_u64s(1), simd.splat_u64s(2));
+    let mut s = sin;
+    let mut c = cos;
     for i in 0..R {
         let q = simd.transmute_u64s_f64s(shifted[i]);
-        let swap = bit(1, q);
+        let swap = simd.equal_u64s(simd.and_u64s(q, one), one);
         let a = simd.select_f64s(swap, cos[i], sin[i]);
         let b = simd.select_f64s(swap, sin[i], cos[i]);
-        s[i] = simd.xor_f64s(a, sign(bit(2, q)));
-        c[i] = simd.xor_f64s(b, sign(bit(2, simd.add_u64s(q, simd.splat_u64s(1)))));
+        let sin_negative = simd.equal_u64s(simd.and_u64s(q, two), two);
+        let cos_negative = simd.equal_u64s(simd.and_u64s(simd.add_u64s(q, one), two), two);
+        s[i] = simd.xor_f64s(a, simd.select_f64s(sin_negative, minus, plus));
+        c[i] = simd.xor_f64s(b, simd.select_f64s(cos_negative, minus, plus));
     }
-    (s, c)
+    (Lanes::from_vectors(simd, s), Lanes::from_vectors(simd, c))
 }
 
 /// The kernel on `L` independent lanes, branch-free inside the inline range.
@@ -253,17 +267,20 @@ mod tests {
         }
     }
 
-    /// `sin_cos2_simd` in `simd`'s registers, over `a` and `b` two registers at a time.
+    /// `sin_cos2_simd` in `simd`'s registers, over `a` and `b` a `Lanes` at a time.
     fn on_registers<S: pulp::Simd>(simd: S, a: &[f64; 16], b: &[f64; 16]) -> [[f64; 16]; 4] {
-        let lanes = S::F64_LANES;
+        use crate::ode::ensemble::{Lanes, MAX_LANES};
+        let count = Lanes::<S>::COUNT;
         let mut out = [[0.0; 16]; 4];
-        for start in (0..16).step_by(2 * lanes) {
-            let load = |x: &[f64; 16], r: usize| S::as_simd_f64s(&x[start + r * lanes..start + (r + 1) * lanes]).0[0];
-            let got = super::sin_cos2_simd(simd, [load(a, 0), load(a, 1)], [load(b, 0), load(b, 1)]);
+        for start in (0..16).step_by(count) {
+            let load = |x: &[f64; 16]| {
+                let mut lanes = [0.0; MAX_LANES];
+                lanes[..count].copy_from_slice(&x[start..start + count]);
+                Lanes::load(simd, &lanes)
+            };
+            let got = super::sin_cos2_simd(load(a), load(b));
             for (o, v) in out.iter_mut().zip(got) {
-                for r in 0..2 {
-                    S::as_mut_simd_f64s(&mut o[start + r * lanes..start + (r + 1) * lanes]).0[0] = v[r];
-                }
+                o[start..start + count].copy_from_slice(&v.to_array()[..count]);
             }
         }
         out

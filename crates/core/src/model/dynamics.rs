@@ -40,6 +40,26 @@ impl Scalar for f64 {
     }
 }
 
+/// Makes the formulas' constants (the model's parameters) in their number type: [`Plain`] for
+/// the types that need nothing but the value ([`Scalar`]), `ode::ensemble::Splat` for lanes,
+/// which need the instruction set's token. A trait's method where a closure would do: code on
+/// lanes does not rely on a closure being inlined (ARCHITECTURE.md, "Code on SIMD lanes").
+pub(crate) trait Constants<T>: Copy {
+    /// The constant `x`.
+    fn of(self, x: f64) -> T;
+}
+
+/// Constants of a [`Scalar`] type.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Plain;
+
+impl<T: Scalar> Constants<T> for Plain {
+    #[inline(always)]
+    fn of(self, x: f64) -> T {
+        T::constant(x)
+    }
+}
+
 /// Sines and cosines of both angles, computed once per evaluation.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Trig {
@@ -206,19 +226,19 @@ impl Model {
     /// `Q = −D θ̇` in any number type (see [`Model::accelerations`]).
     #[inline(always)]
     pub(crate) fn friction_formula<T: Scalar>(&self, theta1_dot: T, theta2_dot: T) -> [T; 2] {
-        self.friction_formula_in(T::constant, theta1_dot, theta2_dot)
+        self.friction_formula_in(Plain, theta1_dot, theta2_dot)
     }
 
     /// [`Model::friction_formula`] with the constants made by `k`.
     #[inline(always)]
     pub(crate) fn friction_formula_in<T: Arithmetic>(
         &self,
-        k: impl Fn(f64) -> T + Copy,
+        k: impl Constants<T>,
         theta1_dot: T,
         theta2_dot: T,
     ) -> [T; 2] {
         // Written out rather than with `map`, which is not always inlined into SIMD code.
-        let d = [[k(self.d[0][0]), k(self.d[0][1])], [k(self.d[1][0]), k(self.d[1][1])]];
+        let d = [[k.of(self.d[0][0]), k.of(self.d[0][1])], [k.of(self.d[1][0]), k.of(self.d[1][1])]];
         [-(d[0][0] * theta1_dot + d[0][1] * theta2_dot), -(d[1][0] * theta1_dot + d[1][1] * theta2_dot)]
     }
 
@@ -267,22 +287,22 @@ impl Model {
         theta2_dot: T,
         omega2: T,
     ) -> [T; 2] {
-        self.acceleration_formula_in(T::constant, trig, theta1_dot, theta2_dot, omega2)
+        self.acceleration_formula_in(Plain, trig, theta1_dot, theta2_dot, omega2)
     }
 
     /// [`Model::acceleration_formula`] with the constants made by `k` (the same arithmetic).
     #[inline(always)]
     pub(crate) fn acceleration_formula_in<T: Arithmetic>(
         &self,
-        k: impl Fn(f64) -> T + Copy,
+        k: impl Constants<T>,
         trig: [T; 4],
         theta1_dot: T,
         theta2_dot: T,
         omega2: T,
     ) -> [T; 2] {
-        let (i1, i2) = (k(self.i1), k(self.i2));
+        let (i1, i2) = (k.of(self.i1), k.of(self.i2));
         let (m12, [r1, r2]) = self.force_formula_in(k, trig, theta1_dot, theta2_dot, omega2);
-        let inv_det = k(1.0) / (i1 * i2 - m12 * m12);
+        let inv_det = k.of(1.0) / (i1 * i2 - m12 * m12);
         [(i2 * r1 - m12 * r2) * inv_det, (i1 * r2 - m12 * r1) * inv_det]
     }
 
@@ -297,28 +317,28 @@ impl Model {
         theta2_dot: T,
         omega2: T,
     ) -> (T, [T; 2]) {
-        self.force_formula_in(T::constant, trig, theta1_dot, theta2_dot, omega2)
+        self.force_formula_in(Plain, trig, theta1_dot, theta2_dot, omega2)
     }
 
     /// [`Model::force_formula`] with the constants made by `k`.
     #[inline(always)]
     pub(crate) fn force_formula_in<T: Arithmetic>(
         &self,
-        k: impl Fn(f64) -> T + Copy,
+        k: impl Constants<T>,
         [s1, c1, s2, c2]: [T; 4],
         theta1_dot: T,
         theta2_dot: T,
         omega2: T,
     ) -> (T, [T; 2]) {
-        let (i1, i2, b, g1, g2) = (k(self.i1), k(self.i2), k(self.b), k(self.g1), k(self.g2));
-        let (a1, a2) = (k(self.a1), k(self.a2));
+        let (i1, i2, b, g1, g2) = (k.of(self.i1), k.of(self.i2), k.of(self.b), k.of(self.g1), k.of(self.g2));
+        let (a1, a2) = (k.of(self.a1), k.of(self.a2));
         let cos_d = c1 * c2 + s1 * s2;
         let sin_d = s1 * c2 - c1 * s2;
         let [q1, q2] = self.friction_formula_in(k, theta1_dot, theta2_dot);
         let [mut spin1, mut spin2] = [(i1 - a1) * s1 * c1 + b * c1 * s2, (i2 - a2) * s2 * c2 + b * s1 * c2];
         if self.has_offset {
-            spin1 = spin1 + k(self.r1) * c1;
-            spin2 = spin2 + k(self.r2) * c2;
+            spin1 = spin1 + k.of(self.r1) * c1;
+            spin2 = spin2 + k.of(self.r2) * c2;
         }
         let r1 = -b * sin_d * theta2_dot * theta2_dot - g1 * s1 + omega2 * spin1 + q1;
         let r2 = b * sin_d * theta1_dot * theta1_dot - g2 * s2 + omega2 * spin2 + q2;

@@ -2,7 +2,8 @@
 //! [`Model::acceleration_formula`] as the scalar right-hand side, evaluated on [`Lanes`].
 
 use super::Model;
-use crate::ode::ensemble::{LaneSystem, Lanes};
+use super::dynamics::Constants;
+use crate::ode::ensemble::{LaneSystem, Lanes, Splat};
 use crate::trig::sin_cos2_simd;
 
 /// The four-state model on lanes, for a constant drive without dry friction (the report's rig
@@ -16,12 +17,17 @@ impl LaneSystem<4> for Model {
 
     #[inline(always)]
     fn rhs_lanes<S: pulp::Simd>(&self, y: &[Lanes<S>; 4]) -> [Lanes<S>; 4] {
-        let simd = y[0].simd();
-        let [s1, c1, s2, c2] = sin_cos2_simd(simd, y[0].vectors(), y[1].vectors());
-        let lanes = |v| Lanes::from_vectors(simd, v);
-        let trig = [lanes(s1), lanes(c1), lanes(s2), lanes(c2)];
-        let k = |x| Lanes::splat(simd, x);
-        let [a1, a2] = self.acceleration_formula_in(k, trig, y[2], y[3], k(self.omega2));
+        let k = Splat(y[0].simd());
+        let trig = sin_cos2_simd(y[0], y[1]);
+        let [a1, a2] = self.acceleration_formula_in(k, trig, y[2], y[3], k.of(self.omega2));
         [y[2], y[3], a1, a2]
+    }
+}
+
+/// Lanes make their constants with the instruction set's token.
+impl<S: pulp::Simd> Constants<Lanes<S>> for Splat<S> {
+    #[inline(always)]
+    fn of(self, x: f64) -> Lanes<S> {
+        Lanes::splat(self.0, x)
     }
 }

@@ -22,7 +22,7 @@ use std::f64::consts::{FRAC_1_SQRT_2, LN_2, LOG2_E};
 
 use pulp::Simd;
 
-use super::{Lanes, MAX_LANES};
+use super::{Lanes, MAX_LANES, REGISTERS, Splat};
 use crate::ode::controller::{Powers, StepController};
 use crate::ode::powers;
 
@@ -72,18 +72,19 @@ impl LaneController {
     pub(super) fn ratios<S: Simd>(&self, err: Lanes<S>, log2_err_prev: Lanes<S>) -> Ratios<S> {
         let simd = err.simd();
         let c = &self.controller;
-        let k = |x: f64| Lanes::splat(simd, x);
+        let k = Splat(simd);
         // `err.max(1e-10)` (a non-finite error replaced by 1 first: its ratio is not used).
-        let err = err.map(|v| {
-            let finite = simd.less_than_or_equal_f64s(v, simd.splat_f64s(f64::MAX));
-            simd.select_f64s(finite, v, simd.splat_f64s(1.0))
-        });
-        let err = err.max(k(1e-10));
+        let mut v = err.vectors();
+        for r in 0..REGISTERS {
+            let finite = simd.less_than_or_equal_f64s(v[r], simd.splat_f64s(f64::MAX));
+            v[r] = simd.select_f64s(finite, v[r], simd.splat_f64s(1.0));
+        }
+        let err = Lanes::from_vectors(simd, v).max(k.of(1e-10));
         let log_err = log2(err);
         let exponent = -(c.alpha - 0.75 * c.beta);
-        let accepted = k(c.safety) * self.exp2(k(exponent) * log_err + k(c.beta) * log2_err_prev);
+        let accepted = k.of(c.safety) * self.exp2(k.of(exponent) * log_err + k.of(c.beta) * log2_err_prev);
         // `powers::pow(err, −α)`: exp2(−α · log2 err).
-        let rejected = k(c.safety) * self.exp2(k(-c.alpha) * log_err);
+        let rejected = k.of(c.safety) * self.exp2(k.of(-c.alpha) * log_err);
         Ratios {
             accepted: clamp(accepted, c.fac_min, c.fac_max),
             rejected: clamp(rejected, c.fac_min, c.safety),
@@ -94,74 +95,84 @@ impl LaneController {
     /// `powers::exp2(y)` for `y` in `[y_lo, y_hi]`, and the value at the nearer end outside.
     #[inline(always)]
     fn exp2<S: Simd>(&self, y: Lanes<S>) -> Lanes<S> {
-        let simd = y.simd();
-        let (lo, hi) = (simd.splat_f64s(self.y_lo), simd.splat_f64s(self.y_hi));
-        let y = y.map(|v| simd.min_f64s(simd.max_f64s(v, lo), hi));
-        exp2_in_range(y)
+        let k = Splat(y.simd());
+        exp2_in_range(y.max(k.of(self.y_lo)).min(k.of(self.y_hi)))
     }
 }
 
 /// `f64::clamp(x, lo, hi)` for numbers that are not NaN, `lo ≤ hi`.
 #[inline(always)]
 fn clamp<S: Simd>(x: Lanes<S>, lo: f64, hi: f64) -> Lanes<S> {
-    let simd = x.simd();
-    x.map(|v| simd.max_f64s(simd.min_f64s(v, simd.splat_f64s(hi)), simd.splat_f64s(lo)))
+    let k = Splat(x.simd());
+    x.min(k.of(hi)).max(k.of(lo))
 }
 
 /// `powers::log2(x)` for normal positive finite `x`, operation for operation.
 #[inline(always)]
 fn log2<S: Simd>(x: Lanes<S>) -> Lanes<S> {
     let simd = x.simd();
-    let k = |c: f64| Lanes::splat(simd, c);
-    let below = |v| simd.sub_u64s(simd.transmute_u64s_f64s(v), simd.splat_u64s(FRAC_1_SQRT_2.to_bits()));
-    let m = x.map(|v| {
-        let bits = simd.transmute_u64s_f64s(v);
-        simd.transmute_f64s_u64s(simd.sub_u64s(bits, simd.and_u64s(below(v), simd.splat_u64s(0xFFF << 52))))
-    });
-    // e = (below as i64) >> 52, lane by lane through memory (pulp's portable instruction set
-    // has no 64-bit shift; once a step, this costs nothing that shows).
+    let k = Splat(simd);
+    // m = x with its exponent moved to [√½, √2); e = (bits(x) − bits(√½)) >> 52, lane by lane
+    // through memory (pulp's portable instruction set has no 64-bit arithmetic shift; once a
+    // step, this costs nothing that shows).
+    let sqrt_half = simd.splat_u64s(FRAC_1_SQRT_2.to_bits());
+    let mut m = x.vectors();
     let mut below_lanes = [0u64; MAX_LANES];
-    for (chunk, v) in below_lanes[..Lanes::<S>::COUNT].chunks_exact_mut(S::F64_LANES).zip(x.vectors()) {
-        simd.partial_store_u64s(chunk, below(v));
+    for (r, chunk) in below_lanes[..Lanes::<S>::COUNT].chunks_exact_mut(S::F64_LANES).enumerate() {
+        let bits = simd.transmute_u64s_f64s(m[r]);
+        let below = simd.sub_u64s(bits, sqrt_half);
+        simd.partial_store_u64s(chunk, below);
+        m[r] = simd.transmute_f64s_u64s(simd.sub_u64s(bits, simd.and_u64s(below, simd.splat_u64s(0xFFF << 52))));
     }
-    let e = Lanes::load(simd, &below_lanes.map(|b| ((b as i64) >> 52) as f64));
+    let m = Lanes::from_vectors(simd, m);
+    let mut e_lanes = [0.0; MAX_LANES];
+    for j in 0..MAX_LANES {
+        e_lanes[j] = ((below_lanes[j] as i64) >> 52) as f64;
+    }
+    let e = Lanes::load(simd, &e_lanes);
 
-    let s = (m - k(1.0)) / (m + k(1.0));
+    let s = (m - k.of(1.0)) / (m + k.of(1.0));
     let s2 = s * s;
     let s4 = s2 * s2;
-    let odd = |n: f64| k(1.0 / n);
-    let low = (k(1.0) + s2 * odd(3.0)) + s4 * (odd(5.0) + s2 * odd(7.0));
-    let high = (odd(9.0) + s2 * odd(11.0)) + s4 * (odd(13.0) + s2 * odd(15.0));
-    let top = odd(17.0) + s2 * odd(19.0);
+    let low = (k.of(1.0) + s2 * k.of(1.0 / 3.0)) + s4 * (k.of(1.0 / 5.0) + s2 * k.of(1.0 / 7.0));
+    let high = (k.of(1.0 / 9.0) + s2 * k.of(1.0 / 11.0)) + s4 * (k.of(1.0 / 13.0) + s2 * k.of(1.0 / 15.0));
+    let top = k.of(1.0 / 17.0) + s2 * k.of(1.0 / 19.0);
     let s8 = s4 * s4;
     let series = low + s8 * (high + s8 * top);
-    e + k(2.0) * s * series * k(LOG2_E)
+    e + k.of(2.0) * s * series * k.of(LOG2_E)
 }
 
 /// `powers::exp2(y)` for `|y| ≤ 1000`, operation for operation.
 #[inline(always)]
 fn exp2_in_range<S: Simd>(y: Lanes<S>) -> Lanes<S> {
     let simd = y.simd();
-    let k = |c: f64| Lanes::splat(simd, c);
+    let k = Splat(simd);
     const ROUNDER: f64 = 6_755_399_441_055_744.0;
-    let shifted = y + k(ROUNDER);
-    let r = (y - (shifted - k(ROUNDER))) * k(LN_2);
+    let shifted = y + k.of(ROUNDER);
+    let r = (y - (shifted - k.of(ROUNDER))) * k.of(LN_2);
     let r2 = r * r;
     let r4 = r2 * r2;
-    let pair = |i: usize| k(powers::C[i]) + k(powers::C[i + 1]) * r;
-    let low = (pair(0) + pair(2) * r2) + (pair(4) + pair(6) * r2) * r4;
-    let high = (pair(8) + pair(10) * r2) + pair(12) * r4;
+    let low = (pair(r, 0) + pair(r, 2) * r2) + (pair(r, 4) + pair(r, 6) * r2) * r4;
+    let high = (pair(r, 8) + pair(r, 10) * r2) + pair(r, 12) * r4;
     let series = low + high * (r4 * r4);
     // 2^n = from_bits((n + 1023) << 52), n = bits(shifted) − bits(ROUNDER) in [−1000, 1000].
-    let pow2 = shifted.map(|v| {
+    let mut pow2 = shifted.vectors();
+    for v in &mut pow2 {
         let n_biased = simd.add_u64s(
-            simd.sub_u64s(simd.transmute_u64s_f64s(v), simd.splat_u64s(ROUNDER.to_bits())),
+            simd.sub_u64s(simd.transmute_u64s_f64s(*v), simd.splat_u64s(ROUNDER.to_bits())),
             simd.splat_u64s(1023),
         );
-        simd.transmute_f64s_u64s(simd.mul_u64s(n_biased, simd.splat_u64s(1 << 52)))
-    });
+        *v = simd.transmute_f64s_u64s(simd.mul_u64s(n_biased, simd.splat_u64s(1 << 52)));
+    }
     // The scalar code's `· twice` is `· 1.0` in this range: exact, left out.
-    pow2 * series
+    Lanes::from_vectors(simd, pow2) * series
+}
+
+/// `C[i] + C[i + 1] · r`, a pair of `exp2`'s series terms.
+#[inline(always)]
+fn pair<S: Simd>(r: Lanes<S>, i: usize) -> Lanes<S> {
+    let k = Splat(r.simd());
+    k.of(powers::C[i]) + k.of(powers::C[i + 1]) * r
 }
 
 #[cfg(test)]

@@ -1,63 +1,58 @@
-//! Doubles in the lanes of two SIMD registers: the number type the ensemble integrator
+//! Doubles in the lanes of a few SIMD registers: the number type the ensemble integrator
 //! computes with.
 
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
 use pulp::Simd;
 
-/// How many SIMD registers one [`Lanes`] spans. Every operation is issued for all of them
-/// before the next, so that their independent chains of dependent operations overlap in the
-/// CPU: a right-hand side is one long such chain, and one register's operations alone leave
-/// the arithmetic units idle much of the time. Two registers against one, same lanes' work
-/// (`cargo bench --bench ensemble`'s problem, medians of ten alternating runs): 1.10× with
-/// AVX-512, 1.22× with AVX2, 1.14× in plain scalar code.
+/// How many SIMD registers one [`Lanes`] spans by default (the ensemble's lanes). Every
+/// operation is issued for all of them before the next, so that their independent chains of
+/// dependent operations overlap in the CPU: a right-hand side is one long such chain, and one
+/// register's operations alone leave the arithmetic units idle much of the time. Two registers
+/// against one, same lanes' work (`cargo bench --bench ensemble`'s problem, medians of ten
+/// alternating runs): 1.10× with AVX-512, 1.22× with AVX2, 1.14× in plain scalar code. Three
+/// ran as fast as two with AVX-512, four slower, with AVX2 at about half the speed (sixteen
+/// 256-bit registers do not hold the kernel's values four registers each).
 pub const REGISTERS: usize = 2;
-const _: () = assert!(REGISTERS == 2, "Lanes' operations are written out for two registers");
 
 /// The most lanes any instruction set gives (AVX-512: eight doubles in a register, in
 /// [`REGISTERS`] registers); buffers that hold the lanes as plain numbers have this length.
 pub const MAX_LANES: usize = 8 * REGISTERS;
 
-/// [`REGISTERS`] registers of `S::F64_LANES` independent `f64` values each (sixteen lanes with
-/// AVX-512, eight with AVX2, two with `pulp::Scalar`), operated on lane by lane with the
-/// instruction set `S`: every operation is the IEEE operation of each lane, in the same order
-/// as the scalar code (no fused multiply–add, no sums across lanes), so lane `j` of a result
-/// is bit for bit the scalar computation on lane `j`'s inputs. It carries the instruction
-/// set's (zero-sized) token, which proves that the CPU has it.
+/// `R` registers of `S::F64_LANES` independent `f64` values each ([`REGISTERS`] by default:
+/// sixteen lanes with AVX-512, eight with AVX2, two with `pulp::Scalar`), operated on lane by
+/// lane with the instruction set `S`: every operation is the IEEE operation of each lane, in the
+/// same order as the scalar code (no fused multiply–add, no sums across lanes), so lane `j` of
+/// a result is bit for bit the scalar computation on lane `j`'s inputs. It carries the
+/// instruction set's (zero-sized) token, which proves that the CPU has it.
+///
+/// Each operation is a loop over the `R` registers, which the compiler unrolls; there is no
+/// closure anywhere on this type's paths (see ARCHITECTURE.md, "Code on SIMD lanes").
 #[derive(Debug, Clone, Copy)]
-pub struct Lanes<S: Simd> {
+pub struct Lanes<S: Simd, const R: usize = REGISTERS> {
     simd: S,
-    v: [S::f64s; REGISTERS],
+    v: [S::f64s; R],
 }
 
-impl<S: Simd> Lanes<S> {
-    /// How many lanes it holds.
-    pub const COUNT: usize = {
-        assert!(REGISTERS * S::F64_LANES <= MAX_LANES);
-        REGISTERS * S::F64_LANES
-    };
+/// Constants on lanes: `k.of(x)` is every lane `x` (`Lanes::splat`). Code on lanes makes its
+/// constants with this method rather than with a closure, which LLVM does not always inline
+/// (see ARCHITECTURE.md, "Code on SIMD lanes").
+#[derive(Debug, Clone, Copy)]
+pub struct Splat<S>(pub S);
 
+impl<S: Simd> Splat<S> {
+    /// Every lane `x`.
+    #[inline(always)]
+    pub fn of<const R: usize>(self, x: f64) -> Lanes<S, R> {
+        Lanes::splat(self.0, x)
+    }
+}
+
+impl<S: Simd, const R: usize> Lanes<S, R> {
     /// Every lane `x`.
     #[inline(always)]
     pub fn splat(simd: S, x: f64) -> Self {
-        let v = simd.splat_f64s(x);
-        Self { simd, v: [v, v] }
-    }
-
-    /// Lanes `0 … COUNT − 1` from `x` (which holds at least [`Lanes::COUNT`] numbers).
-    #[inline(always)]
-    pub fn load(simd: S, x: &[f64; MAX_LANES]) -> Self {
-        let registers = S::as_simd_f64s(&x[..Self::COUNT]).0;
-        Self { simd, v: [registers[0], registers[1]] }
-    }
-
-    /// The lanes as plain numbers (the entries past [`Lanes::COUNT`] are zero).
-    #[inline(always)]
-    pub fn to_array(self) -> [f64; MAX_LANES] {
-        let mut out = [0.0; MAX_LANES];
-        let registers = S::as_mut_simd_f64s(&mut out[..Self::COUNT]).0;
-        (registers[0], registers[1]) = (self.v[0], self.v[1]);
-        out
+        Self { simd, v: [simd.splat_f64s(x); R] }
     }
 
     /// The instruction set's token.
@@ -68,44 +63,79 @@ impl<S: Simd> Lanes<S> {
 
     /// The registers (lanes `r · S::F64_LANES …` in register `r`).
     #[inline(always)]
-    pub fn vectors(self) -> [S::f64s; REGISTERS] {
+    pub fn vectors(self) -> [S::f64s; R] {
         self.v
     }
 
     /// Lanes from registers.
     #[inline(always)]
-    pub fn from_vectors(simd: S, v: [S::f64s; REGISTERS]) -> Self {
+    pub fn from_vectors(simd: S, v: [S::f64s; R]) -> Self {
         Self { simd, v }
-    }
-
-    /// `f` applied to each register. Keep `f` to a few operations: a closure is compiled
-    /// without the instruction set's features, so where LLVM does not inline it, each SIMD
-    /// operation in it becomes a function call.
-    #[inline(always)]
-    pub fn map(self, f: impl Fn(S::f64s) -> S::f64s) -> Self {
-        // Written out: `array::map` is not always inlined into SIMD code.
-        Self { v: [f(self.v[0]), f(self.v[1])], ..self }
     }
 
     /// Lane by lane `|x|`.
     #[inline(always)]
     pub fn abs(self) -> Self {
-        let (simd, v) = (self.simd, self.v);
-        Self { simd, v: [simd.abs_f64s(v[0]), simd.abs_f64s(v[1])] }
+        let mut out = self;
+        for r in 0..R {
+            out.v[r] = self.simd.abs_f64s(self.v[r]);
+        }
+        out
     }
 
     /// Lane by lane the larger of the two, for numbers that are not NaN (`f64::max` there).
     #[inline(always)]
     pub fn max(self, other: Self) -> Self {
-        let (simd, a, b) = (self.simd, self.v, other.v);
-        Self { simd, v: [simd.max_f64s(a[0], b[0]), simd.max_f64s(a[1], b[1])] }
+        let mut out = self;
+        for r in 0..R {
+            out.v[r] = self.simd.max_f64s(self.v[r], other.v[r]);
+        }
+        out
+    }
+
+    /// Lane by lane the smaller of the two, for numbers that are not NaN (`f64::min` there).
+    #[inline(always)]
+    pub fn min(self, other: Self) -> Self {
+        let mut out = self;
+        for r in 0..R {
+            out.v[r] = self.simd.min_f64s(self.v[r], other.v[r]);
+        }
+        out
     }
 
     /// Lane by lane `√x` (correctly rounded, as `f64::sqrt`).
     #[inline(always)]
     pub fn sqrt(self) -> Self {
-        let (simd, v) = (self.simd, self.v);
-        Self { simd, v: [simd.sqrt_f64s(v[0]), simd.sqrt_f64s(v[1])] }
+        let mut out = self;
+        for r in 0..R {
+            out.v[r] = self.simd.sqrt_f64s(self.v[r]);
+        }
+        out
+    }
+}
+
+impl<S: Simd> Lanes<S> {
+    /// How many lanes it holds.
+    pub const COUNT: usize = {
+        assert!(REGISTERS * S::F64_LANES <= MAX_LANES);
+        REGISTERS * S::F64_LANES
+    };
+
+    /// Lanes `0 … COUNT − 1` from `x` (which holds at least [`Lanes::COUNT`] numbers).
+    #[inline(always)]
+    pub fn load(simd: S, x: &[f64; MAX_LANES]) -> Self {
+        let registers = S::as_simd_f64s(&x[..Self::COUNT]).0;
+        let mut v = [simd.splat_f64s(0.0); REGISTERS];
+        v.copy_from_slice(registers);
+        Self { simd, v }
+    }
+
+    /// The lanes as plain numbers (the entries past [`Lanes::COUNT`] are zero).
+    #[inline(always)]
+    pub fn to_array(self) -> [f64; MAX_LANES] {
+        let mut out = [0.0; MAX_LANES];
+        S::as_mut_simd_f64s(&mut out[..Self::COUNT]).0.copy_from_slice(&self.v);
+        out
     }
 
     /// Whether each lane of every one of `values` is finite (neither infinite nor NaN).
@@ -145,14 +175,15 @@ impl<S: Simd> Lanes<S> {
 
 macro_rules! lane_op {
     ($trait:ident, $fn:ident, $simd_fn:ident) => {
-        impl<S: Simd> $trait for Lanes<S> {
+        impl<S: Simd, const R: usize> $trait for Lanes<S, R> {
             type Output = Self;
             #[inline(always)]
             fn $fn(self, other: Self) -> Self {
-                // Written out rather than through a closure, which is not always inlined (and
-                // then neither is the instruction it calls).
-                let (simd, a, b) = (self.simd, self.v, other.v);
-                Self { simd, v: [simd.$simd_fn(a[0], b[0]), simd.$simd_fn(a[1], b[1])] }
+                let mut out = self;
+                for r in 0..R {
+                    out.v[r] = self.simd.$simd_fn(self.v[r], other.v[r]);
+                }
+                out
             }
         }
     };
@@ -162,13 +193,16 @@ lane_op!(Sub, sub, sub_f64s);
 lane_op!(Mul, mul, mul_f64s);
 lane_op!(Div, div, div_f64s);
 
-impl<S: Simd> Neg for Lanes<S> {
+impl<S: Simd, const R: usize> Neg for Lanes<S, R> {
     type Output = Self;
     /// The sign bit flipped, as the scalar `-x`.
     #[inline(always)]
     fn neg(self) -> Self {
-        let (simd, v) = (self.simd, self.v);
-        let sign = simd.splat_f64s(-0.0);
-        Self { simd, v: [simd.xor_f64s(v[0], sign), simd.xor_f64s(v[1], sign)] }
+        let sign = self.simd.splat_f64s(-0.0);
+        let mut out = self;
+        for r in 0..R {
+            out.v[r] = self.simd.xor_f64s(self.v[r], sign);
+        }
+        out
     }
 }

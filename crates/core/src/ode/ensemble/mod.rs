@@ -21,7 +21,7 @@ mod controller;
 mod lanes;
 mod vern9;
 
-pub use lanes::{Lanes, MAX_LANES, REGISTERS};
+pub use lanes::{Lanes, MAX_LANES, REGISTERS, Splat};
 
 use super::{Method, OdeSystem, SolveError, Solver, SolverOptions};
 
@@ -112,15 +112,16 @@ pub fn solve_ensemble_with<S: LaneSystem<N>, const N: usize>(
 ) -> Option<Vec<Result<[f64; N], SolveError>>> {
     use pulp::Simd;
     let op = OnLanes { system, trajectories, options };
-    const _: () = assert!(REGISTERS == 2, "the widths below are for two registers");
     match lanes {
-        2 => Some(Simd::vectorize(pulp::Scalar::new(), op)),
+        n if n == REGISTERS => Some(Simd::vectorize(pulp::Scalar::new(), op)),
         #[cfg(target_arch = "x86_64")]
-        4 => pulp::x86::V3::try_new().map(|v3| Simd::vectorize(v3, In(pulp::x86::V3_128b(v3), op))),
+        n if n == 2 * REGISTERS => {
+            pulp::x86::V3::try_new().map(|v3| Simd::vectorize(v3, In(pulp::x86::V3_128b(v3), op)))
+        }
         #[cfg(target_arch = "x86_64")]
-        8 => pulp::x86::V3::try_new().map(|v3| Simd::vectorize(v3, op)),
+        n if n == 4 * REGISTERS => pulp::x86::V3::try_new().map(|v3| Simd::vectorize(v3, op)),
         #[cfg(target_arch = "x86_64")]
-        16 => pulp::x86::V4::try_new().map(|v4| Simd::vectorize(v4, op)),
+        n if n == 8 * REGISTERS => pulp::x86::V4::try_new().map(|v4| Simd::vectorize(v4, op)),
         _ => None,
     }
 }
