@@ -136,7 +136,15 @@ fn sweeps_do_not_depend_on_threads_and_shards_merge_back() {
         a.iter().map(|s| s.to_string()).collect::<Vec<_>>()
     };
     let run = |args: Vec<String>| ok(&rotpend(d, &args.iter().map(String::as_str).collect::<Vec<_>>()));
-    run(with(&["--threads", "1", "--out", "one"]));
+    // The preset names dop853: the sweep says how it would run on SIMD lanes (not with --quiet).
+    let stderr = |args: Vec<String>| {
+        let o = rotpend(d, &args.iter().map(String::as_str).collect::<Vec<_>>());
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        String::from_utf8_lossy(&o.stderr).into_owned()
+    };
+    let note = stderr(with(&["--threads", "1", "--out", "one"]));
+    assert!(note.contains("with `--set simulate.integrator=auto` this sweep would run on SIMD lanes"), "{note}");
+    assert_eq!(stderr(with(&["--quiet", "--out", "quiet"])), "");
     run(with(&["--threads", "2", "--out", "two"]));
     let meta: serde_json::Value =
         serde_json::from_str(&run(with(&["--threads", "2", "--json", "--out", "three"]))).unwrap();
@@ -181,6 +189,8 @@ fn sweeps_on_simd_lanes_do_not_depend_on_threads_or_shards() {
         "simulate.atol=1e-8",
     ];
     let run = |extra: &[&str]| ok(&rotpend(d, &[&base[..], extra].concat()));
+    let on_lanes = rotpend(d, &[&base[..], &["--out", "noteless"]].concat());
+    assert!(!String::from_utf8_lossy(&on_lanes.stderr).contains("note:"), "already on lanes: no note");
     run(&["--threads", "1", "--out", "one"]);
     run(&["--threads", "2", "--out", "two"]);
     run(&["--shard", "1/3", "--out", "s1"]);

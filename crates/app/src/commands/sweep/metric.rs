@@ -6,9 +6,9 @@ use anyhow::{Result, anyhow};
 use rotpend_core::analysis::end_state::classify_end_at;
 use rotpend_core::analysis::lyapunov::{LyapunovOptions, spectrum};
 use rotpend_core::model::{Model, State, StickSlip, WithPole};
-use rotpend_core::ode::ensemble::{LaneSystem, Trajectory, solve_ensemble};
+use rotpend_core::ode::ensemble::{LaneSystem, Trajectory, lane_width, solve_ensemble};
 use rotpend_core::ode::events::{EventFn, first_crossing};
-use rotpend_core::ode::{OdeSystem, SolveError, Solver};
+use rotpend_core::ode::{Method, OdeSystem, SolveError, Solver};
 use rotpend_scenario::Scenario;
 use serde::{Deserialize, Serialize};
 
@@ -109,6 +109,30 @@ impl Metric {
     /// at `t_end`.
     fn final_state_columns(model: &Model, y: &[f64; 4], t_end: f64) -> String {
         final_state(model, &State::from_array(y), model.prescribed_rate(t_end).0)
+    }
+
+    /// A one-line note for a sweep over `base` along `axes` whose points would run on SIMD lanes
+    /// but for the integrator it names (the report's presets name `dop853`): what
+    /// `--set simulate.integrator=auto` would do. `None` where the lanes run already, where
+    /// `auto` would not run them either (a tolerance above 1e-6: not Vern9), or where the
+    /// points leave the lanes anyway (an axis over the model or the solver).
+    pub fn lanes_hint(self, base: &Scenario, axes: &[String]) -> Option<String> {
+        self.lanes_model(base)?;
+        let solver = base.spec.solver;
+        let runs = solver.method.resolve(solver.rtol);
+        let starts_only = axes.iter().all(|key| key.starts_with("initial.") || key == "simulate.t_end");
+        (runs != Method::Vern9 && Method::Auto.resolve(solver.rtol) == Method::Vern9 && starts_only).then(|| {
+            format!(
+                "note: {} integrates with {}, point by point; with `--set simulate.integrator=auto` this sweep \
+                 would run on SIMD lanes ({} at a time, Vern9 at rtol {:e}: several times faster, Vern9's \
+                 results instead of {}'s)",
+                base.name,
+                runs.name(),
+                lane_width(),
+                solver.rtol,
+                runs.name()
+            )
+        })
     }
 
     /// How many grid points of a sweep over `base` to hand [`Metric::evaluate_batch`] at once:

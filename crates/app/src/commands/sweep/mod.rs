@@ -112,6 +112,12 @@ pub fn sweep(args: &SweepArgs) -> Result<()> {
         .num_threads(args.threads.unwrap_or(0))
         .build()
         .context("cannot start worker threads")?;
+    if !args.out.quiet {
+        let keys: Vec<String> = grid.axes.iter().map(|a| a.key.clone()).collect();
+        if let Some(note) = args.metric.lanes_hint(&base, &keys) {
+            eprintln!("{note}");
+        }
+    }
     let bar = super::common::progress_bar(indices.len() as u64, "runs", args.out.quiet);
     let rows = pool.install(|| rows(&base, &grid, args.metric, &indices, &bar));
     bar.finish_and_clear();
@@ -191,5 +197,37 @@ mod tests {
         let rate = rotpend_scenario::keys::find_number("model.pole_rate").unwrap_or_else(|e| panic!("{e}"));
         let base = preset3("1e-8").with_numbers(&[(rate, 2.5)]).unwrap_or_else(|e| panic!("{e}"));
         lanes_match_points(&base, &omega, &(0..9).collect::<Vec<_>>());
+    }
+
+    #[test]
+    fn a_sweep_that_could_run_on_lanes_says_how() {
+        let with = |integrator: &str, tol: &str| {
+            let source = rotpend_scenario::Source::preset("3").unwrap_or_else(|e| panic!("{e}"));
+            let overrides = [
+                ("simulate.integrator".to_string(), integrator.to_string()),
+                ("simulate.rtol".to_string(), tol.to_string()),
+                ("simulate.atol".to_string(), tol.to_string()),
+            ];
+            rotpend_scenario::load(&source, &overrides).unwrap_or_else(|e| panic!("{e}"))
+        };
+        let starts = ["initial.theta1".to_string(), "initial.theta2".to_string()];
+        let final_state = Metric::FinalState;
+        // The preset's own DOP853 at 1e-8: the note, naming what would change.
+        let note = final_state.lanes_hint(&with("dop853", "1e-8"), &starts).expect("a note for dop853 at 1e-8");
+        assert!(
+            note.contains("report-03 integrates with dop853") && note.contains("simulate.integrator=auto"),
+            "{note}"
+        );
+        assert!(!note.contains('\n'));
+        // Lanes already (auto, vern9), a tolerance where auto is not Vern9, another metric, or a
+        // swept model parameter: no note.
+        assert_eq!(final_state.lanes_hint(&with("auto", "1e-8"), &starts), None);
+        assert_eq!(final_state.lanes_hint(&with("vern9", "1e-8"), &starts), None);
+        assert_eq!(final_state.lanes_hint(&with("dop853", "1e-5"), &starts), None);
+        assert_eq!(Metric::FlipTime.lanes_hint(&with("dop853", "1e-8"), &starts), None);
+        let over_omega = ["model.pole_rate".to_string(), "initial.theta1".to_string()];
+        assert_eq!(final_state.lanes_hint(&with("dop853", "1e-8"), &over_omega), None);
+        let over_t_end = ["simulate.t_end".to_string()];
+        assert!(final_state.lanes_hint(&with("dopri5", "1e-8"), &over_t_end).is_some());
     }
 }
