@@ -196,6 +196,14 @@ pub fn sweep(
     for corner in [0, total as u64 - 1] {
         base.with_numbers(&point(&axes, corner)).map_err(|e| bad_input(anyhow::anyhow!("grid: {e}")))?;
     }
+    // A sweep that would run on SIMD lanes but for its integrator (the report's presets name
+    // dop853) says so, as `rotpend sweep` does: a `UserWarning` at the caller's line.
+    let keys: Vec<String> = axes.iter().map(|(k, _)| k.path.to_string()).collect();
+    let how = "scenario.with_({\"simulate.integrator\": \"auto\"})";
+    if let Some(note) = metric.lanes_hint(&base, &keys, how) {
+        let note = std::ffi::CString::new(note).map_err(failed)?;
+        PyErr::warn(py, &py.get_type::<pyo3::exceptions::PyUserWarning>(), &note, 2)?;
+    }
     let indices: Vec<u64> =
         (0..total as u64).filter(|i| shard.is_none_or(|(k, n)| (*i as usize) % n == k - 1)).collect();
     let pool = rayon::ThreadPoolBuilder::new().num_threads(threads.unwrap_or(0)).build().map_err(failed)?;

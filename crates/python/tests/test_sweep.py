@@ -1,6 +1,7 @@
 """Sweeps equal `rotpend sweep`'s CSV; shards merge back, also when Dask runs them."""
 
 import csv
+import warnings
 
 import numpy as np
 import pytest
@@ -14,6 +15,7 @@ def cli_sweep(cli, tmp_path, args, out):
         return list(csv.DictReader(f))
 
 
+@pytest.mark.filterwarnings("ignore:report-04 integrates with dop853:UserWarning")  # the preset's own method, on purpose
 @pytest.mark.parametrize(
     "metric,t_end,column",
     [("final-state", "8", "outcome"), ("flip-time", "5", "flip_time"), ("lyapunov", "5", "lambda_max"), ("jacobi-drift", "2", "jacobi_drift")],
@@ -42,6 +44,7 @@ def test_sweep_equals_the_cli_csv(metric, t_end, column, cli, tmp_path):
             assert value == float(r[column]), (i, value, r[column])
 
 
+@pytest.mark.filterwarnings("ignore:report-04 integrates with dop853:UserWarning")  # the preset's own method, on purpose
 def test_shards_merge_into_the_whole_and_threads_do_not_matter():
     sc = rotpend.Scenario.preset(4)
     grid = {"initial.theta1": np.linspace(-3, 3, 11), "initial.theta2": np.linspace(-2, 2, 5)}
@@ -75,6 +78,7 @@ def test_bad_sweeps_say_why():
         rotpend.sweep(sc, grid={"model.pole_rate": [1, 2]}, metric="lyapunov", shard=(3, 2))
 
 
+@pytest.mark.filterwarnings("ignore:report-04 integrates with dop853:UserWarning")  # the preset's own method, on purpose
 def test_dask_runs_the_shards_and_merge_equals_one_process():
     distributed = pytest.importorskip("distributed")
     sc = rotpend.Scenario.preset(4)
@@ -116,3 +120,18 @@ def test_final_state_sweeps_on_simd_lanes_equal_the_cli_and_do_not_depend_on_thr
     assert np.array_equal(got, rotpend.sweep(sc, grid=grid, metric="final-state", t_end=6, threads=1))
     parts = [rotpend.sweep(sc, grid=grid, metric="final-state", t_end=6, shard=(k, 2)) for k in (1, 2)]
     assert np.array_equal(rotpend.merge(parts), got)
+
+
+def test_a_sweep_that_could_run_on_simd_lanes_says_how():
+    # The preset names dop853; `auto` would run Vern9 on lanes: a UserWarning at the caller's line.
+    grid = {"initial.theta1": np.linspace(-3, 3, 4), "initial.theta2": [0.5]}
+    with pytest.warns(UserWarning, match=r'with scenario\.with_\(\{"simulate\.integrator": "auto"\}\) this sweep would run on SIMD lanes') as seen:
+        rotpend.sweep(rotpend.Scenario.preset(4), grid=grid, metric="final-state", t_end=2)
+    assert [w.filename for w in seen] == [__file__]
+    assert "report-04 integrates with dop853" in str(seen[0].message)
+    # Already on lanes, another metric, or a swept model parameter: no warning.
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        rotpend.sweep(rotpend.Scenario.preset(4).with_({"simulate.integrator": "auto"}), grid=grid, metric="final-state", t_end=2)
+        rotpend.sweep(rotpend.Scenario.preset(4), grid=grid, metric="flip-time", t_end=2)
+        rotpend.sweep(rotpend.Scenario.preset(4), grid={"model.pole_rate": [2.0, 3.0]}, metric="final-state", t_end=2)

@@ -243,6 +243,10 @@ def sweep(
     never), "lyapunov" (1/s) or "jacobi-drift" (J). Returns an array shaped like the grid
     (``result[i, j]`` for ``grid``'s i-th value of the first key and j-th of the second).
 
+    "final-state" runs of a constant spin without dry friction go on SIMD lanes when the
+    scenario's integrator is Vern9 (``"auto"`` at rtol ≤ 1e-6); a sweep that could but does not
+    (the presets name DOP853) warns with a ``UserWarning`` naming the ``with_`` that would.
+
     With ``shard=(k, n)`` only every n-th point from the k-th (1-based) is run and a
     :class:`SweepPart` is returned: run the n parts anywhere (Dask, Slurm) and join them with
     :func:`merge`."""

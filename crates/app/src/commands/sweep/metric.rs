@@ -111,21 +111,21 @@ impl Metric {
         final_state(model, &State::from_array(y), model.prescribed_rate(t_end).0)
     }
 
-    /// A one-line note for a sweep over `base` along `axes` whose points would run on SIMD lanes
-    /// but for the integrator it names (the report's presets name `dop853`): what
-    /// `--set simulate.integrator=auto` would do. `None` where the lanes run already, where
-    /// `auto` would not run them either (a tolerance above 1e-6: not Vern9), or where the
-    /// points leave the lanes anyway (an axis over the model or the solver).
-    pub fn lanes_hint(self, base: &Scenario, axes: &[String]) -> Option<String> {
+    /// A one-line note (a sentence without the "note: ") for a sweep over `base` along `axes` whose points would run on SIMD lanes
+    /// but for the integrator it names (the report's presets name `dop853`): what `auto`, set as
+    /// `how` says (`` `--set simulate.integrator=auto` `` on the command line), would do. `None`
+    /// where the lanes run already, where `auto` would not run them either (a tolerance above
+    /// 1e-6: not Vern9), or where the points leave the lanes anyway (an axis over the model or
+    /// the solver).
+    pub fn lanes_hint(self, base: &Scenario, axes: &[String], how: &str) -> Option<String> {
         self.lanes_model(base)?;
         let solver = base.spec.solver;
         let runs = solver.method.resolve(solver.rtol);
         let starts_only = axes.iter().all(|key| key.starts_with("initial.") || key == "simulate.t_end");
         (runs != Method::Vern9 && Method::Auto.resolve(solver.rtol) == Method::Vern9 && starts_only).then(|| {
             format!(
-                "note: {} integrates with {}, point by point; with `--set simulate.integrator=auto` this sweep \
-                 would run on SIMD lanes ({} at a time, Vern9 at rtol {:e}: several times faster, Vern9's \
-                 results instead of {}'s)",
+                "{} integrates with {}, point by point; with {how} this sweep would run on SIMD lanes \
+                 ({} at a time, Vern9 at rtol {:e}: several times faster, Vern9's results instead of {}'s)",
                 base.name,
                 runs.name(),
                 lane_width(),

@@ -114,8 +114,8 @@ pub fn sweep(args: &SweepArgs) -> Result<()> {
         .context("cannot start worker threads")?;
     if !args.out.quiet {
         let keys: Vec<String> = grid.axes.iter().map(|a| a.key.clone()).collect();
-        if let Some(note) = args.metric.lanes_hint(&base, &keys) {
-            eprintln!("{note}");
+        if let Some(note) = args.metric.lanes_hint(&base, &keys, "`--set simulate.integrator=auto`") {
+            eprintln!("note: {note}");
         }
     }
     let bar = super::common::progress_bar(indices.len() as u64, "runs", args.out.quiet);
@@ -213,7 +213,8 @@ mod tests {
         let starts = ["initial.theta1".to_string(), "initial.theta2".to_string()];
         let final_state = Metric::FinalState;
         // The preset's own DOP853 at 1e-8: the note, naming what would change.
-        let note = final_state.lanes_hint(&with("dop853", "1e-8"), &starts).expect("a note for dop853 at 1e-8");
+        let how = "`--set simulate.integrator=auto`";
+        let note = final_state.lanes_hint(&with("dop853", "1e-8"), &starts, how).expect("a note for dop853 at 1e-8");
         assert!(
             note.contains("report-03 integrates with dop853") && note.contains("simulate.integrator=auto"),
             "{note}"
@@ -221,13 +222,13 @@ mod tests {
         assert!(!note.contains('\n'));
         // Lanes already (auto, vern9), a tolerance where auto is not Vern9, another metric, or a
         // swept model parameter: no note.
-        assert_eq!(final_state.lanes_hint(&with("auto", "1e-8"), &starts), None);
-        assert_eq!(final_state.lanes_hint(&with("vern9", "1e-8"), &starts), None);
-        assert_eq!(final_state.lanes_hint(&with("dop853", "1e-5"), &starts), None);
-        assert_eq!(Metric::FlipTime.lanes_hint(&with("dop853", "1e-8"), &starts), None);
+        assert_eq!(final_state.lanes_hint(&with("auto", "1e-8"), &starts, how), None);
+        assert_eq!(final_state.lanes_hint(&with("vern9", "1e-8"), &starts, how), None);
+        assert_eq!(final_state.lanes_hint(&with("dop853", "1e-5"), &starts, how), None);
+        assert_eq!(Metric::FlipTime.lanes_hint(&with("dop853", "1e-8"), &starts, how), None);
         let over_omega = ["model.pole_rate".to_string(), "initial.theta1".to_string()];
-        assert_eq!(final_state.lanes_hint(&with("dop853", "1e-8"), &over_omega), None);
+        assert_eq!(final_state.lanes_hint(&with("dop853", "1e-8"), &over_omega, how), None);
         let over_t_end = ["simulate.t_end".to_string()];
-        assert!(final_state.lanes_hint(&with("dopri5", "1e-8"), &over_t_end).is_some());
+        assert!(final_state.lanes_hint(&with("dopri5", "1e-8"), &over_t_end, how).is_some());
     }
 }
