@@ -111,12 +111,12 @@ impl Metric {
         final_state(model, &State::from_array(y), model.prescribed_rate(t_end).0)
     }
 
-    /// A one-line note (a sentence without the "note: ") for a sweep over `base` along `axes` whose points would run on SIMD lanes
-    /// but for the integrator it names (the report's presets name `dop853`): what `auto`, set as
-    /// `how` says (`` `--set simulate.integrator=auto` `` on the command line), would do. `None`
-    /// where the lanes run already, where `auto` would not run them either (a tolerance above
-    /// 1e-6: not Vern9), or where the points leave the lanes anyway (an axis over the model or
-    /// the solver).
+    /// A one-line note (a sentence, without the "note: ") for a sweep over `base` along `axes`
+    /// whose points would run on SIMD lanes but for the integrator it names (the report's
+    /// presets name `dop853`): what `auto`, set as `how` says (`` `--set
+    /// simulate.integrator=auto` `` on the command line), would do. `None` where the lanes run
+    /// already, where `auto` would not run them either (a tolerance above 1e-6: not Vern9), or
+    /// where the points leave the lanes anyway (an axis over the model or the solver).
     pub fn lanes_hint(self, base: &Scenario, axes: &[String], how: &str) -> Option<String> {
         self.lanes_model(base)?;
         let solver = base.spec.solver;
