@@ -48,6 +48,18 @@ impl<S: Simd> Splat<S> {
     }
 }
 
+/// `$x` with each register `r` replaced by `$e` (which may read `r`): the loop every lane-by-lane
+/// operation is, unrolled by the compiler (`R` is the impl's register count).
+macro_rules! per_register {
+    ($x:expr, |$r:ident| $e:expr) => {{
+        let mut out = $x;
+        for $r in 0..R {
+            out.v[$r] = $e;
+        }
+        out
+    }};
+}
+
 impl<S: Simd, const R: usize> Lanes<S, R> {
     /// Every lane `x`.
     #[inline(always)]
@@ -76,41 +88,25 @@ impl<S: Simd, const R: usize> Lanes<S, R> {
     /// Lane by lane `|x|`.
     #[inline(always)]
     pub fn abs(self) -> Self {
-        let mut out = self;
-        for r in 0..R {
-            out.v[r] = self.simd.abs_f64s(self.v[r]);
-        }
-        out
+        per_register!(self, |r| self.simd.abs_f64s(self.v[r]))
     }
 
     /// Lane by lane the larger of the two, for numbers that are not NaN (`f64::max` there).
     #[inline(always)]
     pub fn max(self, other: Self) -> Self {
-        let mut out = self;
-        for r in 0..R {
-            out.v[r] = self.simd.max_f64s(self.v[r], other.v[r]);
-        }
-        out
+        per_register!(self, |r| self.simd.max_f64s(self.v[r], other.v[r]))
     }
 
     /// Lane by lane the smaller of the two, for numbers that are not NaN (`f64::min` there).
     #[inline(always)]
     pub fn min(self, other: Self) -> Self {
-        let mut out = self;
-        for r in 0..R {
-            out.v[r] = self.simd.min_f64s(self.v[r], other.v[r]);
-        }
-        out
+        per_register!(self, |r| self.simd.min_f64s(self.v[r], other.v[r]))
     }
 
     /// Lane by lane `√x` (correctly rounded, as `f64::sqrt`).
     #[inline(always)]
     pub fn sqrt(self) -> Self {
-        let mut out = self;
-        for r in 0..R {
-            out.v[r] = self.simd.sqrt_f64s(self.v[r]);
-        }
-        out
+        per_register!(self, |r| self.simd.sqrt_f64s(self.v[r]))
     }
 }
 
@@ -179,11 +175,7 @@ macro_rules! lane_op {
             type Output = Self;
             #[inline(always)]
             fn $fn(self, other: Self) -> Self {
-                let mut out = self;
-                for r in 0..R {
-                    out.v[r] = self.simd.$simd_fn(self.v[r], other.v[r]);
-                }
-                out
+                per_register!(self, |r| self.simd.$simd_fn(self.v[r], other.v[r]))
             }
         }
     };
@@ -199,10 +191,6 @@ impl<S: Simd, const R: usize> Neg for Lanes<S, R> {
     #[inline(always)]
     fn neg(self) -> Self {
         let sign = self.simd.splat_f64s(-0.0);
-        let mut out = self;
-        for r in 0..R {
-            out.v[r] = self.simd.xor_f64s(self.v[r], sign);
-        }
-        out
+        per_register!(self, |r| self.simd.xor_f64s(self.v[r], sign))
     }
 }
