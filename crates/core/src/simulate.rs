@@ -49,8 +49,10 @@ impl RunSpec {
         if self.dt_out > self.t_end {
             return bad("dt_out", Some(self.dt_out), format!("must not exceed t_end = {} s", self.t_end));
         }
-        let rows = self.sample_count();
-        if rows > MAX_SAMPLES {
+        // Counted in floating point where the integer count would saturate (2⁶⁴ intervals).
+        let intervals = self.t_end / self.dt_out;
+        let rows = if intervals < 1e18 { self.sample_count().to_string() } else { format!("{intervals:.1e}") };
+        if intervals >= 1e18 || self.sample_count() > MAX_SAMPLES {
             return bad(
                 "dt_out",
                 None,
@@ -414,4 +416,23 @@ pub fn simulate<E>(
         switches,
         at_rest_from,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Too many samples is an error at every size, also where the count no longer fits an
+    /// integer (it once saturated and wrapped to an empty run).
+    #[test]
+    fn a_sample_count_beyond_the_limit_is_refused_at_any_size() {
+        for t_end in [2e6, 1e17, 1e20, 1e300, f64::MAX] {
+            let spec = RunSpec { t_end, ..RunSpec::default() };
+            let err = spec.validate().expect_err("too many samples").to_string();
+            assert!(err.starts_with("dt_out: would give ") && err.contains("more than 100000000"), "{t_end:e}: {err}");
+        }
+        assert!(RunSpec { t_end: 999_999.98, ..RunSpec::default() }.validate().is_ok(), "just below the limit");
+        let err = RunSpec { t_end: 1e20, ..RunSpec::default() }.validate().unwrap_err().to_string();
+        assert!(err.contains("would give 1.0e22 samples"), "{err}");
+    }
 }

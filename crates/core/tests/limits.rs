@@ -118,6 +118,17 @@ fn starts_on_equilibria_are_recognized() {
     assert!(equilibrium_start(&report_model(PI, 0.0), &report_start()).is_none());
     let hanging = equilibrium_start(&report_model(0.0, 2.0), &State::default()).unwrap();
     assert!(!hanging.is_unstable());
+    // Without friction a stable equilibrium's eigenvalues are imaginary: the round-off in their
+    // real parts is no growth (it once made hanging at rest "unstable", e-folding in 4e14 s).
+    let defaults = ModelParams::default().validate().unwrap();
+    for model in [report_model(0.0, 0.0), report_model(2.0, 0.0), defaults] {
+        let pole_rate = model.pole_rate();
+        let hanging = equilibrium_start(&model, &State::default()).unwrap();
+        assert!(!hanging.is_unstable() && hanging.growth_rate == 0.0, "Ω = {pole_rate}: {hanging:?}");
+        assert!(hanging.eigenvalues.iter().all(|e| e.im.abs() > 1.0), "oscillatory modes: {hanging:?}");
+    }
+    // Still unstable without friction: the inverted state.
+    assert!(equilibrium_start(&report_model(PI, 0.0), &inverted).unwrap().growth_rate > 1.0);
 }
 
 #[test]

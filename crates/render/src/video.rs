@@ -45,6 +45,13 @@ impl VideoFormat {
 /// Longest trail sample spacing, s of simulated time (the trail is sampled finer than frames).
 const TRAIL_SPACING: f64 = 0.01;
 
+/// Most frames one animation may have (an hour of video at 30 fps, some 500 MB of GIF at
+/// 640 × 640), so that a typo in `--speed` cannot fill memory or a disk.
+pub const MAX_FRAMES: u64 = 108_000;
+
+/// Most instants one animation samples (frames and the trail's samples between them).
+pub const MAX_POSES: u64 = 10_000_000;
+
 /// How to make the animation.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct VideoOptions {
@@ -97,6 +104,26 @@ impl VideoOptions {
                 bail!("--size: MP4 (yuv420p) needs an even width and height (got {}x{})", self.width, self.height);
             }
             ffmpeg_available()?;
+        }
+        Ok(())
+    }
+
+    /// Checks that an animation of a run of `t_end` s stays within [`MAX_FRAMES`] frames and
+    /// [`MAX_POSES`] poses (frames and the trail's finer samples between them).
+    pub fn check_length(&self, t_end: f64) -> Result<()> {
+        let frames = t_end * self.fps / self.speed;
+        if !(frames < MAX_FRAMES as f64) {
+            bail!(
+                "--speed {}: would give {frames:.3e} frames over t_end = {t_end} s at --fps {}, more than {MAX_FRAMES}; raise --speed or lower --fps",
+                self.speed,
+                self.fps
+            );
+        }
+        let poses = frames * (self.speed / self.fps / TRAIL_SPACING).ceil().max(1.0);
+        if !(poses < MAX_POSES as f64) {
+            bail!(
+                "t_end: an animation of {t_end} s would sample the trail at {poses:.3e} instants (one every {TRAIL_SPACING} s at most), more than {MAX_POSES}; animate a shorter run (--video none for no animation)"
+            );
         }
         Ok(())
     }
@@ -211,6 +238,7 @@ impl<'m> PoseSolver<'m> {
 }
 
 fn sample(model: &Model, scenario: &Scenario, opts: &VideoOptions) -> Result<Samples> {
+    opts.check_length(scenario.spec.t_end)?;
     let frames = opts.frame_count(scenario.spec.t_end);
     let dt_frame = opts.speed / opts.fps;
     let substeps = (dt_frame / TRAIL_SPACING).ceil().max(1.0) as usize;
@@ -550,6 +578,26 @@ mod tests {
         now[3 * w + 5] = 1;
         assert_eq!(difference(&now, &before, w, all), Some((2, 1, 6, 4)));
         assert_eq!(difference(&now, &before, w, PixelBox { x0: 0, y0: 2, x1: 7, y1: 5 }), Some((5, 3, 6, 4)));
+    }
+
+    /// An animation too long for memory is refused with the flag to change, before anything is
+    /// sampled: a tiny `--speed` (many frames), one so small that the frame count overflows an
+    /// integer, and a run so long that the trail's samples alone are too many.
+    #[test]
+    fn an_animation_beyond_the_limits_is_refused() {
+        let with = |speed: f64| VideoOptions { speed, ..VideoOptions::default() };
+        assert!(with(1.0).check_length(20.0).is_ok());
+        assert!(with(1.0).check_length(3000.0).is_ok(), "fifty minutes at 30 fps");
+        for speed in [1e-4, 1e-9, 1e-300, f64::MIN_POSITIVE] {
+            let err = with(speed).check_length(1.0).expect_err("too many frames").to_string();
+            assert!(err.starts_with(&format!("--speed {speed}: would give ")) && err.contains("frames"), "{err}");
+        }
+        let err = with(1e3).check_length(2e5).expect_err("too many trail samples").to_string();
+        assert!(err.starts_with("t_end: an animation of 200000 s would sample the trail at"), "{err}");
+        let mut s = load(&Source::Preset(Preset::get(3).unwrap()), &[]).unwrap();
+        s.spec.t_end = 1.0;
+        let model = s.params.validate().unwrap();
+        assert!(sample(&model, &s, &with(1e-9)).is_err(), "render's own sampling refuses it too");
     }
 
     /// Decoded, the GIF's frames are the frames drawn afresh, pixel for pixel through the

@@ -86,6 +86,9 @@ pub fn run(args: &RunArgs) -> Result<()> {
         _ => bail!("run: give a scenario FILE, --preset N or --all (see `rotpend run --help`)"),
     };
     let scenario = scenario::load(&source, &overrides)?;
+    if video.format != VideoFormat::None {
+        video.check_length(scenario.spec.t_end)?;
+    }
     let dir = args.out.clone().unwrap_or_else(|| Path::new("out").join(&scenario.name));
     let bar = super::common::progress_bar(frames_of(&scenario, &video), "frames", args.quiet);
     let outcome = run_one(&scenario, &dir, args.quiet, &video, &bar)?;
@@ -101,6 +104,11 @@ fn run_all(args: &RunArgs, overrides: &[(String, String)], video: &VideoOptions)
     // Resolve every scenario first, so a bad override fails before anything is written.
     let scenarios =
         PRESETS.iter().map(|p| scenario::load(&Source::Preset(p), overrides)).collect::<Result<Vec<_>, _>>()?;
+    if video.format != VideoFormat::None {
+        for s in &scenarios {
+            video.check_length(s.spec.t_end)?;
+        }
+    }
     let bar = super::common::progress_bar(scenarios.iter().map(|s| frames_of(s, video)).sum(), "frames", args.quiet);
     // The runs side by side, on every core (each writes its own folder, staged); the lines and
     // the page keep the presets' order, and the first failure is the one reported.

@@ -320,6 +320,14 @@ pub fn accuracy_warning(scenario: &Scenario, report: &RunReport) -> Option<Strin
         Method::Rk4 { dt } => (relative > RK4_RESIDUAL_WARN).then(|| {
             format!("{residual}: the RK4 step is too coarse; make simulate.dt smaller than {dt} s (--dt)")
         }),
+        _ if solver.rtol <= 100.0 * rotpend_core::ode::MIN_RTOL => (relative > RESIDUAL_WARN_FACTOR * solver.rtol).then(|| {
+            format!(
+                "{residual}, {:.0}× the tolerance, which cannot be tightened further (simulate.rtol = {:e}, the floor is {:e}): round-off sets this residual",
+                relative / solver.rtol,
+                solver.rtol,
+                rotpend_core::ode::MIN_RTOL
+            )
+        }),
         _ => (relative > RESIDUAL_WARN_FACTOR * solver.rtol).then(|| {
             format!(
                 "{residual}, {:.0}× the tolerance: tighten simulate.rtol and simulate.atol (now {:e} and {:e}; e.g. --rtol {:e} --atol {:e})",

@@ -10,6 +10,10 @@ pub const EQUILIBRIUM_GRADIENT_TOLERANCE: f64 = 1e-10;
 /// Largest rate, rad/s, of a state that counts as being at rest in the rotating frame.
 pub const EQUILIBRIUM_RATE_TOLERANCE: f64 = 1e-10;
 
+/// Relative size (to the largest eigenvalue's modulus) below which the fastest real part counts
+/// as zero: far above the eigensolver's round-off, far below any real growth.
+pub const GROWTH_RATE_TOLERANCE: f64 = 1e-9;
+
 /// One complex eigenvalue `re + i im`, 1/s.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Eigenvalue {
@@ -79,7 +83,8 @@ impl Linearization {
 pub struct EquilibriumStart {
     /// Eigenvalues of the damped linearization, largest real part first, 1/s.
     pub eigenvalues: [Eigenvalue; 4],
-    /// Fastest growth rate, 1/s (≤ 0 when no mode grows).
+    /// Fastest growth rate, 1/s (≤ 0 when no mode grows; exactly 0 where the fastest real part is
+    /// round-off, [`GROWTH_RATE_TOLERANCE`]).
     pub growth_rate: f64,
 }
 
@@ -104,5 +109,10 @@ pub fn equilibrium_start(model: &Model, s: &State) -> Option<EquilibriumStart> {
         return None;
     }
     let eigenvalues = Linearization::at(model, s.theta1, s.theta2).eigenvalues(true);
-    Some(EquilibriumStart { eigenvalues, growth_rate: eigenvalues[0].re })
+    // An undamped stable equilibrium's eigenvalues are imaginary; their computed real parts are
+    // round-off (~1e-15 of their size), which is no growth.
+    let scale = eigenvalues.iter().map(|e| e.re.hypot(e.im)).fold(0.0, f64::max);
+    let fastest = eigenvalues[0].re;
+    let growth_rate = if fastest.abs() <= GROWTH_RATE_TOLERANCE * scale { 0.0 } else { fastest };
+    Some(EquilibriumStart { eigenvalues, growth_rate })
 }

@@ -22,6 +22,6 @@ pub mod tableau;
 pub use dense::{DenseForm, DenseSegment};
 pub use error::SolveError;
 pub(crate) use error::got;
-pub use options::{AUTO_VERN7_MAX_RTOL, AUTO_VERN9_MAX_RTOL, Method, SolverOptions, SolverStats};
+pub use options::{AUTO_VERN7_MAX_RTOL, AUTO_VERN9_MAX_RTOL, MIN_RTOL, Method, SolverOptions, SolverStats};
 pub use solver::Solver;
 pub use system::{Jacobian, OdeSystem};

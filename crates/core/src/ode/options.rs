@@ -113,6 +113,9 @@ impl Default for SolverOptions {
     }
 }
 
+/// The tightest relative tolerance: a few units of round-off (2.2e-16) per step.
+pub const MIN_RTOL: f64 = 1e-15;
+
 impl SolverOptions {
     /// Checks every option, naming the field at fault.
     pub fn validate(&self) -> Result<(), SolveError> {
@@ -127,6 +130,9 @@ impl SolverOptions {
             if !(tol > 0.0 && tol < 1.0) {
                 return bad(field, Some(tol), "a tolerance must lie in (0, 1)");
             }
+        }
+        if self.rtol < MIN_RTOL {
+            return bad("rtol", Some(self.rtol), "below what double precision can deliver: at least 1e-15");
         }
         if !(self.h_max > 0.0) {
             return bad("h_max", Some(self.h_max), "must be > 0 s");
@@ -170,5 +176,18 @@ mod tests {
             assert_eq!(m.resolve(1e-3), m);
         }
         assert_eq!(Method::Auto.name(), "auto");
+    }
+
+    /// A tolerance double precision cannot meet is refused, naming the field; 1e-15 (the
+    /// benchmarks' tight reference) is not.
+    #[test]
+    fn a_relative_tolerance_below_round_off_is_refused() {
+        let with = |rtol: f64, atol: f64| SolverOptions { rtol, atol, ..SolverOptions::default() }.validate();
+        assert!(with(1e-15, 1e-15).is_ok() && with(1e-10, 1e-30).is_ok(), "atol may be tiny");
+        for rtol in [9.9e-16, 1e-20, f64::MIN_POSITIVE] {
+            let err = with(rtol, 1e-10).expect_err("impossible tolerance").to_string();
+            assert!(err.starts_with("rtol: below what double precision can deliver"), "{rtol:e}: {err}");
+        }
+        assert!(with(0.0, 1e-10).unwrap_err().to_string().contains("must lie in (0, 1)"));
     }
 }
