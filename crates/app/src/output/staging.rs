@@ -6,6 +6,11 @@
 //! no longer exists (killed with SIGKILL, a power cut) is removed by the next run on this host
 //! that writes beside it. The host's name is part of the folder's, so runs on other machines
 //! sharing the folder (Slurm array jobs on a network file system) are never touched.
+//!
+//! A folder already at the target is replaced only if rotpend wrote it (it holds the marker file
+//! [`MARKER`], or, from versions before the marker, nothing but the files rotpend writes) or it
+//! is empty: `--out` pointed at a folder of the user's own is refused, before any work is done
+//! and again at the commit, rather than wiped.
 
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
@@ -24,6 +29,95 @@ pub const INTERRUPTED_EXIT_CODE: i32 = 130;
 /// The infix of a staging folder's name.
 const PARTIAL: &str = ".partial-";
 
+/// An output folder that cannot be created, written or replaced. It shows as the CLI's
+/// `--out PATH: REASON`; the Python package raises it as an `OSError` naming the path.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct OutputError {
+    /// The folder (or file) the output was to go to.
+    pub path: PathBuf,
+    /// Why it cannot.
+    pub reason: String,
+}
+
+impl std::fmt::Display for OutputError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "--out {}: {}", self.path.display(), self.reason)
+    }
+}
+
+impl std::error::Error for OutputError {}
+
+/// An [`OutputError`] for `path` as an `anyhow` error.
+fn output_error(path: &Path, reason: impl Into<String>) -> anyhow::Error {
+    OutputError { path: path.to_path_buf(), reason: reason.into() }.into()
+}
+
+/// The hidden file every committed output folder holds, so that a later run may replace it.
+pub const MARKER: &str = ".rotpend-output";
+
+/// The files the versions before [`MARKER`] wrote: a folder holding only these is theirs.
+const LEGACY_OUTPUTS: &[&str] = &[
+    "trajectory.csv",
+    "summary.json",
+    "scenario.toml",
+    "states.png",
+    "states.svg",
+    "energy.png",
+    "energy.svg",
+    "animation.gif",
+    "animation.mp4",
+    "sweep.csv",
+    "sweep.json",
+    "heatmap.png",
+    "branches.csv",
+    "critical.json",
+    "bifurcation.png",
+    "bifurcation.svg",
+    "section.csv",
+    "section.png",
+    "section.svg",
+    "lyapunov.csv",
+    "lyapunov.png",
+    "lyapunov.svg",
+];
+
+/// `Ok` if a run may put its output at `target`: nothing is there, or an empty folder, or a
+/// folder rotpend wrote (see the module's documentation).
+pub fn check_replaceable(target: &Path) -> Result<()> {
+    if !target.exists() {
+        return Ok(());
+    }
+    if !target.is_dir() {
+        return Err(output_error(target, "exists and is not a folder"));
+    }
+    if target.join(MARKER).is_file() {
+        return Ok(());
+    }
+    let unreadable = |e: std::io::Error| output_error(target, format!("cannot read the folder: {e}"));
+    let entries = std::fs::read_dir(target).map_err(unreadable)?;
+    let mut foreign = Vec::new();
+    for entry in entries {
+        let entry = entry.map_err(unreadable)?;
+        let name = entry.file_name().to_string_lossy().into_owned();
+        let is_file = entry.file_type().map(|t| t.is_file()).unwrap_or(false);
+        if !(is_file && LEGACY_OUTPUTS.contains(&name.as_str())) {
+            foreign.push(name);
+        }
+    }
+    if foreign.is_empty() {
+        return Ok(());
+    }
+    foreign.sort();
+    let more = if foreign.len() > 3 { format!(" and {} more", foreign.len() - 3) } else { String::new() };
+    Err(output_error(
+        target,
+        format!(
+            "the folder exists and holds files rotpend did not write ({}{more}); name a new or empty folder, or remove it first",
+            foreign[..foreign.len().min(3)].join(", ")
+        ),
+    ))
+}
+
 /// A temporary folder beside `target`; [`StagedDir::commit`] renames it to `target` (replacing a
 /// previous run there), and dropping it uncommitted removes it.
 #[derive(Debug)]
@@ -39,14 +133,16 @@ fn live() -> std::sync::MutexGuard<'static, Vec<PathBuf>> {
 
 impl StagedDir {
     /// Creates the staging folder (and `target`'s parents), first removing stale staging
-    /// folders of dead processes beside it.
+    /// folders of dead processes beside it. Fails if `target` is a folder a run may not
+    /// replace ([`check_replaceable`]).
     pub fn create(target: &Path) -> Result<Self> {
+        check_replaceable(target)?;
         let parent = match target.parent() {
             Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
             _ => PathBuf::from("."),
         };
         std::fs::create_dir_all(&parent)
-            .with_context(|| format!("--out {}: cannot create the output folder", target.display()))?;
+            .map_err(|e| output_error(target, format!("cannot create the output folder: {e}")))?;
         remove_stale(&parent);
         let name = target.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| "run".into());
         let temp = parent.join(format!(
@@ -55,10 +151,12 @@ impl StagedDir {
             std::process::id(),
             COUNTER.fetch_add(1, Ordering::Relaxed)
         ));
-        std::fs::create_dir(&temp)
-            .with_context(|| format!("--out {}: cannot write the output folder", target.display()))?;
+        std::fs::create_dir(&temp).map_err(|e| output_error(target, format!("cannot write the output folder: {e}")))?;
         live().push(temp.clone());
-        Ok(Self { temp, target: target.to_path_buf(), committed: false })
+        let staged = Self { temp, target: target.to_path_buf(), committed: false };
+        std::fs::write(staged.file(MARKER), "written by rotpend: a later run may replace this folder\n")
+            .map_err(|e| output_error(target, format!("cannot write the output folder: {e}")))?;
+        Ok(staged)
     }
 
     /// Path of a file inside the staging folder.
@@ -68,14 +166,13 @@ impl StagedDir {
 
     /// Moves the finished folder into place.
     pub fn commit(mut self) -> Result<PathBuf> {
+        check_replaceable(&self.target)?;
         if self.target.is_dir() {
             std::fs::remove_dir_all(&self.target)
-                .with_context(|| format!("{}: cannot replace the previous output", self.target.display()))?;
-        } else if self.target.exists() {
-            anyhow::bail!("--out {}: exists and is not a folder", self.target.display());
+                .map_err(|e| output_error(&self.target, format!("cannot replace the previous output: {e}")))?;
         }
         std::fs::rename(&self.temp, &self.target)
-            .with_context(|| format!("{}: cannot move the output into place", self.target.display()))?;
+            .map_err(|e| output_error(&self.target, format!("cannot move the output into place: {e}")))?;
         self.committed = true;
         live().retain(|p| p != &self.temp);
         Ok(self.target.clone())
@@ -215,6 +312,59 @@ mod tests {
         assert!(mine.exists(), "this process's folder stays");
         assert!(elsewhere.exists(), "another host's folder stays");
         drop(staged);
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn only_folders_rotpend_wrote_are_replaced() {
+        let dir = std::env::temp_dir().join(format!("rotpend-replace-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        let write = |path: &Path, text: &str| {
+            std::fs::create_dir_all(path.parent().unwrap_or(Path::new("."))).unwrap_or_else(|e| panic!("{e}"));
+            std::fs::write(path, text).unwrap_or_else(|e| panic!("{e}"));
+        };
+        let commit_into = |target: &Path| -> Result<PathBuf> {
+            let staged = StagedDir::create(target)?;
+            std::fs::write(staged.file("summary.json"), "{}\n")?;
+            staged.commit()
+        };
+
+        // The user's own folder: refused before anything is written, and left as it was.
+        let own = dir.join("own");
+        write(&own.join("keep.txt"), "keep");
+        std::fs::create_dir_all(own.join("sub")).unwrap_or_else(|e| panic!("{e}"));
+        let err = commit_into(&own).expect_err("a folder of the user's is not replaced");
+        let typed = err.downcast_ref::<OutputError>().expect("an OutputError");
+        assert_eq!(typed.path, own);
+        let err = err.to_string();
+        assert!(err.starts_with(&format!("--out {}: the folder exists", own.display())), "{err}");
+        assert!(err.contains("holds files rotpend did not write (keep.txt, sub)"), "{err}");
+        assert!(own.join("keep.txt").is_file() && own.join("sub").is_dir());
+        let leftovers: Vec<_> = std::fs::read_dir(&dir).unwrap_or_else(|e| panic!("{e}")).flatten().collect();
+        assert_eq!(leftovers.len(), 1, "no staging folder is left beside it");
+
+        // A previous run's folder (with the marker), an older version's (only its files), an
+        // empty folder and nothing at all: replaced or created.
+        let previous = dir.join("previous");
+        commit_into(&previous).unwrap_or_else(|e| panic!("{e}"));
+        assert!(previous.join(MARKER).is_file(), "a committed folder carries the marker");
+        write(&previous.join("notes.txt"), "a file of the user's beside the marker");
+        commit_into(&previous).unwrap_or_else(|e| panic!("{e}"));
+        assert!(!previous.join("notes.txt").exists());
+        let legacy = dir.join("legacy");
+        write(&legacy.join("trajectory.csv"), "t\n");
+        write(&legacy.join("animation.gif"), "GIF");
+        commit_into(&legacy).unwrap_or_else(|e| panic!("{e}"));
+        assert!(legacy.join("summary.json").is_file() && !legacy.join("trajectory.csv").exists());
+        let empty = dir.join("empty");
+        std::fs::create_dir_all(&empty).unwrap_or_else(|e| panic!("{e}"));
+        commit_into(&empty).unwrap_or_else(|e| panic!("{e}"));
+        commit_into(&dir.join("new")).unwrap_or_else(|e| panic!("{e}"));
+
+        // A file where the folder would go.
+        write(&dir.join("file"), "x");
+        let err = commit_into(&dir.join("file")).expect_err("a file is not replaced").to_string();
+        assert!(err.ends_with("exists and is not a folder"), "{err}");
         let _ = std::fs::remove_dir_all(&dir);
     }
 }
