@@ -57,8 +57,21 @@ impl Scenario {
     }
 }
 
-/// A Python value as `--set` text: numbers round-trip exactly, strings stay expressions.
-fn set_text(value: &Bound<'_, PyAny>) -> PyResult<String> {
+/// A number as TOML text, exactly (`nan` and `inf` as TOML spells them, so that the key's own
+/// check says what is wrong with them).
+fn number_text(v: f64) -> String {
+    if v.is_nan() {
+        "nan".into()
+    } else if v.is_infinite() {
+        (if v > 0.0 { "inf" } else { "-inf" }).into()
+    } else {
+        format!("{v:?}")
+    }
+}
+
+/// The Python value at `key` as `--set` text: numbers round-trip exactly, strings stay
+/// expressions.
+fn set_text(key: &str, value: &Bound<'_, PyAny>) -> PyResult<String> {
     if let Ok(b) = value.extract::<bool>() {
         return Ok(b.to_string());
     }
@@ -66,13 +79,7 @@ fn set_text(value: &Bound<'_, PyAny>) -> PyResult<String> {
         return Ok(i.to_string());
     }
     if let Ok(v) = value.extract::<f64>() {
-        return Ok(if v.is_nan() {
-            "nan".into()
-        } else if v.is_infinite() {
-            (if v > 0.0 { "inf" } else { "-inf" }).into()
-        } else {
-            format!("{v:?}")
-        });
+        return Ok(number_text(v));
     }
     if let Ok(s) = value.extract::<String>() {
         return Ok(s);
@@ -80,13 +87,19 @@ fn set_text(value: &Bound<'_, PyAny>) -> PyResult<String> {
     if let Ok(rows) = value.extract::<Vec<Vec<f64>>>() {
         let rows: Vec<String> = rows
             .iter()
-            .map(|r| format!("[{}]", r.iter().map(|v| format!("{v:?}")).collect::<Vec<_>>().join(", ")))
+            .map(|r| format!("[{}]", r.iter().map(|v| number_text(*v)).collect::<Vec<_>>().join(", ")))
             .collect();
         return Ok(format!("[{}]", rows.join(", ")));
     }
+    let what = if value.is_none() {
+        "None".to_string()
+    } else if value.is_instance_of::<pyo3::types::PyInt>() {
+        "an integer too large for a double".to_string()
+    } else {
+        format!("a {}", value.get_type().name()?)
+    };
     Err(crate::errors::ScenarioError::new_err(format!(
-        "cannot use a {} as a scenario value (give a number, a string or a 2×2 list)",
-        value.get_type().name()?
+        "{key}: cannot use {what} as a scenario value (give a number, a string or a 2×2 list)"
     )))
 }
 
@@ -97,7 +110,10 @@ fn flatten(prefix: &str, values: &Bound<'_, PyDict>, out: &mut Vec<(String, Stri
         let path = if prefix.is_empty() { k } else { format!("{prefix}.{k}") };
         match v.cast::<PyDict>() {
             Ok(inner) => flatten(&path, inner, out)?,
-            Err(_) => out.push((path, set_text(&v)?)),
+            Err(_) => {
+                let text = set_text(&path, &v)?;
+                out.push((path, text));
+            }
         }
     }
     Ok(())

@@ -7,7 +7,7 @@ use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rotpend_app::commands::run::run_one;
-use rotpend_app::output::staging::StagedDir;
+use rotpend_app::output::staging::{OutputError, StagedDir};
 use rotpend_app::output::summary::Summary;
 use rotpend_app::output::trajectory::{COLUMNS, row};
 use rotpend_core::analysis::linear_stability::equilibrium_start;
@@ -15,7 +15,7 @@ use rotpend_core::simulate::{RunError, RunReport, simulate as run_simulation};
 use rotpend_render::scene::ViewFrame;
 use rotpend_render::video::{self, VideoFormat, VideoOptions};
 
-use crate::errors::{bad_input, failed};
+use crate::errors::{bad_input, failed, write_failed};
 use crate::interrupt::{Cancel, interruptible};
 use crate::scenario::Scenario;
 
@@ -171,8 +171,11 @@ pub fn save(
     };
     let opts = video_options(format, view, size, fps, speed, trail)?;
     let s = scenario.resolved.clone();
+    if format != VideoFormat::None {
+        opts.check_length(s.spec.t_end).map_err(bad_input)?;
+    }
     let bar = indicatif::ProgressBar::hidden();
-    let outcome = interruptible(py, |_| run_one(&s, &dir, true, &opts, &bar))?.map_err(failed)?;
+    let outcome = interruptible(py, |_| run_one(&s, &dir, true, &opts, &bar))?.map_err(|e| write_failed(e, None))?;
     Ok(outcome.dir)
 }
 
@@ -197,7 +200,8 @@ pub fn animate(
     };
     let opts = video_options(format, view, size, fps, speed, trail)?;
     let s = scenario.resolved.clone();
-    interruptible(py, |_| write_animation(&s, &path, file, &opts))?.map_err(failed)?;
+    opts.check_length(s.spec.t_end).map_err(bad_input)?;
+    interruptible(py, |_| write_animation(&s, &path, file, &opts))?.map_err(|e| write_failed(e, Some(&path)))?;
     Ok(path)
 }
 
@@ -207,7 +211,8 @@ fn write_animation(s: &rotpend_scenario::Scenario, path: &Path, file: &str, opts
     let name = path.file_name().map_or("animation".into(), |n| n.to_string_lossy().into_owned());
     let staged = StagedDir::create(&path.with_file_name(format!("{name}.render")))?;
     video::render(&model, s, &staged.file(""), opts, &|_| {})?;
-    std::fs::rename(staged.file(file), path).map_err(|e| anyhow::anyhow!("{}: cannot write: {e}", path.display()))?;
+    std::fs::rename(staged.file(file), path)
+        .map_err(|e| OutputError { path: path.to_path_buf(), reason: format!("cannot write the animation: {e}") })?;
     Ok(())
 }
 

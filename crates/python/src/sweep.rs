@@ -194,7 +194,11 @@ pub fn sweep(
         return Err(ScenarioError::new_err("threads: must be at least 1"));
     }
     for corner in [0, total as u64 - 1] {
-        base.with_numbers(&point(&axes, corner)).map_err(|e| bad_input(anyhow::anyhow!("grid: {e}")))?;
+        let s = base.with_numbers(&point(&axes, corner)).map_err(|e| bad_input(anyhow::anyhow!("grid: {e}")))?;
+        // The CLI's refusal (dry friction, a varying drive), naming the argument.
+        metric
+            .check_applies(&s)
+            .map_err(|e| bad_input(anyhow::anyhow!("{}", e.to_string().replacen("--metric ", "metric=", 1))))?;
     }
     // A sweep that would run on SIMD lanes but for its integrator (the report's presets name
     // dop853) says so, as `rotpend sweep` does: a `UserWarning` at the caller's line.
@@ -252,6 +256,14 @@ pub fn sweep(
     })
 }
 
+/// A part as the user made it: `shard=(k, n)`, or the whole sweep.
+fn shard_name(shard: Option<(usize, usize)>) -> String {
+    match shard {
+        Some((k, n)) => format!("shard=({k}, {n})"),
+        None => "(the whole sweep)".into(),
+    }
+}
+
 /// Joins the parts of one sweep (each shard once) into flat values over the whole grid (first
 /// axis fastest): a float array, or a list of labels for `final-state`.
 #[pyfunction]
@@ -271,10 +283,13 @@ pub fn merge<'py>(py: Python<'py>, parts: Vec<Bound<'py, SweepPart>>) -> PyResul
             _ => false,
         };
         if !shard_ok || p.indices.len() != p.values.len() || p.indices.iter().any(|i| *i as usize >= total) {
-            return Err(ScenarioError::new_err(format!("merge: part {:?} is not a shard of this sweep", p.shard)));
+            return Err(ScenarioError::new_err(format!(
+                "merge: part {} is not a shard of this sweep",
+                shard_name(p.shard)
+            )));
         }
         if seen.contains(&p.shard) {
-            return Err(ScenarioError::new_err(format!("merge: part {:?} given twice", p.shard)));
+            return Err(ScenarioError::new_err(format!("merge: part {} given twice", shard_name(p.shard))));
         }
         seen.push(p.shard);
         for (i, v) in p.indices.iter().zip(&p.values) {

@@ -18,6 +18,9 @@ def test_equilibria_equal_the_cli_json(cli, tmp_path):
 def test_bifurcation_finds_the_critical_spins(cli, tmp_path):
     expected = json.loads(cli(["bifurcation", "--preset", "1", "--pole-rate", "0:12", "--json", "--out", "b"], tmp_path).stdout)
     got = rotpend.bifurcation(rotpend.Scenario.preset(1), pole_rate=(0, 12), steps=400)
+    for steps in [0, -1, 2.5]:
+        with pytest.raises(rotpend.ScenarioError, match="^steps: must be a whole number ≥ 1"):
+            rotpend.bifurcation(rotpend.Scenario.preset(1), steps=steps)
     assert [c["pole_rate"] for c in got["critical"]] == [c["pole_rate"] for c in expected]
     rates = [round(c["pole_rate"], 9) for c in got["critical"]]
     assert rates == [2.680114012, 3.93897985, 4.891230284, 7.18867087]

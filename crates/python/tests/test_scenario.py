@@ -81,6 +81,19 @@ def test_bad_input_raises_the_cli_message(values, flags, cli, tmp_path):
     assert isinstance(caught.value, ValueError)
 
 
+@pytest.mark.parametrize("value, says", [([1, 2], "cannot use a list as"), (None, "cannot use None as"),
+                                         (10**400, "cannot use an integer too large for a double as")])
+def test_a_value_that_is_no_scenario_value_names_its_key(value, says):
+    with pytest.raises(rotpend.ScenarioError, match=f"^model.g: {says} a scenario value"):
+        rotpend.Scenario(**{"model.g": value})
+
+
+def test_a_nan_in_a_matrix_is_named_as_the_cli_names_it():
+    values = {"model.damping.kind": "matrix", "model.damping.matrix": [[float("nan"), 0.0], [0.0, 0.0]]}
+    with pytest.raises(rotpend.ScenarioError, match="model.damping.matrix.*must be a finite number"):
+        rotpend.Scenario(**values)
+
+
 def test_a_failed_integration_says_t_and_h():
     sc = rotpend.Scenario.preset(5).with_({"simulate.max_steps": 10})
     with pytest.raises(rotpend.IntegrationError, match=r"step budget of 10 steps exhausted at t = "):

@@ -63,6 +63,36 @@ def test_pandas_frame_and_repr(tmp_path):
     assert "<table>" in page and "data:image/gif;base64," in page and "energy balance" in page
 
 
+@pytest.mark.parametrize("name, drive, start", [("spin-up", "ramp", 0.0), ("motor", "free", 0.0),
+                                                 ("free-pole", "free", 2 * np.pi)])
+def test_a_run_whose_pole_rate_varies_displays_in_a_notebook(name, drive, start):
+    run = rotpend.simulate(rotpend.Scenario.preset(name), t_end=1)
+    rows = dict(run._summary_rows())
+    assert f"pole ({drive})" in rows and "Ω" not in rows and "max |h − h(0)|" not in rows, rows
+    assert rows[f"pole ({drive})"].startswith(f"Ω {start:.4f} → "), rows
+    page = run._repr_html_()
+    assert "data:image/gif;base64," in page and "energy balance" in page
+
+
+def test_an_output_path_that_cannot_be_written_raises_os_error(tmp_path):
+    run = rotpend.simulate(rotpend.Scenario.preset(3), t_end=0.5)
+    (tmp_path / "file").write_text("x")
+    with pytest.raises(OSError, match=f"^{tmp_path / 'file' / 'run'}: cannot create the output folder"):
+        run.save(tmp_path / "file" / "run", video="none")
+    with pytest.raises(OSError, match=f"^{tmp_path / 'file' / 'a.gif'}: "):
+        rotpend.animate(run, tmp_path / "file" / "a.gif", size=(64, 64))
+    # A folder of the user's own is refused, not replaced, and stays as it was.
+    (tmp_path / "mine").mkdir()
+    (tmp_path / "mine" / "notes.txt").write_text("keep")
+    with pytest.raises(OSError, match="holds files rotpend did not write \\(notes.txt\\)"):
+        run.save(tmp_path / "mine", video="none")
+    assert [p.name for p in (tmp_path / "mine").iterdir()] == ["notes.txt"]
+    # A folder rotpend wrote is replaced.
+    run.save(tmp_path / "run", video="none")
+    run.save(tmp_path / "run", video="none")
+    assert (tmp_path / "run" / "trajectory.csv").is_file()
+
+
 def test_animation_files(tmp_path):
     run = rotpend.simulate(rotpend.Scenario.preset(3), t_end=1)
     gif = rotpend.animate(run, tmp_path / "a.gif", size=(160, 120), fps=10)
@@ -73,3 +103,9 @@ def test_animation_files(tmp_path):
         rotpend.animate(run, tmp_path / "a.png")
     with pytest.raises(rotpend.ScenarioError, match="view"):
         rotpend.animate(run, tmp_path / "b.gif", view="side")
+    for size in [(-640, 640), (640,), "640x640"]:
+        with pytest.raises(rotpend.ScenarioError, match="^size: "):
+            rotpend.animate(run, tmp_path / "c.gif", size=size)
+    with pytest.raises(rotpend.ScenarioError, match="would give .* frames"):
+        rotpend.animate(run, tmp_path / "d.gif", speed=1e-9)
+    assert [p.name for p in tmp_path.iterdir()] == ["a.gif"], "nothing written by the refused calls"

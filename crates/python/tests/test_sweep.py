@@ -64,6 +64,15 @@ def test_shards_merge_into_the_whole_and_threads_do_not_matter():
         rotpend.merge([parts[1], other, parts[2]])
 
 
+def test_grid_refuses_what_the_cli_refuses():
+    assert list(rotpend.grid(0, 1, 1)) == [0.0] and list(rotpend.grid(0, 1, 3)) == [0.0, 0.5, 1.0]
+    for n in [0, -1, 2.5, True]:
+        with pytest.raises(rotpend.ScenarioError, match="grid: N must be a whole number"):
+            rotpend.grid(0, 1, n)
+    with pytest.raises(rotpend.ScenarioError, match="grid: the ends must be finite"):
+        rotpend.grid(0, float("nan"), 3)
+
+
 def test_bad_sweeps_say_why():
     sc = rotpend.Scenario.preset(3)
     with pytest.raises(rotpend.ScenarioError, match="did you mean"):
@@ -76,6 +85,20 @@ def test_bad_sweeps_say_why():
         rotpend.sweep(sc, grid={"model.link1.m": [-1, 1]}, metric="lyapunov")
     with pytest.raises(rotpend.ScenarioError, match="shard"):
         rotpend.sweep(sc, grid={"model.pole_rate": [1, 2]}, metric="lyapunov", shard=(3, 2))
+    for bad in [{"threads": -1}, {"threads": 0}, {"shard": (-1, 2)}]:
+        name = next(iter(bad))
+        with pytest.raises(rotpend.ScenarioError, match=f"^{name}: must be a whole number ≥ 1"):
+            rotpend.sweep(sc, grid={"model.pole_rate": [1, 2]}, metric="lyapunov", **bad)
+    # The metrics that need a smooth flow refuse dry friction, in the scenario or on an axis, as
+    # `rotpend sweep` does (before any point runs); jacobi-drift refuses a varying drive.
+    dry = rotpend.Scenario.preset("dry-friction")
+    for metric in ["lyapunov", "flip-time", "jacobi-drift"]:
+        with pytest.raises(rotpend.ScenarioError, match=f"^metric={metric}: not available with dry friction"):
+            rotpend.sweep(dry, grid={"initial.theta1": [0.0, 0.5]}, metric=metric, t_end=1)
+        with pytest.raises(rotpend.ScenarioError, match="not available with dry friction"):
+            rotpend.sweep(sc, grid={"model.dry_friction.hinge1": [0.0, 0.5]}, metric=metric, t_end=1)
+    with pytest.raises(rotpend.ScenarioError, match="^metric=jacobi-drift: the Jacobi integral is only conserved"):
+        rotpend.sweep(rotpend.Scenario.preset("spin-up"), grid={"initial.theta1": [0.0, 0.5]}, metric="jacobi-drift")
 
 
 @pytest.mark.filterwarnings("ignore:report-04 integrates with dop853:UserWarning")  # the preset's own method, on purpose

@@ -127,16 +127,26 @@ class Trajectory:
         else:
             f = s["final"]
             ends = f"moving: θ = ({f['theta1']:.3f}, {f['theta2']:.3f}) rad"
+        if s["drive"] == "constant":
+            pole = ("Ω", f"{s['initial']['pole_rate']:.4f} rad/s")
+        else:
+            # A profile or a free pole: no single Ω (and no Jacobi integral); say what it did.
+            pole = (
+                f"pole ({s['drive']})",
+                f"Ω {s['initial']['pole_rate']:.4f} → {s['final']['pole_rate']:.4f} rad/s, "
+                f"motor work {s['final']['motor_work']:+.4f} J",
+            )
         rows = [
             ("scenario", self.scenario.name),
-            ("Ω", f"{self.scenario.get('model.pole_rate'):.4f} rad/s"),
+            pole,
             ("integrator", f"{integ['method']} ({settings})"),
             ("steps", f"{s['statistics']['steps']} ({s['statistics']['rejected_steps']} rejected)"),
             ("samples", str(s["statistics"]["samples"])),
             ("ends", ends),
-            ("max |h − h(0)|", f"{s['max_jacobi_drift']:.3e} J"),
-            ("energy balance", f"{s['energy_balance_residual']:.3e} J"),
         ]
+        if s["max_jacobi_drift"] is not None:
+            rows.append(("max |h − h(0)|", f"{s['max_jacobi_drift']:.3e} J"))
+        rows.append(("energy balance", f"{s['energy_balance_residual']:.3e} J"))
         rows += [("warning", w) for w in s.get("warnings", [])]
         return rows
 
@@ -188,8 +198,19 @@ def animate(
     pole); ``size`` in px; ``fps`` frames per second of playback; ``speed`` simulated seconds per
     second; ``trail`` the tip's trail, simulated seconds. Returns the path."""
     scenario = run.scenario if isinstance(run, Trajectory) else run
-    out = _rotpend.animate(scenario, os.fspath(path), view, tuple(size), float(fps), float(speed), float(trail))
+    out = _rotpend.animate(scenario, os.fspath(path), view, _size(size), float(fps), float(speed), float(trail))
     return str(out)
+
+
+def _size(size: Any) -> Tuple[int, int]:
+    """A frame size as two whole numbers of pixels (the range is checked in Rust)."""
+    try:
+        w, h = size
+    except (TypeError, ValueError):
+        raise ScenarioError(f"size: give (width, height) in px (got {size!r})") from None
+    if any(isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < 0 for v in (w, h)):
+        raise ScenarioError(f"size: out of range (got {size!r}; 16 to 4096 px each)")
+    return int(w), int(h)
 
 
 def equilibria(scenario: Scenario) -> list:
@@ -204,7 +225,7 @@ def bifurcation(scenario: Scenario, pole_rate: Tuple[float, float] = (0.0, 12.0)
     ``branches`` (dicts of arrays ``pole_rate``, ``theta1``, ``theta2`` and a list ``kind``) and
     ``critical`` (the critical spins: ``pole_rate``, ``theta1``, ``theta2``, ``kind_below``,
     ``kind_above``)."""
-    return _rotpend.bifurcation(scenario, (float(pole_rate[0]), float(pole_rate[1])), int(steps))
+    return _rotpend.bifurcation(scenario, (float(pole_rate[0]), float(pole_rate[1])), _count("steps", steps))
 
 
 def lyapunov(scenario: Scenario, t_end: float = 1000.0, every: float = 0.5) -> dict:
@@ -215,10 +236,21 @@ def lyapunov(scenario: Scenario, t_end: float = 1000.0, every: float = 0.5) -> d
     return _rotpend.lyapunov(scenario, float(t_end), float(every))
 
 
+def _count(name: str, n: Any) -> int:
+    """``n`` as a whole number ≥ 1, or a :class:`ScenarioError` naming the argument."""
+    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
+        raise ScenarioError(f"{name}: must be a whole number ≥ 1 (got {n!r})")
+    return int(n)
+
+
 def grid(start: float, stop: float, n: int) -> np.ndarray:
     """``n`` values from ``start`` to ``stop``, ends included, computed exactly as
     ``rotpend sweep --grid KEY=START:STOP:N`` computes them (``np.linspace`` can differ in the
-    last bit)."""
+    last bit). Like ``--grid``, ``n`` must be a whole number ≥ 1 and the ends finite."""
+    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
+        raise ScenarioError(f"grid: N must be a whole number ≥ 1 (got {n!r})")
+    if not (np.isfinite(start) and np.isfinite(stop)):
+        raise ScenarioError(f"grid: the ends must be finite numbers (got {start!r}, {stop!r})")
     if n == 1:
         return np.array([float(start)])
     return np.array([start + (stop - start) * i / (n - 1) for i in range(n)], dtype=float)
@@ -251,6 +283,9 @@ def sweep(
     :class:`SweepPart` is returned: run the n parts anywhere (Dask, Slurm) and join them with
     :func:`merge`."""
     arrays = {key: [float(v) for v in np.asarray(values, dtype=float).ravel()] for key, values in grid.items()}
+    threads = None if threads is None else _count("threads", threads)
+    if shard is not None:
+        shard = (_count("shard", shard[0]), _count("shard", shard[1]))
     part = _rotpend.sweep(scenario, arrays, metric, t_end, threads, shard)
     if shard is not None:
         return part

@@ -13,7 +13,7 @@ class ScenarioError(ValueError):
     """A scenario, key or argument that rotpend refuses (the CLI's one-line message)."""
 
 class IntegrationError(RuntimeError):
-    """An integration that could not proceed (says t and h)."""
+    """An integration that could not proceed (says where: t, and h where a step failed)."""
 
 _Value = Union[int, float, str, Sequence[Sequence[float]]]
 
