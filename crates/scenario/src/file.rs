@@ -388,6 +388,18 @@ pub enum DampingKind {
 }
 
 impl DampingKind {
+    /// Every kind, by name.
+    pub const ALL: [DampingKind; 3] = [DampingKind::Absolute, DampingKind::Joint, DampingKind::Matrix];
+
+    /// The keys of `[model.damping]` this kind uses (besides `kind`).
+    pub fn keys(self) -> &'static [&'static str] {
+        match self {
+            DampingKind::Absolute => &["c1", "c2", "c12"],
+            DampingKind::Joint => &["c1", "c2"],
+            DampingKind::Matrix => &["matrix"],
+        }
+    }
+
     /// The name in files and on the command line.
     pub fn name(self) -> &'static str {
         match self {

@@ -174,12 +174,16 @@ pub fn displace_shorthand(file: &mut ScenarioFile, path: &str) {
     }
 }
 
-/// Setting `model.pole.kind` (or `model.pole.torque.kind`) by `--set` to `kind` drops the keys of
-/// that table the new kind does not use, so that a file's ramp can become a free pole from the
-/// command line.
+/// Setting `model.pole.kind`, `model.pole.torque.kind` or `model.damping.kind` by `--set` to
+/// `kind` drops the keys of that table the new kind does not use, so that a file's ramp can
+/// become a free pole, or its damping another form, from the command line.
 pub fn prune_for_kind(table: &mut toml::Table, path: &str, kind: &str) {
-    use crate::file::{PoleKind, TorqueKind};
+    use crate::file::{DampingKind, PoleKind, TorqueKind};
     let (section, used): (&[&str], &[&str]) = match path {
+        "model.damping.kind" => match DampingKind::ALL.iter().find(|k| k.name() == kind) {
+            Some(k) => (&["model", "damping"], k.keys()),
+            None => return,
+        },
         "model.pole.kind" => match PoleKind::ALL.iter().find(|k| k.name() == kind) {
             Some(k) => (&["model", "pole"], k.keys()),
             None => return,

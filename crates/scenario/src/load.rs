@@ -102,7 +102,8 @@ fn toml_problem(text: &str, e: &toml::de::Error) -> Problem {
 /// Sets `key` (a dotted path to a known value) to `raw`, read as a TOML value when it is one
 /// (`0.5`, `true`, `[[1, 0], [0, 1]]`) and as a string otherwise (`2*pi`, `joint`). Setting a
 /// key of `[model.pole]` drops a `model.pole_rate` shorthand, and the other way round; setting
-/// `model.pole.kind` (or `model.pole.torque.kind`) drops the keys the new kind does not use.
+/// `model.pole.kind`, `model.pole.torque.kind` or `model.damping.kind` drops the keys the new
+/// kind does not use.
 pub fn apply_override(table: &mut toml::Table, key: &str, raw: &str) -> Result<(), KeyError> {
     keys::find(key)?;
     keys::displace_shorthand_in(table, key);

@@ -80,7 +80,7 @@ theta2_dot = 0.0         # rad/s
 [simulate]
 t_end = 20.0             # s
 dt_out = 0.01            # s
-integrator = "dop853"    # "rk4" | "dopri5" | "dop853"
+integrator = "dop853"    # "rk4" | "dopri5" | "dop853" | "vern7" | "vern9" | "auto"
 rtol = 1e-10
 atol = 1e-10
 "#,

@@ -46,6 +46,32 @@ fn overrides_take_expressions_and_create_tables() {
     assert!(err.contains("did you mean `model.pole_rate`"), "{err}");
 }
 
+/// A preset's damping can take another form from the command line: setting the kind drops the
+/// keys the new form does not use (as the pole's kind does), in either form's direction.
+#[test]
+fn setting_the_damping_kind_drops_the_keys_it_does_not_use() {
+    let p = Source::Preset(Preset::get(4).unwrap());
+    let set = |pairs: &[(&str, &str)]| {
+        load(&p, &pairs.iter().map(|(k, v)| (k.to_string(), v.to_string())).collect::<Vec<_>>())
+    };
+    let joint = set(&[("model.damping.kind", "joint")]).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(joint.params.damping, Damping::Joint { c1: 2.0, c2: 2.0 });
+    let matrix = set(&[("model.damping.kind", "matrix"), ("model.damping.matrix", "[[1, 0], [0, 2]]")])
+        .unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(matrix.params.damping, Damping::Matrix([[1.0, 0.0], [0.0, 2.0]]));
+    let back = set(&[
+        ("model.damping.kind", "matrix"),
+        ("model.damping.matrix", "[[1, 0], [0, 2]]"),
+        ("model.damping.kind", "absolute"),
+        ("model.damping.c2", "0.5"),
+    ])
+    .unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(back.params.damping, Damping::Absolute { c1: 0.0, c2: 0.5, c12: 0.0 });
+    // Setting a key the kind does not use after it is still an error.
+    let err = set(&[("model.damping.kind", "joint"), ("model.damping.c12", "1")]).unwrap_err().to_string();
+    assert!(err.contains("model.damping.c12: not used by kind = \"joint\""), "{err}");
+}
+
 /// Every dotted path of the values in a TOML table.
 fn value_paths(table: &toml::Table, prefix: &str, out: &mut Vec<String>) {
     for (k, v) in table {

@@ -353,10 +353,19 @@ fn draw<DB: DrawingBackend>(
                 }
             };
             if !s.label.is_empty() {
-                let c = s.color;
-                anno.label(s.label.as_str()).legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 24, y)], ShapeStyle::from(&c).stroke_width(3))
-                });
+                let line = ShapeStyle::from(&s.color).stroke_width(3);
+                let anno = anno.label(s.label.as_str());
+                // The swatch drawn as the series is: dashed for a dashed line.
+                match s.style {
+                    Style::Dashed => anno.legend(move |(x, y)| {
+                        EmptyElement::at((x, y))
+                            + PathElement::new(vec![(0, 0), (8, 0)], line)
+                            + PathElement::new(vec![(14, 0), (22, 0)], line)
+                    }),
+                    Style::Line | Style::Points => {
+                        anno.legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], line))
+                    }
+                };
             }
         }
         if !panel.markers.is_empty() {
