@@ -294,6 +294,40 @@ fn range(panel: &Panel, pick: impl Fn(&(f64, f64)) -> f64) -> (f64, f64) {
     (lo - 0.05 * span, hi + 0.05 * span)
 }
 
+/// Where a panel's legend goes: the corner of the plot whose box (`box_w`, `box_h`: fractions of
+/// the plot's width and height) covers the fewest data points; if every corner covers some, the
+/// upper right with the y range raised so that the box sits above all the data. Returns the
+/// corner and the new top of the y range.
+fn legend_place(
+    panel: &Panel,
+    (x0, x1): (f64, f64),
+    (y0, y1): (f64, f64),
+    (box_w, box_h): (f64, f64),
+) -> (SeriesLabelPosition, f64) {
+    let (box_w, box_h) = (box_w.clamp(0.0, 0.9), box_h.clamp(0.0, 0.9));
+    // (right, upper) of each corner, the upper right first (the preferred one on a tie).
+    let corners = [(true, true), (false, true), (true, false), (false, false)];
+    let covered = |(right, upper): (bool, bool)| {
+        let points = panel.series.iter().flat_map(|s| s.points.iter()).chain(&panel.markers);
+        points
+            .filter(|(x, y)| {
+                let (u, v) = ((x - x0) / (x1 - x0), (y - y0) / (y1 - y0));
+                let in_x = if right { u >= 1.0 - box_w } else { u <= box_w };
+                let in_y = if upper { v >= 1.0 - box_h } else { v <= box_h };
+                in_x && in_y
+            })
+            .count()
+    };
+    let (best, count) = corners.iter().map(|&c| (c, covered(c))).min_by_key(|&(_, n)| n).unwrap_or(((true, true), 0));
+    let position = |(right, upper): (bool, bool)| match (right, upper) {
+        (true, true) => SeriesLabelPosition::UpperRight,
+        (false, true) => SeriesLabelPosition::UpperLeft,
+        (true, false) => SeriesLabelPosition::LowerRight,
+        (false, false) => SeriesLabelPosition::LowerLeft,
+    };
+    if count == 0 { (position(best), y1) } else { (SeriesLabelPosition::UpperRight, y0 + (y1 - y0) / (1.0 - box_h)) }
+}
+
 fn draw<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     title: &str,
@@ -307,6 +341,26 @@ fn draw<DB: DrawingBackend>(
             (0.0, panel.series.iter().filter_map(|s| s.points.last()).map(|p| p.0).fold(1e-9, f64::max))
         } else {
             range(panel, |p| p.0)
+        };
+        // The legend's box, as fractions of the plot (its rows of 16 px text, the swatch, the
+        // margins; the plot is the area less the label areas and margins below).
+        let labels: Vec<&str> = panel
+            .series
+            .iter()
+            .map(|s| s.label.as_str())
+            .chain(panel.spans.iter().map(|s| s.label.as_str()))
+            .filter(|l| !l.is_empty())
+            .collect();
+        let mut distinct = labels.clone();
+        distinct.dedup();
+        let (w, h) = area.dim_in_pixel();
+        let widest = distinct.iter().map(|l| l.chars().count()).max().unwrap_or(0) as f64;
+        let box_px = (widest * 9.0 + 60.0, distinct.len() as f64 * 22.0 + 16.0);
+        let plot_px = ((w as f64 - 96.0 - 48.0).max(1.0), (h as f64 - 45.0 - 24.0).max(1.0));
+        let (legend_at, y1) = if panel.legend && !distinct.is_empty() {
+            legend_place(panel, (x0, x1), (y0, y1), (box_px.0 / plot_px.0, box_px.1 / plot_px.1))
+        } else {
+            (SeriesLabelPosition::UpperRight, y1)
         };
         let (x_ticks, y_ticks) = (TickFormat::for_range(x0, x1), TickFormat::for_range(y0, y1));
         let (x_desc, y_desc) = (
@@ -375,7 +429,7 @@ fn draw<DB: DrawingBackend>(
         if panel.legend && (panel.series.iter().any(|s| !s.label.is_empty()) || !panel.spans.is_empty()) {
             chart
                 .configure_series_labels()
-                .position(SeriesLabelPosition::UpperRight)
+                .position(legend_at)
                 .background_style(WHITE.mix(0.85))
                 .border_style(RGBColor(180, 180, 180))
                 .label_font((FONT_FAMILY, 16))
@@ -383,4 +437,32 @@ fn draw<DB: DrawingBackend>(
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn panel(points: Vec<(f64, f64)>) -> Panel {
+        let series = vec![Series { label: "x".into(), color: BLACK, style: Style::Line, points }];
+        Panel { x_label: "t".into(), y_label: "y".into(), series, markers: vec![], spans: vec![], legend: true }
+    }
+
+    /// The legend takes a free corner, and where none is free the range is raised until the
+    /// upper right one is.
+    #[test]
+    fn the_legend_goes_where_it_covers_no_data() {
+        let box_size = (0.3, 0.3);
+        // A line rising to the upper right: the upper left is free.
+        let rising = panel((0..=100).map(|i| (i as f64, i as f64)).collect());
+        let (at, top) = legend_place(&rising, (0.0, 100.0), (0.0, 100.0), box_size);
+        assert!(matches!(at, SeriesLabelPosition::UpperLeft) && top == 100.0);
+        // An oscillation filling the whole width and height: no corner is free.
+        let busy = panel((0..=1000).map(|i| (i as f64 / 10.0, 50.0 + 50.0 * (i as f64 / 3.0).sin())).collect());
+        let (at, top) = legend_place(&busy, (0.0, 100.0), (0.0, 100.0), box_size);
+        assert!(matches!(at, SeriesLabelPosition::UpperRight));
+        // The box's share of the raised range lies above every point.
+        let box_bottom = top - box_size.1 * top;
+        assert!(busy.series[0].points.iter().all(|p| p.1 <= box_bottom + 1e-9), "top {top}, box from {box_bottom}");
+    }
 }
