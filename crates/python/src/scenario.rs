@@ -149,10 +149,12 @@ impl Scenario {
     #[staticmethod]
     fn from_toml(path_or_text: &str) -> PyResult<Self> {
         let path = Path::new(path_or_text);
-        let looks_like_a_path = !path_or_text.contains(['\n', '=', '[']);
+        // Blank text is an empty scenario file (every key at its default), as in the CLI.
+        let looks_like_a_path = !path_or_text.contains(['\n', '=', '[']) && !path_or_text.trim().is_empty();
         if looks_like_a_path && !path.is_file() {
+            let why = if path.is_dir() { "is a folder, not a file" } else { "no such file" };
             return Err(crate::errors::ScenarioError::new_err(format!(
-                "{}: cannot read the scenario file: no such file (give a path or TOML text)",
+                "{}: cannot read the scenario file: {why} (give a path or TOML text)",
                 rotpend_scenario::expr::quote(path_or_text)
             )));
         }

@@ -46,6 +46,10 @@ def test_scenarios_pickle_and_a_missing_file_says_so(tmp_path):
     assert back == sc and back.name == "report-04"
     with pytest.raises(rotpend.ScenarioError, match="no such file"):
         rotpend.Scenario.from_toml(str(tmp_path / "scenaro.toml"))
+    with pytest.raises(rotpend.ScenarioError, match="is a folder, not a file"):
+        rotpend.Scenario.from_toml(str(tmp_path))
+    # Blank text is an empty file, every key at its default (as `rotpend run empty.toml`).
+    assert rotpend.Scenario.from_toml("").to_dict() == rotpend.Scenario().to_dict()
 
 
 def test_keyword_and_nested_construction():

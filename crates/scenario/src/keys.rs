@@ -267,6 +267,15 @@ pub fn suggest(unknown: &str) -> Option<&'static str> {
 
 /// An unknown key, described with the nearest valid one.
 pub fn unknown_key(path: &str) -> KeyError {
+    if is_table(path) {
+        // A table, not a value: name a few of its keys.
+        let prefix = format!("{path}.");
+        let inside: Vec<&str> = KEYS.iter().filter_map(|k| k.path.strip_prefix(&prefix)).take(4).collect();
+        return KeyError::new(
+            path,
+            format!("is a table, not a value: set one of its keys ({path}.{}, …)", inside.join(&format!(", {path}."))),
+        );
+    }
     let path = &crate::expr::quote(path);
     match suggest(path) {
         Some(k) => KeyError::new(path, format!("unknown key; did you mean `{k}`?")),

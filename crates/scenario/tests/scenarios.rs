@@ -44,6 +44,9 @@ fn overrides_take_expressions_and_create_tables() {
     assert_eq!(s.params.link2.j, 0.5 / 12.0, "j follows the new mass");
     let err = load(&p, &[("model.pole_rat".into(), "1".into())]).unwrap_err().to_string();
     assert!(err.contains("did you mean `model.pole_rate`"), "{err}");
+    // A table is not a value: its keys are named (it once suggested the table itself).
+    let err = load(&p, &[("model.link1".into(), "3".into())]).unwrap_err().to_string();
+    assert!(err.contains("model.link1: is a table, not a value: set one of its keys (model.link1.m, "), "{err}");
 }
 
 /// A preset's damping can take another form from the command line: setting the kind drops the

@@ -44,7 +44,8 @@ pub fn out_dir(out: &OutArgs, scenario: &Scenario, command: &str) -> PathBuf {
 
 /// A number given on the command line, as an expression (`pi/3`, `1e3`), finite.
 pub fn number(flag: &str, text: &str) -> Result<f64> {
-    scenario::expr::evaluate(text).map_err(|e| anyhow!("{flag}: {e}"))
+    scenario::expr::evaluate(text)
+        .map_err(|e| anyhow!("{flag}: cannot read \"{}\": {e}", scenario::expr::quote(text.trim())))
 }
 
 /// A number that must be > 0.

@@ -48,7 +48,8 @@ impl Axis {
         if n == 0 {
             bail!("--grid {}: N must be at least 1", quote(text));
         }
-        Ok(Axis { key: key.to_string(), from: number("--grid", from)?, to: number("--grid", to)?, n })
+        let flag = format!("--grid {key}");
+        Ok(Axis { key: key.to_string(), from: number(&flag, from)?, to: number(&flag, to)?, n })
     }
 }
 
@@ -157,6 +158,10 @@ mod tests {
         assert!(err(Axis::parse("model.damping.kind=0:1:3")).contains("not a number"));
         assert!(err(Axis::parse("model.pole_rat=0:1:3")).contains("did you mean"));
         assert!(err(Axis::parse("model.pole_rate=0:1")).contains("KEY=FROM:TO:N"));
+        // A bad end names the key and the text read.
+        let bad_end = err(Axis::parse("initial.theta1=nan:1:3"));
+        assert!(bad_end.starts_with("--grid initial.theta1: cannot read \"nan\": "), "{bad_end}");
+        assert!(err(Axis::parse("model.link1=0:1:3")).contains("is a table, not a value"));
         assert!(parse_shard("3/2").is_err() && parse_shard("0/2").is_err() && parse_shard("x").is_err());
         assert_eq!(parse_shard("2/5").ok(), Some((2, 5)));
         // Regression (review): 2³² × 2³² points wrapped to 0 and passed the size check.
