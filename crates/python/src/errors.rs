@@ -30,13 +30,17 @@ pub fn failed(e: impl Into<anyhow::Error>) -> PyErr {
 }
 
 /// A failed run or write: an `OSError` naming the path where the output could not be written
-/// (`shown_as`, when given, instead of the staging path it was written through), else
-/// [`failed`].
+/// (`shown_as`, when given, instead of the staging path it was written through) or for any
+/// other I/O error on the way, else [`failed`].
 pub fn write_failed(e: anyhow::Error, shown_as: Option<&std::path::Path>) -> PyErr {
     match e.downcast_ref::<rotpend_app::output::staging::OutputError>() {
         Some(o) => {
             let path = shown_as.unwrap_or(&o.path);
             pyo3::exceptions::PyOSError::new_err(format!("{}: {}", path.display(), o.reason))
+        }
+        // A file inside the folder that could not be written (a full disk, say).
+        None if e.chain().any(|c| c.downcast_ref::<std::io::Error>().is_some()) => {
+            pyo3::exceptions::PyOSError::new_err(one_line(&e))
         }
         None => failed(e),
     }

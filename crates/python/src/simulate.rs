@@ -172,7 +172,7 @@ pub fn save(
     let opts = video_options(format, view, size, fps, speed, trail)?;
     let s = scenario.resolved.clone();
     if format != VideoFormat::None {
-        opts.check_length(s.spec.t_end).map_err(bad_input)?;
+        opts.check_length(s.spec.t_end).map_err(too_long)?;
     }
     let bar = indicatif::ProgressBar::hidden();
     let outcome = interruptible(py, |_| run_one(&s, &dir, true, &opts, &bar))?.map_err(|e| write_failed(e, None))?;
@@ -200,9 +200,19 @@ pub fn animate(
     };
     let opts = video_options(format, view, size, fps, speed, trail)?;
     let s = scenario.resolved.clone();
-    opts.check_length(s.spec.t_end).map_err(bad_input)?;
+    opts.check_length(s.spec.t_end).map_err(too_long)?;
     interruptible(py, |_| write_animation(&s, &path, file, &opts))?.map_err(|e| write_failed(e, Some(&path)))?;
     Ok(path)
+}
+
+/// `VideoOptions::check_length`'s refusal, with the arguments named as Python passes them.
+fn too_long(e: anyhow::Error) -> PyErr {
+    let text = format!("{e}")
+        .replace("raise --speed or lower --fps", "raise speed or lower fps")
+        .replace("--speed ", "speed=")
+        .replace("--fps ", "fps=")
+        .replace("--video none", "video=\"none\"");
+    bad_input(anyhow::anyhow!(text))
 }
 
 /// Renders into a staging folder beside `path`, then moves the one file into place.

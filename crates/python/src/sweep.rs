@@ -194,11 +194,17 @@ pub fn sweep(
         return Err(ScenarioError::new_err("threads: must be at least 1"));
     }
     for corner in [0, total as u64 - 1] {
-        let s = base.with_numbers(&point(&axes, corner)).map_err(|e| bad_input(anyhow::anyhow!("grid: {e}")))?;
-        // The CLI's refusal (dry friction, a varying drive), naming the argument.
-        metric
-            .check_applies(&s)
-            .map_err(|e| bad_input(anyhow::anyhow!("{}", e.to_string().replacen("--metric ", "metric=", 1))))?;
+        base.with_numbers(&point(&axes, corner)).map_err(|e| bad_input(anyhow::anyhow!("grid: {e}")))?;
+    }
+    // The CLI's refusal (dry friction, a varying drive), naming the argument, at every value of
+    // every axis (a Python axis need not be monotonic, so its ends do not bound it).
+    for (key, values) in &axes {
+        for &v in values {
+            let s = base.with_numbers(&[(*key, v)]).map_err(|e| bad_input(anyhow::anyhow!("grid: {e}")))?;
+            metric
+                .check_applies(&s)
+                .map_err(|e| bad_input(anyhow::anyhow!("{}", e.to_string().replacen("--metric ", "metric=", 1))))?;
+        }
     }
     // A sweep that would run on SIMD lanes but for its integrator (the report's presets name
     // dop853) says so, as `rotpend sweep` does: a `UserWarning` at the caller's line.

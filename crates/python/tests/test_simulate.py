@@ -106,6 +106,6 @@ def test_animation_files(tmp_path):
     for size in [(-640, 640), (640,), "640x640"]:
         with pytest.raises(rotpend.ScenarioError, match="^size: "):
             rotpend.animate(run, tmp_path / "c.gif", size=size)
-    with pytest.raises(rotpend.ScenarioError, match="would give .* frames"):
+    with pytest.raises(rotpend.ScenarioError, match="^speed=.*would give .* frames .* at fps=30.*raise speed or lower fps"):
         rotpend.animate(run, tmp_path / "d.gif", speed=1e-9)
     assert [p.name for p in tmp_path.iterdir()] == ["a.gif"], "nothing written by the refused calls"

@@ -97,6 +97,8 @@ def test_bad_sweeps_say_why():
             rotpend.sweep(dry, grid={"initial.theta1": [0.0, 0.5]}, metric=metric, t_end=1)
         with pytest.raises(rotpend.ScenarioError, match="not available with dry friction"):
             rotpend.sweep(sc, grid={"model.dry_friction.hinge1": [0.0, 0.5]}, metric=metric, t_end=1)
+        with pytest.raises(rotpend.ScenarioError, match="not available with dry friction"):
+            rotpend.sweep(sc, grid={"model.dry_friction.hinge1": [0.0, 0.5, 0.0]}, metric=metric, t_end=1)
     with pytest.raises(rotpend.ScenarioError, match="^metric=jacobi-drift: the Jacobi integral is only conserved"):
         rotpend.sweep(rotpend.Scenario.preset("spin-up"), grid={"initial.theta1": [0.0, 0.5]}, metric="jacobi-drift")
 

@@ -112,9 +112,10 @@ impl VideoOptions {
     /// [`MAX_POSES`] poses (frames and the trail's finer samples between them).
     pub fn check_length(&self, t_end: f64) -> Result<()> {
         let frames = t_end * self.fps / self.speed;
-        if !(frames < MAX_FRAMES as f64) {
+        if !(frames <= MAX_FRAMES as f64) {
+            let frames = if frames < 1e12 { format!("{}", frames.floor() + 1.0) } else { format!("{frames:.3e}") };
             bail!(
-                "--speed {}: would give {frames:.3e} frames over t_end = {t_end} s at --fps {}, more than {MAX_FRAMES}; raise --speed or lower --fps",
+                "--speed {}: would give {frames} frames over t_end = {t_end} s at --fps {}, more than {MAX_FRAMES}; raise --speed or lower --fps, or make no animation (--video none)",
                 self.speed,
                 self.fps
             );
@@ -587,7 +588,8 @@ mod tests {
     fn an_animation_beyond_the_limits_is_refused() {
         let with = |speed: f64| VideoOptions { speed, ..VideoOptions::default() };
         assert!(with(1.0).check_length(20.0).is_ok());
-        assert!(with(1.0).check_length(3000.0).is_ok(), "fifty minutes at 30 fps");
+        assert!(with(1.0).check_length(3600.0).is_ok(), "an hour at 30 fps");
+        assert!(with(1.0).check_length(3600.1).is_err());
         for speed in [1e-4, 1e-9, 1e-300, f64::MIN_POSITIVE] {
             let err = with(speed).check_length(1.0).expect_err("too many frames").to_string();
             assert!(err.starts_with(&format!("--speed {speed}: would give ")) && err.contains("frames"), "{err}");

@@ -10,7 +10,7 @@ use serde::Serialize;
 use super::common::{load, number, out_dir, print_json};
 use crate::cli::BifurcationArgs;
 use crate::output::plots::{self, CYCLE, Panel, Series, Style};
-use crate::output::staging::StagedDir;
+use crate::output::staging::{StagedDir, check_replaceable};
 
 /// One critical point as written to critical.json.
 #[derive(Debug, Serialize)]
@@ -131,8 +131,10 @@ pub fn bifurcation(args: &BifurcationArgs) -> Result<()> {
     let s = load(&args.scenario, &[])?;
     super::common::require_constant_rate(&s, "bifurcation")?;
     let (from, to) = range(args)?;
+    let dir = out_dir(&args.out, &s, "bifurcation");
+    check_replaceable(&dir)?;
     let bif = continue_branches(&s.params, from, to, args.steps).map_err(|e| anyhow!("model.{e}"))?;
-    let staged = StagedDir::create(&out_dir(&args.out, &s, "bifurcation"))?;
+    let staged = StagedDir::create(&dir)?;
     std::fs::write(staged.file("branches.csv"), branches_csv(&bif)).context("cannot write branches.csv")?;
     let critical: Vec<CriticalRow> = bif
         .critical

@@ -12,7 +12,7 @@ use serde::Serialize;
 use super::common::{load, out_dir, positive, print_json};
 use crate::cli::LyapunovArgs;
 use crate::output::plots::{self, CYCLE, Panel, Series, Style};
-use crate::output::staging::StagedDir;
+use crate::output::staging::{StagedDir, check_replaceable};
 
 /// The spectrum as `--json` prints it.
 #[derive(Debug, Serialize)]
@@ -89,6 +89,8 @@ pub fn lyapunov(args: &LyapunovArgs) -> Result<()> {
     let s = load(&args.scenario, &[])?;
     let t_end = positive("--t-end", &args.t_end)?;
     let every = positive("--every", &args.every)?;
+    let dir = out_dir(&args.out, &s, "lyapunov");
+    check_replaceable(&dir)?;
     let bar =
         super::common::progress_bar((t_end / every).ceil() as u64, "intervals", args.out.quiet || args.scenario.json);
     let (out, result) = compute(&s, t_end, every, || {
@@ -97,7 +99,6 @@ pub fn lyapunov(args: &LyapunovArgs) -> Result<()> {
     })?;
     bar.finish_and_clear();
     let (sum, mean_minus_trace) = (out.sum, out.mean_minus_trace);
-    let dir = out_dir(&args.out, &s, "lyapunov");
     let staged = StagedDir::create(&dir)?;
     let n = out.exponents.len();
     let mut csv = String::from("t");

@@ -11,7 +11,7 @@ use serde::Serialize;
 use super::common::{load, number, out_dir, positive, print_json};
 use crate::cli::PoincareArgs;
 use crate::output::plots::{self, CYCLE, Panel, Series, Style};
-use crate::output::staging::StagedDir;
+use crate::output::staging::{StagedDir, check_replaceable};
 
 #[derive(Debug, Serialize)]
 struct StartRow {
@@ -52,6 +52,8 @@ pub fn poincare(args: &PoincareArgs) -> Result<()> {
     if args.starts == 0 || args.starts > 1000 {
         bail!("--starts: must be between 1 and 1000 (got {})", args.starts);
     }
+    let dir = out_dir(&args.out, &s, "poincare");
+    check_replaceable(&dir)?;
     let h0 = model.energies(&s.initial).jacobi;
     let starts = starts_with_jacobi(&model, section, h0, args.starts);
     if starts.is_empty() {
@@ -98,7 +100,6 @@ pub fn poincare(args: &PoincareArgs) -> Result<()> {
         bar.inc(1);
     }
     bar.finish_and_clear();
-    let dir = out_dir(&args.out, &s, "poincare");
     let staged = StagedDir::create(&dir)?;
     std::fs::write(staged.file("section.csv"), csv).context("cannot write section.csv")?;
     let (x, y) = match section.angle {

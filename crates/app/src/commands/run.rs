@@ -11,7 +11,7 @@ use rotpend_core::simulate::{RunError, simulate};
 
 use crate::cli::{RunArgs, VideoArg, VideoArgs, ViewArg};
 use crate::output::plots::{self, PlotData};
-use crate::output::staging::StagedDir;
+use crate::output::staging::{StagedDir, check_replaceable};
 use crate::output::summary::Summary;
 use crate::output::trajectory::TrajectoryWriter;
 use crate::report::{RunRecord, write_page};
@@ -104,10 +104,12 @@ fn run_all(args: &RunArgs, overrides: &[(String, String)], video: &VideoOptions)
     // Resolve every scenario first, so a bad override fails before anything is written.
     let scenarios =
         PRESETS.iter().map(|p| scenario::load(&Source::Preset(p), overrides)).collect::<Result<Vec<_>, _>>()?;
-    if video.format != VideoFormat::None {
-        for s in &scenarios {
+    for s in &scenarios {
+        if video.format != VideoFormat::None {
             video.check_length(s.spec.t_end)?;
         }
+        // Every run's folder before any runs: none is written if one is a folder of the user's.
+        check_replaceable(&root.join(&s.name))?;
     }
     let bar = super::common::progress_bar(scenarios.iter().map(|s| frames_of(s, video)).sum(), "frames", args.quiet);
     // The runs side by side, on every core (each writes its own folder, staged); the lines and

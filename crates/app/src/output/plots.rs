@@ -294,9 +294,13 @@ fn range(panel: &Panel, pick: impl Fn(&(f64, f64)) -> f64) -> (f64, f64) {
     (lo - 0.05 * span, hi + 0.05 * span)
 }
 
+/// The largest share of a panel's height the y range gives up to its legend.
+const MAX_LEGEND_RAISE: f64 = 0.4;
+
 /// Where a panel's legend goes: the corner of the plot whose box (`box_w`, `box_h`: fractions of
 /// the plot's width and height) covers the fewest data points; if every corner covers some, the
-/// upper right with the y range raised so that the box sits above all the data. Returns the
+/// upper right with the y range raised so that the box sits above all the data (by at most
+/// [`MAX_LEGEND_RAISE`] of the panel). Returns the
 /// corner and the new top of the y range.
 fn legend_place(
     panel: &Panel,
@@ -325,7 +329,10 @@ fn legend_place(
         (true, false) => SeriesLabelPosition::LowerRight,
         (false, false) => SeriesLabelPosition::LowerLeft,
     };
-    if count == 0 { (position(best), y1) } else { (SeriesLabelPosition::UpperRight, y0 + (y1 - y0) / (1.0 - box_h)) }
+    // Raised by at most MAX_LEGEND_RAISE of the panel: beyond that, a tall legend overlaps the
+    // data rather than squash it.
+    let raise = box_h.min(MAX_LEGEND_RAISE);
+    if count == 0 { (position(best), y1) } else { (SeriesLabelPosition::UpperRight, y0 + (y1 - y0) / (1.0 - raise)) }
 }
 
 fn draw<DB: DrawingBackend>(
@@ -464,5 +471,8 @@ mod tests {
         // The box's share of the raised range lies above every point.
         let box_bottom = top - box_size.1 * top;
         assert!(busy.series[0].points.iter().all(|p| p.1 <= box_bottom + 1e-9), "top {top}, box from {box_bottom}");
+        // A tall legend raises the range by at most MAX_LEGEND_RAISE of the panel.
+        let (_, top) = legend_place(&busy, (0.0, 100.0), (0.0, 100.0), (0.3, 0.8));
+        assert!((top - 100.0 / (1.0 - MAX_LEGEND_RAISE)).abs() < 1e-9, "top {top}");
     }
 }

@@ -8,9 +8,10 @@
 //! sharing the folder (Slurm array jobs on a network file system) are never touched.
 //!
 //! A folder already at the target is replaced only if rotpend wrote it (it holds the marker file
-//! [`MARKER`], or, from versions before the marker, nothing but the files rotpend writes) or it
-//! is empty: `--out` pointed at a folder of the user's own is refused, before any work is done
-//! and again at the commit, rather than wiped.
+//! [`MARKER`], or, from versions before the marker, nothing but the files rotpend writes, one of
+//! them a file only rotpend writes such as `summary.json`) or it is empty: `--out` pointed at a
+//! folder of the user's own is refused rather than wiped. Each command checks
+//! ([`check_replaceable`]) before its work, and the commit checks again.
 
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
@@ -55,7 +56,8 @@ fn output_error(path: &Path, reason: impl Into<String>) -> anyhow::Error {
 /// The hidden file every committed output folder holds, so that a later run may replace it.
 pub const MARKER: &str = ".rotpend-output";
 
-/// The files the versions before [`MARKER`] wrote: a folder holding only these is theirs.
+/// The files the versions before [`MARKER`] wrote: a folder holding only these, one of them a
+/// [`LEGACY_SIGNATURES`], is theirs.
 const LEGACY_OUTPUTS: &[&str] = &[
     "trajectory.csv",
     "summary.json",
@@ -81,6 +83,10 @@ const LEGACY_OUTPUTS: &[&str] = &[
     "lyapunov.svg",
 ];
 
+/// The files only rotpend writes (a user may well keep a `scenario.toml` or a plot of that name,
+/// not these): an older version's folder holds one.
+const LEGACY_SIGNATURES: &[&str] = &["summary.json", "sweep.json", "branches.csv", "section.csv", "lyapunov.csv"];
+
 /// `Ok` if a run may put its output at `target`: nothing is there, or an empty folder, or a
 /// folder rotpend wrote (see the module's documentation).
 pub fn check_replaceable(target: &Path) -> Result<()> {
@@ -95,17 +101,19 @@ pub fn check_replaceable(target: &Path) -> Result<()> {
     }
     let unreadable = |e: std::io::Error| output_error(target, format!("cannot read the folder: {e}"));
     let entries = std::fs::read_dir(target).map_err(unreadable)?;
-    let mut foreign = Vec::new();
+    let (mut foreign, mut ours) = (Vec::new(), Vec::new());
     for entry in entries {
         let entry = entry.map_err(unreadable)?;
         let name = entry.file_name().to_string_lossy().into_owned();
         let is_file = entry.file_type().map(|t| t.is_file()).unwrap_or(false);
-        if !(is_file && LEGACY_OUTPUTS.contains(&name.as_str())) {
-            foreign.push(name);
-        }
+        if is_file && LEGACY_OUTPUTS.contains(&name.as_str()) { ours.push(name) } else { foreign.push(name) }
+    }
+    if foreign.is_empty() && (ours.is_empty() || ours.iter().any(|n| LEGACY_SIGNATURES.contains(&n.as_str()))) {
+        return Ok(());
     }
     if foreign.is_empty() {
-        return Ok(());
+        // Only names rotpend uses, but none that only rotpend writes: the user's own files.
+        foreign = ours;
     }
     foreign.sort();
     let more = if foreign.len() > 3 { format!(" and {} more", foreign.len() - 3) } else { String::new() };
@@ -353,9 +361,15 @@ mod tests {
         assert!(!previous.join("notes.txt").exists());
         let legacy = dir.join("legacy");
         write(&legacy.join("trajectory.csv"), "t\n");
-        write(&legacy.join("animation.gif"), "GIF");
+        write(&legacy.join("summary.json"), "{}");
         commit_into(&legacy).unwrap_or_else(|e| panic!("{e}"));
-        assert!(legacy.join("summary.json").is_file() && !legacy.join("trajectory.csv").exists());
+        assert!(legacy.join(MARKER).is_file() && !legacy.join("trajectory.csv").exists());
+        // A file of the user's with a name rotpend uses, and none that only rotpend writes: kept.
+        let project = dir.join("project");
+        write(&project.join("scenario.toml"), "# my notes\n");
+        let err = commit_into(&project).expect_err("the user's scenario file is not replaced").to_string();
+        assert!(err.contains("holds files rotpend did not write (scenario.toml)"), "{err}");
+        assert_eq!(std::fs::read_to_string(project.join("scenario.toml")).ok().as_deref(), Some("# my notes\n"));
         let empty = dir.join("empty");
         std::fs::create_dir_all(&empty).unwrap_or_else(|e| panic!("{e}"));
         commit_into(&empty).unwrap_or_else(|e| panic!("{e}"));

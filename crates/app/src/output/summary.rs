@@ -320,7 +320,7 @@ pub fn accuracy_warning(scenario: &Scenario, report: &RunReport) -> Option<Strin
         Method::Rk4 { dt } => (relative > RK4_RESIDUAL_WARN).then(|| {
             format!("{residual}: the RK4 step is too coarse; make simulate.dt smaller than {dt} s (--dt)")
         }),
-        _ if solver.rtol <= 100.0 * rotpend_core::ode::MIN_RTOL => (relative > RESIDUAL_WARN_FACTOR * solver.rtol).then(|| {
+        _ if solver.rtol <= rotpend_core::ode::MIN_RTOL => (relative > RESIDUAL_WARN_FACTOR * solver.rtol).then(|| {
             format!(
                 "{residual}, {:.0}× the tolerance, which cannot be tightened further (simulate.rtol = {:e}, the floor is {:e}): round-off sets this residual",
                 relative / solver.rtol,
@@ -334,8 +334,8 @@ pub fn accuracy_warning(scenario: &Scenario, report: &RunReport) -> Option<Strin
                 relative / solver.rtol,
                 solver.rtol,
                 solver.atol,
-                (solver.rtol * 1e-2).max(1e-15),
-                (solver.atol * 1e-2).max(1e-15)
+                (solver.rtol * 1e-2).max(rotpend_core::ode::MIN_RTOL),
+                solver.atol * 1e-2
             )
         }),
     }

@@ -18,6 +18,7 @@ use rotpend_scenario::Scenario;
 
 use super::common::{load, out_dir, parse_set, positive};
 use crate::cli::SweepArgs;
+use crate::output::staging::check_replaceable;
 use grid::{Axis, Grid, parse_shard};
 pub use merge::merge;
 use metric::Metric;
@@ -108,6 +109,9 @@ pub fn sweep(args: &SweepArgs) -> Result<()> {
         bail!("--threads: must be at least 1");
     }
     let indices: Vec<u64> = (0..total).filter(|i| shard.is_none_or(|(k, n)| (*i as usize) % n == k - 1)).collect();
+    let suffix = shard.map_or(String::new(), |(k, n)| format!("-shard-{k}-of-{n}"));
+    let dir = out_dir(&args.out, &base, &format!("sweep{suffix}"));
+    check_replaceable(&dir)?;
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(args.threads.unwrap_or(0))
         .build()
@@ -132,8 +136,7 @@ pub fn sweep(args: &SweepArgs) -> Result<()> {
         points_total: total,
         points_written: rows.len() as u64,
     };
-    let suffix = shard.map_or(String::new(), |(k, n)| format!("-shard-{k}-of-{n}"));
-    let out = write_sweep(&out_dir(&args.out, &base, &format!("sweep{suffix}")), &meta, &rows)?;
+    let out = write_sweep(&dir, &meta, &rows)?;
     if args.scenario.json {
         return super::common::print_json(&meta);
     }
