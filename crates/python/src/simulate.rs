@@ -171,9 +171,7 @@ pub fn save(
     };
     let opts = video_options(format, view, size, fps, speed, trail)?;
     let s = scenario.resolved.clone();
-    if format != VideoFormat::None {
-        opts.check_length(s.spec.t_end).map_err(too_long)?;
-    }
+    opts.check_length(s.spec.t_end).map_err(too_long)?;
     let bar = indicatif::ProgressBar::hidden();
     let outcome = interruptible(py, |_| run_one(&s, &dir, true, &opts, &bar))?.map_err(|e| write_failed(e, None))?;
     Ok(outcome.dir)

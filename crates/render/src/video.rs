@@ -109,8 +109,12 @@ impl VideoOptions {
     }
 
     /// Checks that an animation of a run of `t_end` s stays within [`MAX_FRAMES`] frames and
-    /// [`MAX_POSES`] poses (frames and the trail's finer samples between them).
+    /// [`MAX_POSES`] poses (frames and the trail's finer samples between them); with
+    /// [`VideoFormat::None`] there is none, and nothing to check.
     pub fn check_length(&self, t_end: f64) -> Result<()> {
+        if self.format == VideoFormat::None {
+            return Ok(());
+        }
         let frames = t_end * self.fps / self.speed;
         if !(frames <= MAX_FRAMES as f64) {
             let frames = if frames < 1e12 { format!("{}", frames.floor() + 1.0) } else { format!("{frames:.3e}") };

@@ -86,9 +86,7 @@ pub fn run(args: &RunArgs) -> Result<()> {
         _ => bail!("run: give a scenario FILE, --preset N or --all (see `rotpend run --help`)"),
     };
     let scenario = scenario::load(&source, &overrides)?;
-    if video.format != VideoFormat::None {
-        video.check_length(scenario.spec.t_end)?;
-    }
+    video.check_length(scenario.spec.t_end)?;
     let dir = args.out.clone().unwrap_or_else(|| Path::new("out").join(&scenario.name));
     let bar = super::common::progress_bar(frames_of(&scenario, &video), "frames", args.quiet);
     let outcome = run_one(&scenario, &dir, args.quiet, &video, &bar)?;
@@ -105,9 +103,7 @@ fn run_all(args: &RunArgs, overrides: &[(String, String)], video: &VideoOptions)
     let scenarios =
         PRESETS.iter().map(|p| scenario::load(&Source::Preset(p), overrides)).collect::<Result<Vec<_>, _>>()?;
     for s in &scenarios {
-        if video.format != VideoFormat::None {
-            video.check_length(s.spec.t_end)?;
-        }
+        video.check_length(s.spec.t_end)?;
         // Every run's folder before any runs: none is written if one is a folder of the user's.
         check_replaceable(&root.join(&s.name))?;
     }

@@ -351,15 +351,12 @@ fn draw<DB: DrawingBackend>(
         };
         // The legend's box, as fractions of the plot (its rows of 16 px text, the swatch, the
         // margins; the plot is the area less the label areas and margins below).
-        let labels: Vec<&str> = panel
-            .series
-            .iter()
-            .map(|s| s.label.as_str())
-            .chain(panel.spans.iter().map(|s| s.label.as_str()))
-            .filter(|l| !l.is_empty())
-            .collect();
-        let mut distinct = labels.clone();
-        distinct.dedup();
+        let mut distinct: Vec<&str> = Vec::new();
+        for label in panel.series.iter().map(|s| s.label.as_str()).chain(panel.spans.iter().map(|s| s.label.as_str())) {
+            if !label.is_empty() && !distinct.contains(&label) {
+                distinct.push(label);
+            }
+        }
         let (w, h) = area.dim_in_pixel();
         let widest = distinct.iter().map(|l| l.chars().count()).max().unwrap_or(0) as f64;
         let box_px = (widest * 9.0 + 60.0, distinct.len() as f64 * 22.0 + 16.0);
