@@ -139,7 +139,16 @@ impl Scenario {
     /// named example rig (`"spin-up"`, `"motor"`, `"free-pole"`, `"hub-offset"`).
     #[staticmethod]
     fn preset(which: &Bound<'_, PyAny>) -> PyResult<Self> {
-        let name = if let Ok(n) = which.extract::<i64>() { n.to_string() } else { which.extract::<String>()? };
+        let name = match (which.extract::<i64>(), which.extract::<String>()) {
+            (Ok(n), _) => n.to_string(),
+            (_, Ok(name)) => name,
+            _ => {
+                let kind = which.get_type().name().map_or_else(|_| "?".to_string(), |n| n.to_string());
+                return Err(pyo3::exceptions::PyTypeError::new_err(format!(
+                    "preset: expected a number 1…10 or a name such as \"report-03\" or \"spin-up\", not {kind}"
+                )));
+            }
+        };
         let source = Source::preset(&name)
             .map_err(|e| crate::errors::ScenarioError::new_err(e.replacen("--preset: ", "preset: ", 1)))?;
         Self::load(Origin::Preset(source), Vec::new())

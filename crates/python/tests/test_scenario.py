@@ -17,6 +17,14 @@ def test_presets_by_number_and_name():
     assert rotpend.Scenario.preset(9).get("model.pole_rate") == 2 * math.pi
     with pytest.raises(rotpend.ScenarioError, match="numbered 1 to 10"):
         rotpend.Scenario.preset(11)
+    for wrong in (3.0, None, [3]):
+        with pytest.raises(TypeError, match="preset: expected a number 1…10 or a name"):
+            rotpend.Scenario.preset(wrong)
+
+
+def test_a_choice_of_the_wrong_type_names_the_choices():
+    with pytest.raises(rotpend.ScenarioError, match='simulate.integrator: invalid type: integer `3`, expected one of "rk4"'):
+        rotpend.Scenario.preset(3).with_({"simulate.integrator": 3})
 
 
 @pytest.mark.parametrize("number", range(1, 11))

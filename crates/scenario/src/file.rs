@@ -4,6 +4,7 @@
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
 use super::expr;
+use super::names::{self, Named, deserialize_by_name};
 
 /// A number that may be written as a number or as a short expression (`"pi/3"`, `"60 deg"`).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -39,6 +40,46 @@ impl<'de> Deserialize<'de> for Num {
             }
         }
         d.deserialize_any(Visitor)
+    }
+}
+
+deserialize_by_name!(PoleKind, TorqueKind, DampingKind, IntegratorKind);
+
+impl Named for PoleKind {
+    const ALL: &'static [Self] = &PoleKind::ALL;
+    fn name(self) -> &'static str {
+        PoleKind::name(self)
+    }
+}
+
+impl Named for TorqueKind {
+    const ALL: &'static [Self] = &TorqueKind::ALL;
+    fn name(self) -> &'static str {
+        TorqueKind::name(self)
+    }
+}
+
+impl Named for DampingKind {
+    const ALL: &'static [Self] = &DampingKind::ALL;
+    fn name(self) -> &'static str {
+        DampingKind::name(self)
+    }
+}
+
+impl Named for IntegratorKind {
+    const ALL: &'static [Self] = &IntegratorKind::ALL;
+    fn name(self) -> &'static str {
+        IntegratorKind::name(self)
+    }
+}
+
+impl Named for rotpend_core::model::RampShape {
+    const ALL: &'static [Self] = &[Self::Linear, Self::Smooth];
+    fn name(self) -> &'static str {
+        match self {
+            Self::Linear => "linear",
+            Self::Smooth => "smooth",
+        }
     }
 }
 
@@ -118,7 +159,7 @@ pub struct LinkSection {
 }
 
 /// The pole's motion, as `model.pole.kind` names it.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum PoleKind {
     /// Ω = `rate`.
@@ -162,7 +203,7 @@ impl PoleKind {
 }
 
 /// A free pole's torque law, as `model.pole.torque.kind` names it.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum TorqueKind {
     /// No torque.
@@ -284,7 +325,7 @@ struct PoleTable {
     start: Option<Num>,
     #[serde(skip_serializing_if = "Option::is_none")]
     end: Option<Num>,
-    #[serde(skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none", deserialize_with = "names::deserialize_option")]
     shape: Option<rotpend_core::model::RampShape>,
     #[serde(skip_serializing_if = "Option::is_none")]
     mean: Option<Num>,
@@ -375,7 +416,7 @@ pub struct TorqueSection {
 }
 
 /// The form of the viscous damping (PHYSICS §5), as `model.damping.kind` names it.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum DampingKind {
     /// Torques against the absolute rates (c1, c2, c12).
@@ -411,7 +452,7 @@ impl DampingKind {
 }
 
 /// The integrator, as `simulate.integrator` names it.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum IntegratorKind {
     /// Classical fixed-step RK4 (step `simulate.dt`).
@@ -508,4 +549,34 @@ pub struct SimulateSection {
     /// Step budget (accepted plus rejected).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub max_steps: Option<u64>,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// What serde writes for a choice: its name in files.
+    fn written<T: Serialize>(choice: T) -> String {
+        #[derive(Serialize)]
+        struct One<T> {
+            v: T,
+        }
+        let text = toml::to_string(&One { v: choice }).unwrap_or_default();
+        text.trim().trim_start_matches("v = ").trim_matches('"').to_string()
+    }
+
+    fn names_are_what_serde_writes<T: Named + Serialize>() {
+        for &choice in T::ALL {
+            assert_eq!(written(choice), choice.name());
+        }
+    }
+
+    #[test]
+    fn every_choice_reads_the_name_it_is_written_with() {
+        names_are_what_serde_writes::<PoleKind>();
+        names_are_what_serde_writes::<TorqueKind>();
+        names_are_what_serde_writes::<DampingKind>();
+        names_are_what_serde_writes::<IntegratorKind>();
+        names_are_what_serde_writes::<rotpend_core::model::RampShape>();
+    }
 }

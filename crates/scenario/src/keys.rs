@@ -225,6 +225,60 @@ pub fn find_number(path: &str) -> Result<&'static Key, KeyError> {
     if key.is_number() { Ok(key) } else { Err(KeyError::new(path, "is not a number")) }
 }
 
+/// The unit of each number key, in SI ("" for the tolerances, which are dimensionless or in
+/// the units of each component): what plots write beside a key (`initial.theta1 (rad)`).
+/// A test checks that it covers every number key and agrees with the key's `doc`.
+const UNITS: &[(&str, &str)] = &[
+    ("model.g", "m/s²"),
+    ("model.pole_rate", "rad/s"),
+    ("model.hub_offset", "m"),
+    ("model.pole.rate", "rad/s"),
+    ("model.pole.from", "rad/s"),
+    ("model.pole.to", "rad/s"),
+    ("model.pole.start", "s"),
+    ("model.pole.end", "s"),
+    ("model.pole.mean", "rad/s"),
+    ("model.pole.amplitude", "rad/s"),
+    ("model.pole.frequency", "Hz"),
+    ("model.pole.phase", "rad"),
+    ("model.pole.inertia", "kg·m²"),
+    ("model.pole.torque.torque", "N·m"),
+    ("model.pole.torque.gain", "N·m·s"),
+    ("model.pole.torque.target", "rad/s"),
+    ("model.pole.torque.stall_torque", "N·m"),
+    ("model.pole.torque.free_speed", "rad/s"),
+    ("model.link1.m", "kg"),
+    ("model.link1.l", "m"),
+    ("model.link1.a", "m"),
+    ("model.link1.j", "kg·m²"),
+    ("model.link1.axial", "kg·m²"),
+    ("model.link2.m", "kg"),
+    ("model.link2.l", "m"),
+    ("model.link2.a", "m"),
+    ("model.link2.j", "kg·m²"),
+    ("model.link2.axial", "kg·m²"),
+    ("model.damping.c1", "N·m·s/rad"),
+    ("model.damping.c2", "N·m·s/rad"),
+    ("model.damping.c12", "N·m·s/rad"),
+    ("model.dry_friction.hinge1", "N·m"),
+    ("model.dry_friction.hinge2", "N·m"),
+    ("initial.theta1", "rad"),
+    ("initial.theta2", "rad"),
+    ("initial.theta1_dot", "rad/s"),
+    ("initial.theta2_dot", "rad/s"),
+    ("simulate.t_end", "s"),
+    ("simulate.dt_out", "s"),
+    ("simulate.rtol", ""),
+    ("simulate.atol", ""),
+    ("simulate.dt", "s"),
+];
+
+/// The unit of the number key at `path` (see [`UNITS`]); `None` for other paths and for the
+/// dimensionless tolerances.
+pub fn unit(path: &str) -> Option<&'static str> {
+    UNITS.iter().find(|(p, _)| *p == path).map(|(_, u)| *u).filter(|u| !u.is_empty())
+}
+
 /// Whether `path` names a table (`model`, `model.link1`, …): a proper prefix of some key.
 pub fn is_table(path: &str) -> bool {
     KEYS.iter().any(|k| k.path.len() > path.len() && k.path.starts_with(path) && k.path[path.len()..].starts_with('.'))
@@ -309,6 +363,27 @@ pub fn check(table: &toml::Table, prefix: &str) -> Result<(), KeyError> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn every_number_key_has_the_unit_its_doc_gives() {
+        for key in KEYS.iter().filter(|k| k.is_number()) {
+            let Some((_, unit)) = UNITS.iter().find(|(p, _)| *p == key.path) else {
+                panic!("{}: no entry in UNITS", key.path);
+            };
+            if !unit.is_empty() {
+                // The doc gives the unit as ", UNIT" followed by the end, a space, a comma or a semicolon.
+                let at = key.doc.find(&format!(", {unit}")).map(|i| i + 2 + unit.len());
+                let ends = at.is_some_and(|i| key.doc[i..].chars().next().is_none_or(|c| matches!(c, ' ' | ',' | ';')));
+                assert!(ends, "{}: the doc {:?} does not give the unit {unit}", key.path, key.doc);
+            }
+        }
+        for (path, _) in UNITS {
+            assert!(find_number(path).is_ok(), "UNITS names {path}, which is not a number key");
+        }
+        assert_eq!(unit("initial.theta1"), Some("rad"));
+        assert_eq!(unit("simulate.rtol"), None);
+        assert_eq!(unit("name"), None);
+    }
 
     #[test]
     fn suggestions_find_the_nearest_key() {

@@ -23,6 +23,7 @@ pub mod expr;
 pub mod file;
 pub mod keys;
 mod load;
+mod names;
 pub mod presets;
 pub mod rate_expr;
 mod resolve;

@@ -189,3 +189,41 @@ fn setting_the_kind_drops_the_keys_the_new_kind_does_not_use() {
     let e = with_pole("kind = \"free\"\ninertia = 1\nto = 2").unwrap_err();
     assert!(e.contains("model.pole.to: not used by kind = \"free\""), "{e}");
 }
+
+#[test]
+fn a_choice_of_the_wrong_type_is_named_with_the_choices() {
+    let cases: &[(&str, &str)] = &[
+        (
+            "[simulate]\nintegrator = 3",
+            "simulate.integrator: invalid type: integer `3`, expected one of \"rk4\", \"dopri5\", \"dop853\", \
+             \"vern7\", \"vern9\", \"auto\" (in quotes)",
+        ),
+        ("[simulate]\nintegrator = true", "simulate.integrator: invalid type: boolean `true`, expected one of \"rk4\""),
+        ("[simulate]\nintegrator = \"euler\"", "simulate.integrator: unknown variant `euler`, expected one of `rk4`"),
+        ("[model.damping]\nkind = [1]", "model.damping.kind: invalid type: sequence, expected one of \"absolute\""),
+        (
+            "[model.pole]\nkind = 1",
+            "model.pole.kind: invalid type: integer `1`, expected one of \"constant\", \"ramp\"",
+        ),
+        (
+            "[model.pole]\nkind = \"ramp\"\nto = 1\nend = 2\nshape = 0.5",
+            "model.pole.shape: invalid type: floating point `0.5`, expected one of \"linear\", \"smooth\" (in quotes)",
+        ),
+        (
+            "[model.pole]\nkind = \"free\"\ninertia = 1\n[model.pole.torque]\nkind = { a = 1 }",
+            "model.pole.torque.kind: invalid type: map, expected one of \"none\", \"constant\", \"speed_control\", \
+             \"dc_motor\"",
+        ),
+    ];
+    for (toml, expected) in cases {
+        let e = text(toml).unwrap_err();
+        assert!(e.contains(expected), "{toml:?}: {e}");
+        assert!(!e.contains('\n'), "{e}");
+    }
+    // Every name reads back as what the files write.
+    for shape in ["linear", "smooth"] {
+        let s = with_pole(&format!("kind = \"ramp\"\nto = 1\nend = 2\nshape = \"{shape}\"")).unwrap();
+        let written = s.to_toml().unwrap();
+        assert!(written.contains(&format!("shape = \"{shape}\"")), "{written}");
+    }
+}

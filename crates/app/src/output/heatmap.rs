@@ -22,6 +22,8 @@ pub enum Cell {
 const MISSING: RGBColor = RGBColor(215, 215, 220);
 /// Picture size, px.
 const SIZE: (u32, u32) = (1260, 900);
+/// Width of the plot, px; the colour bar or the legend takes the rest.
+const MAIN_WIDTH: u32 = 900;
 
 /// Viridis, by five stops.
 fn ramp(x: f64) -> RGBColor {
@@ -50,6 +52,8 @@ struct Colours<'a> {
     lo: f64,
     hi: f64,
     categories: Vec<(&'a str, usize)>,
+    /// Number cells without a value (drawn grey).
+    missing: usize,
 }
 
 impl<'a> Colours<'a> {
@@ -66,7 +70,8 @@ impl<'a> Colours<'a> {
         }
         let mut categories: Vec<(&str, usize)> = counts.into_iter().collect();
         categories.sort_by(|a, b| b.1.cmp(&a.1).then(a.0.cmp(b.0)));
-        Self { lo, hi, categories }
+        let missing = cells.iter().filter(|c| matches!(c, Cell::Number(v) if !v.is_some_and(f64::is_finite))).count();
+        Self { lo, hi, categories, missing }
     }
 
     fn of(&self, c: &Cell) -> RGBColor {
@@ -100,7 +105,7 @@ fn text_err(e: impl std::fmt::Display) -> String {
     e.to_string()
 }
 
-/// One axis of the grid: key, first and last value, count.
+/// One axis of the grid: its label (the key and its unit), first and last value, count.
 type GridAxis = (String, f64, f64, usize);
 
 fn grid_step(&(_, from, to, n): &GridAxis) -> f64 {
@@ -182,19 +187,54 @@ fn draw_line(area: &Area, axis: &GridAxis, cells: &[Cell], colours: &Colours, va
     Ok(())
 }
 
-/// The colour bar (numbers) or the legend (categories, with their counts).
-fn draw_key(side: &Area, colours: &Colours, value_label: &str) -> DrawResult {
+/// What the picture calls the metric's values: `value` beside the colour bar (with its unit),
+/// `missing` beside the grey swatch of the cells without a value.
+pub struct ValueLabels<'a> {
+    pub value: &'a str,
+    pub missing: &'a str,
+}
+
+/// Ticks of the colour bar: its ends and three values between.
+const BAR_TICKS: usize = 5;
+
+/// A value as a tick label: four significant digits, in plain notation where that is short.
+fn tick_label(v: f64) -> String {
+    if v == 0.0 || (1e-3..1e5).contains(&v.abs()) {
+        let digits = (3 - v.abs().log10().floor() as i32).clamp(0, 6) as usize;
+        let text = format!("{v:.digits$}");
+        if text.contains('.') { text.trim_end_matches('0').trim_end_matches('.').to_string() } else { text }
+    } else {
+        format!("{v:.3e}")
+    }
+}
+
+/// The colour bar (numbers), with a grey swatch for the cells without a value where `grid`
+/// shows them, or the legend (categories, with their counts).
+fn draw_key(side: &Area, colours: &Colours, labels: &ValueLabels, grid: bool) -> DrawResult {
     if colours.categories.is_empty() {
-        let bar = side.margin(60, 60, 10, 40);
+        let bar = side.margin(60, 110, 10, 40);
         let (_, h) = bar.dim_in_pixel();
         for py in 0..h {
             let f = 1.0 - py as f64 / h.max(1) as f64;
             bar.draw(&Rectangle::new([(0, py as i32), (24, py as i32 + 1)], ramp(f).filled())).map_err(text_err)?;
         }
         let style = (FONT_FAMILY, 15).into_font().color(&BLACK);
-        bar.draw_text(&format!("{:.3e}", colours.hi), &style, (30, 0)).map_err(text_err)?;
-        bar.draw_text(&format!("{:.3e}", colours.lo), &style, (30, h as i32 - 16)).map_err(text_err)?;
-        bar.draw_text(value_label, &style, (30, h as i32 / 2)).map_err(text_err)?;
+        if colours.lo <= colours.hi {
+            for t in 0..BAR_TICKS {
+                let f = t as f64 / (BAR_TICKS - 1) as f64;
+                let v = colours.lo + f * (colours.hi - colours.lo);
+                let y = ((1.0 - f) * (h as f64 - 1.0)) as i32;
+                bar.draw(&PathElement::new(vec![(24, y), (30, y)], BLACK)).map_err(text_err)?;
+                bar.draw_text(&tick_label(v), &style, (34, (y - 8).clamp(0, h as i32 - 16))).map_err(text_err)?;
+            }
+        }
+        let (_, side_h) = side.dim_in_pixel();
+        side.draw_text(labels.value, &style, (0, 30)).map_err(text_err)?;
+        if grid && colours.missing > 0 {
+            let y = side_h as i32 - 90;
+            side.draw(&Rectangle::new([(0, y), (24, y + 16)], MISSING.filled())).map_err(text_err)?;
+            side.draw_text(&format!("{} ({})", labels.missing, colours.missing), &style, (30, y)).map_err(text_err)?;
+        }
     } else {
         let style = (FONT_FAMILY, 13).into_font().color(&BLACK);
         for (k, (label, count)) in colours.categories.iter().take(24).enumerate() {
@@ -207,29 +247,34 @@ fn draw_key(side: &Area, colours: &Colours, value_label: &str) -> DrawResult {
     Ok(())
 }
 
-/// Draws `cells` (index = i1 + n1·i2) over the axes `(key, from, to, n)` into a PNG. Cells are
+/// Draws `cells` (index = i1 + n1·i2) over the axes `(label, from, to, n)` into a PNG. Cells are
 /// axis-aligned rectangles, so the bitmap backend draws them exactly (no antialiasing needed).
-pub fn draw(path: &Path, title: &str, axes: &[GridAxis], cells: &[Cell], value_label: &str) -> Result<()> {
-    register_font();
+pub fn draw(path: &Path, title: &str, axes: &[GridAxis], cells: &[Cell], labels: &ValueLabels) -> Result<()> {
     let name = path.file_name().map_or_else(|| path.display().to_string(), |n| n.to_string_lossy().into_owned());
+    let rgb = render(title, axes, cells, labels).map_err(|e| anyhow!("{name}: cannot draw: {e}"))?;
+    let png = encode_png(&rgb, SIZE).with_context(|| format!("{name}: cannot encode"))?;
+    std::fs::write(path, png).with_context(|| format!("{name}: cannot write"))
+}
+
+/// The picture of [`draw`] as RGB pixels, [`SIZE`] of them.
+fn render(title: &str, axes: &[GridAxis], cells: &[Cell], labels: &ValueLabels) -> Result<Vec<u8>, String> {
+    register_font();
     let mut rgb = vec![0u8; (SIZE.0 * SIZE.1 * 3) as usize];
-    let draw_all = |rgb: &mut [u8]| -> DrawResult {
-        let root = BitMapBackend::with_buffer(rgb, SIZE).into_drawing_area();
+    {
+        let root = BitMapBackend::with_buffer(&mut rgb, SIZE).into_drawing_area();
         root.fill(&WHITE).map_err(text_err)?;
         let root = root.titled(title, (FONT_FAMILY, 22)).map_err(text_err)?;
-        let (main, side) = root.split_horizontally(900);
+        let (main, side) = root.split_horizontally(MAIN_WIDTH);
         let colours = Colours::new(cells);
         if axes.len() == 2 {
             draw_grid(&main, axes, cells, &colours)?;
         } else {
-            draw_line(&main, &axes[0], cells, &colours, value_label)?;
+            draw_line(&main, &axes[0], cells, &colours, labels.value)?;
         }
-        draw_key(&side, &colours, value_label)?;
-        root.present().map_err(text_err)
-    };
-    draw_all(&mut rgb).map_err(|e| anyhow!("{name}: cannot draw: {e}"))?;
-    let png = encode_png(&rgb, SIZE).with_context(|| format!("{name}: cannot encode"))?;
-    std::fs::write(path, png).with_context(|| format!("{name}: cannot write"))
+        draw_key(&side, &colours, labels, axes.len() == 2)?;
+        root.present().map_err(text_err)?;
+    }
+    Ok(rgb)
 }
 
 /// RGB pixels as PNG bytes.
@@ -239,4 +284,37 @@ fn encode_png(rgb: &[u8], (w, h): (u32, u32)) -> Result<Vec<u8>> {
     let size = IntSize::from_wh(w, h).ok_or_else(|| anyhow!("empty picture"))?;
     let pixmap = Pixmap::from_vec(rgba, size).ok_or_else(|| anyhow!("picture size mismatch"))?;
     Ok(pixmap.encode_png()?)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tick_labels_are_short_and_keep_four_digits() {
+        assert_eq!(tick_label(9.806_123), "9.806");
+        assert_eq!(tick_label(0.097_291), "0.09729");
+        assert_eq!(tick_label(12.5), "12.5");
+        assert_eq!(tick_label(-0.5), "-0.5");
+        assert_eq!(tick_label(0.0), "0");
+        assert_eq!(tick_label(1234.56), "1235");
+        assert_eq!(tick_label(4.736e-9), "4.736e-9");
+        assert_eq!(tick_label(2.5e5), "2.500e5");
+    }
+
+    /// Pixels of the grey of cells without a value in the key's panel.
+    fn grey_in_key(cells: &[Cell]) -> usize {
+        let axes = [("x (rad)".to_string(), 0.0, 1.0, 2), ("y (rad)".to_string(), 0.0, 1.0, 2)];
+        let labels = ValueLabels { value: "flip_time (s)", missing: "no flip within t_end" };
+        let rgb = render("t", &axes, cells, &labels).unwrap_or_default();
+        let RGBColor(r, g, b) = MISSING;
+        rgb.chunks_exact(3).enumerate().filter(|(i, p)| (*i as u32 % SIZE.0) >= MAIN_WIDTH && *p == [r, g, b]).count()
+    }
+
+    #[test]
+    fn cells_without_a_value_get_a_grey_swatch_in_the_key() {
+        let some = |v: f64| Cell::Number(Some(v));
+        assert!(grey_in_key(&[some(1.0), Cell::Number(None), some(2.0), some(3.0)]) > 100);
+        assert_eq!(grey_in_key(&[some(1.0), some(4.0), some(2.0), some(3.0)]), 0);
+    }
 }

@@ -72,6 +72,24 @@ impl Metric {
         self.columns().last().copied().unwrap_or("value")
     }
 
+    /// The unit of [`Metric::value_column`], for the heat map; `None` for the categories.
+    pub fn value_unit(self) -> Option<&'static str> {
+        match self {
+            Metric::FinalState => None,
+            Metric::FlipTime => Some("s"),
+            Metric::Lyapunov => Some("1/s"),
+            Metric::JacobiDrift => Some("J"),
+        }
+    }
+
+    /// What a grid point without a value means, for the heat map's grey swatch.
+    pub fn missing_label(self) -> &'static str {
+        match self {
+            Metric::FlipTime => "no flip within t_end",
+            Metric::FinalState | Metric::Lyapunov | Metric::JacobiDrift => "no value",
+        }
+    }
+
     /// Whether the heat map shows categories (labels) rather than numbers.
     pub fn is_categorical(self) -> bool {
         self == Metric::FinalState

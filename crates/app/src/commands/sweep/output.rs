@@ -86,6 +86,15 @@ fn draw_heatmap(path: &Path, meta: &SweepMeta, rows: &[String]) -> Result<()> {
         meta.metric.name(),
         meta.axes.iter().map(|a| a.key.as_str()).collect::<Vec<_>>().join(" × ")
     );
-    let axes: Vec<(String, f64, f64, usize)> = meta.axes.iter().map(|a| (a.key.clone(), a.from, a.to, a.n)).collect();
-    heatmap::draw(path, &title, &axes, &cells, meta.metric.value_column())
+    let label = |key: &str| match rotpend_scenario::keys::unit(key) {
+        Some(unit) => format!("{key} ({unit})"),
+        None => key.to_string(),
+    };
+    let axes: Vec<(String, f64, f64, usize)> = meta.axes.iter().map(|a| (label(&a.key), a.from, a.to, a.n)).collect();
+    let value = match meta.metric.value_unit() {
+        Some(unit) => format!("{} ({unit})", meta.metric.value_column()),
+        None => meta.metric.value_column().to_string(),
+    };
+    let labels = heatmap::ValueLabels { value: &value, missing: meta.metric.missing_label() };
+    heatmap::draw(path, &title, &axes, &cells, &labels)
 }
