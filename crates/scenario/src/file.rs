@@ -571,6 +571,57 @@ mod tests {
         }
     }
 
+    /// Each choice's position in its `ALL`, by a match that names every variant, and how many
+    /// variants there are: a new variant does not compile until it has a position here (and the
+    /// count is raised), and the test then fails until `ALL` lists it there; `ALL` is what files
+    /// can name.
+    fn positions() -> [(usize, usize); 5] {
+        let pole = |k: PoleKind| match k {
+            PoleKind::Constant => 0,
+            PoleKind::Ramp => 1,
+            PoleKind::Harmonic => 2,
+            PoleKind::Expression => 3,
+            PoleKind::Free => 4,
+        };
+        let torque = |k: TorqueKind| match k {
+            TorqueKind::None => 0,
+            TorqueKind::Constant => 1,
+            TorqueKind::SpeedControl => 2,
+            TorqueKind::DcMotor => 3,
+        };
+        let damping = |k: DampingKind| match k {
+            DampingKind::Absolute => 0,
+            DampingKind::Joint => 1,
+            DampingKind::Matrix => 2,
+        };
+        let integrator = |k: IntegratorKind| match k {
+            IntegratorKind::Rk4 => 0,
+            IntegratorKind::Dopri5 => 1,
+            IntegratorKind::Dop853 => 2,
+            IntegratorKind::Vern7 => 3,
+            IntegratorKind::Vern9 => 4,
+            IntegratorKind::Auto => 5,
+        };
+        let shape = |k: rotpend_core::model::RampShape| match k {
+            rotpend_core::model::RampShape::Linear => 0,
+            rotpend_core::model::RampShape::Smooth => 1,
+        };
+        fn check<T: Named>(position: impl Fn(T) -> usize, count: usize) -> (usize, usize) {
+            for (i, &choice) in T::ALL.iter().enumerate() {
+                assert_eq!(position(choice), i, "{}", choice.name());
+            }
+            (T::ALL.len(), count)
+        }
+        [check(pole, 5), check(torque, 4), check(damping, 3), check(integrator, 6), check(shape, 2)]
+    }
+
+    #[test]
+    fn every_variant_is_in_its_list_of_choices() {
+        for (listed, variants) in positions() {
+            assert_eq!(listed, variants);
+        }
+    }
+
     #[test]
     fn every_choice_reads_the_name_it_is_written_with() {
         names_are_what_serde_writes::<PoleKind>();

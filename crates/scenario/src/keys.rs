@@ -273,7 +273,7 @@ const UNITS: &[(&str, &str)] = &[
     ("simulate.dt", "s"),
 ];
 
-/// The unit of the number key at `path` (see [`UNITS`]); `None` for other paths and for the
+/// The SI unit of the number key at `path` (as plots label it); `None` for other paths and for the
 /// dimensionless tolerances.
 pub fn unit(path: &str) -> Option<&'static str> {
     UNITS.iter().find(|(p, _)| *p == path).map(|(_, u)| *u).filter(|u| !u.is_empty())

@@ -5,8 +5,8 @@
 
 use std::fmt;
 
-use serde::Deserializer;
 use serde::de::{self, Visitor};
+use serde::{Deserialize, Deserializer};
 
 /// A choice that files name by a string.
 pub trait Named: Copy + 'static {
@@ -21,9 +21,16 @@ pub fn deserialize<'de, D: Deserializer<'de>, T: Named>(d: D) -> Result<T, D::Er
     d.deserialize_any(NameVisitor(std::marker::PhantomData))
 }
 
-/// [`deserialize`] for an optional field (with `#[serde(default)]`: absent is `None`).
+/// [`deserialize`] for an optional field (with `#[serde(default)]`: absent is `None`, and so
+/// is a JSON `null`).
 pub fn deserialize_option<'de, D: Deserializer<'de>, T: Named>(d: D) -> Result<Option<T>, D::Error> {
-    deserialize(d).map(Some)
+    struct ByName<T>(T);
+    impl<'de, T: Named> serde::Deserialize<'de> for ByName<T> {
+        fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+            deserialize(d).map(ByName)
+        }
+    }
+    Option::<ByName<T>>::deserialize(d).map(|choice| choice.map(|ByName(c)| c))
 }
 
 struct NameVisitor<T>(std::marker::PhantomData<T>);
@@ -90,8 +97,6 @@ pub(crate) use deserialize_by_name;
 
 #[cfg(test)]
 mod tests {
-    use serde::Deserialize;
-
     use super::*;
 
     #[derive(Debug, Clone, Copy, PartialEq)]
@@ -114,6 +119,24 @@ mod tests {
     #[derive(Debug, Deserialize)]
     struct File {
         colour: Colour,
+    }
+
+    #[derive(Debug, Deserialize, PartialEq)]
+    struct Optional {
+        #[serde(default, deserialize_with = "deserialize_option")]
+        colour: Option<Colour>,
+    }
+
+    #[test]
+    fn an_optional_choice_may_be_absent_or_null() {
+        let read = |json: &str| serde_json::from_str::<Optional>(json).map_err(|e| e.to_string());
+        assert_eq!(read(r#"{"colour": "red"}"#), Ok(Optional { colour: Some(Colour::Red) }));
+        assert_eq!(read("{}"), Ok(Optional { colour: None }));
+        assert_eq!(read(r#"{"colour": null}"#), Ok(Optional { colour: None }));
+        assert!(read(r#"{"colour": 2}"#).is_err_and(|e| e.contains("expected one of \"red\", \"dark_blue\"")));
+        let toml = |text: &str| toml::from_str::<Optional>(text).map_err(|e| e.message().to_string());
+        assert_eq!(toml("colour = \"dark_blue\""), Ok(Optional { colour: Some(Colour::DarkBlue) }));
+        assert_eq!(toml(""), Ok(Optional { colour: None }));
     }
 
     fn read(text: &str) -> Result<Colour, String> {

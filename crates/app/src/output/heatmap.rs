@@ -194,12 +194,13 @@ pub struct ValueLabels<'a> {
     pub missing: &'a str,
 }
 
-/// Ticks of the colour bar: its ends and three values between.
-const BAR_TICKS: usize = 5;
-
-/// A value as a tick label: four significant digits, in plain notation where that is short.
+/// A value as a tick label: four significant digits in plain notation from 1e-3 to 1e5 (an
+/// integer part of five digits kept whole), scientific beyond.
 fn tick_label(v: f64) -> String {
-    if v == 0.0 || (1e-3..1e5).contains(&v.abs()) {
+    if v == 0.0 {
+        return "0".to_string();
+    }
+    if (1e-3..1e5).contains(&v.abs()) {
         let digits = (3 - v.abs().log10().floor() as i32).clamp(0, 6) as usize;
         let text = format!("{v:.digits$}");
         if text.contains('.') { text.trim_end_matches('0').trim_end_matches('.').to_string() } else { text }
@@ -220,9 +221,13 @@ fn draw_key(side: &Area, colours: &Colours, labels: &ValueLabels, grid: bool) ->
         }
         let style = (FONT_FAMILY, 15).into_font().color(&BLACK);
         if colours.lo <= colours.hi {
-            for t in 0..BAR_TICKS {
-                let f = t as f64 / (BAR_TICKS - 1) as f64;
-                let v = colours.lo + f * (colours.hi - colours.lo);
+            // One value: its cells are drawn in the ramp's middle, and so is its one tick.
+            let fractions: &[f64] = if colours.lo == colours.hi { &[0.5] } else { &[0.0, 0.25, 0.5, 0.75, 1.0] };
+            let span = colours.hi - colours.lo;
+            for &f in fractions {
+                let v = colours.lo + f * span;
+                // A tick between the ends that is zero but for round-off reads 0.
+                let v = if v.abs() < 1e-12 * span { 0.0 } else { v };
                 let y = ((1.0 - f) * (h as f64 - 1.0)) as i32;
                 bar.draw(&PathElement::new(vec![(24, y), (30, y)], BLACK)).map_err(text_err)?;
                 bar.draw_text(&tick_label(v), &style, (34, (y - 8).clamp(0, h as i32 - 16))).map_err(text_err)?;
@@ -297,6 +302,8 @@ mod tests {
         assert_eq!(tick_label(12.5), "12.5");
         assert_eq!(tick_label(-0.5), "-0.5");
         assert_eq!(tick_label(0.0), "0");
+        assert_eq!(tick_label(-0.0), "0");
+        assert_eq!(tick_label(12_345.6), "12346");
         assert_eq!(tick_label(1234.56), "1235");
         assert_eq!(tick_label(4.736e-9), "4.736e-9");
         assert_eq!(tick_label(2.5e5), "2.500e5");
