@@ -4,7 +4,7 @@
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
 use super::expr;
-use super::names::{self, Named, deserialize_by_name};
+use super::names::{self, Named, named_by_its_own_list};
 
 /// A number that may be written as a number or as a short expression (`"pi/3"`, `"60 deg"`).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -43,35 +43,7 @@ impl<'de> Deserialize<'de> for Num {
     }
 }
 
-deserialize_by_name!(PoleKind, TorqueKind, DampingKind, IntegratorKind);
-
-impl Named for PoleKind {
-    const ALL: &'static [Self] = &PoleKind::ALL;
-    fn name(self) -> &'static str {
-        PoleKind::name(self)
-    }
-}
-
-impl Named for TorqueKind {
-    const ALL: &'static [Self] = &TorqueKind::ALL;
-    fn name(self) -> &'static str {
-        TorqueKind::name(self)
-    }
-}
-
-impl Named for DampingKind {
-    const ALL: &'static [Self] = &DampingKind::ALL;
-    fn name(self) -> &'static str {
-        DampingKind::name(self)
-    }
-}
-
-impl Named for IntegratorKind {
-    const ALL: &'static [Self] = &IntegratorKind::ALL;
-    fn name(self) -> &'static str {
-        IntegratorKind::name(self)
-    }
-}
+named_by_its_own_list!(PoleKind, TorqueKind, DampingKind, IntegratorKind);
 
 impl Named for rotpend_core::model::RampShape {
     const ALL: &'static [Self] = &[Self::Linear, Self::Smooth];

@@ -95,6 +95,20 @@ macro_rules! deserialize_by_name {
 }
 pub(crate) use deserialize_by_name;
 
+/// [`Named`] from each listed type's own `ALL` and `name`, and `Deserialize` by name.
+macro_rules! named_by_its_own_list {
+    ($($t:ident),*) => {$(
+        impl $crate::names::Named for $t {
+            const ALL: &'static [Self] = &$t::ALL;
+            fn name(self) -> &'static str {
+                $t::name(self)
+            }
+        }
+        $crate::names::deserialize_by_name!($t);
+    )*};
+}
+pub(crate) use named_by_its_own_list;
+
 #[cfg(test)]
 mod tests {
     use super::*;
