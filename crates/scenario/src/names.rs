@@ -25,7 +25,7 @@ pub fn deserialize<'de, D: Deserializer<'de>, T: Named>(d: D) -> Result<T, D::Er
 /// is a JSON `null`).
 pub fn deserialize_option<'de, D: Deserializer<'de>, T: Named>(d: D) -> Result<Option<T>, D::Error> {
     struct ByName<T>(T);
-    impl<'de, T: Named> serde::Deserialize<'de> for ByName<T> {
+    impl<'de, T: Named> Deserialize<'de> for ByName<T> {
         fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
             deserialize(d).map(ByName)
         }

@@ -236,9 +236,14 @@ def lyapunov(scenario: Scenario, t_end: float = 1000.0, every: float = 0.5) -> d
     return _rotpend.lyapunov(scenario, float(t_end), float(every))
 
 
+def _is_count(n: Any) -> bool:
+    """Whether ``n`` is a whole number ≥ 1 (an int or a numpy integer, not a bool)."""
+    return not isinstance(n, bool) and isinstance(n, (int, np.integer)) and n >= 1
+
+
 def _count(name: str, n: Any) -> int:
     """``n`` as a whole number ≥ 1, or a :class:`ScenarioError` naming the argument."""
-    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
+    if not _is_count(n):
         raise ScenarioError(f"{name}: must be a whole number ≥ 1 (got {n!r})")
     return int(n)
 
@@ -247,7 +252,7 @@ def grid(start: float, stop: float, n: int) -> np.ndarray:
     """``n`` values from ``start`` to ``stop``, ends included, computed exactly as
     ``rotpend sweep --grid KEY=START:STOP:N`` computes them (``np.linspace`` can differ in the
     last bit). Like ``--grid``, ``n`` must be a whole number ≥ 1 and the ends finite."""
-    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
+    if not _is_count(n):
         raise ScenarioError(f"grid: N must be a whole number ≥ 1 (got {n!r})")
     if not (np.isfinite(start) and np.isfinite(stop)):
         raise ScenarioError(f"grid: the ends must be finite numbers (got {start!r}, {stop!r})")

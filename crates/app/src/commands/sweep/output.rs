@@ -71,6 +71,14 @@ fn write_files(staged: &StagedDir, meta: &SweepMeta, rows: &[String]) -> Result<
     Ok(())
 }
 
+/// `name (unit)`, or the name alone where there is no unit.
+fn with_unit(name: &str, unit: Option<&str>) -> String {
+    match unit {
+        Some(unit) => format!("{name} ({unit})"),
+        None => name.to_string(),
+    }
+}
+
 /// The heat map of the metric's last column over the grid.
 fn draw_heatmap(path: &Path, meta: &SweepMeta, rows: &[String]) -> Result<()> {
     let cells: Vec<Cell> = rows
@@ -86,15 +94,12 @@ fn draw_heatmap(path: &Path, meta: &SweepMeta, rows: &[String]) -> Result<()> {
         meta.metric.name(),
         meta.axes.iter().map(|a| a.key.as_str()).collect::<Vec<_>>().join(" × ")
     );
-    let label = |key: &str| match rotpend_scenario::keys::unit(key) {
-        Some(unit) => format!("{key} ({unit})"),
-        None => key.to_string(),
-    };
-    let axes: Vec<(String, f64, f64, usize)> = meta.axes.iter().map(|a| (label(&a.key), a.from, a.to, a.n)).collect();
-    let value = match meta.metric.value_unit() {
-        Some(unit) => format!("{} ({unit})", meta.metric.value_column()),
-        None => meta.metric.value_column().to_string(),
-    };
+    let axes: Vec<(String, f64, f64, usize)> = meta
+        .axes
+        .iter()
+        .map(|a| (with_unit(&a.key, rotpend_scenario::keys::unit(&a.key)), a.from, a.to, a.n))
+        .collect();
+    let value = with_unit(meta.metric.value_column(), meta.metric.value_unit());
     let labels = heatmap::ValueLabels { value: &value, missing: meta.metric.missing_label() };
     heatmap::draw(path, &title, &axes, &cells, &labels)
 }
