@@ -139,8 +139,10 @@ impl Scenario {
     /// named example rig (`"spin-up"`, `"motor"`, `"free-pole"`, `"hub-offset"`).
     #[staticmethod]
     fn preset(which: &Bound<'_, PyAny>) -> PyResult<Self> {
+        // A bool is an int to Python, but `preset(True)` is no way to say preset 1.
+        let is_bool = which.is_instance_of::<pyo3::types::PyBool>();
         let name = match (which.extract::<i64>(), which.extract::<String>()) {
-            (Ok(n), _) => n.to_string(),
+            (Ok(n), _) if !is_bool => n.to_string(),
             (_, Ok(name)) => name,
             _ => {
                 let kind = which.get_type().name().map_or_else(|_| "?".to_string(), |n| n.to_string());

@@ -17,7 +17,7 @@ def test_presets_by_number_and_name():
     assert rotpend.Scenario.preset(9).get("model.pole_rate") == 2 * math.pi
     with pytest.raises(rotpend.ScenarioError, match="numbered 1 to 10"):
         rotpend.Scenario.preset(11)
-    for wrong in (3.0, None, [3]):
+    for wrong in (3.0, None, [3], True):
         with pytest.raises(TypeError, match="preset: expected a number 1…10 or a name"):
             rotpend.Scenario.preset(wrong)
 

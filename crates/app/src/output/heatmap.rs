@@ -6,6 +6,7 @@ use std::path::Path;
 
 use anyhow::{Context, Result, anyhow};
 use plotters::coord::Shift;
+use plotters::element::ComposedElement;
 use plotters::prelude::*;
 
 use super::plots::{CYCLE, FONT_FAMILY, register_font};
@@ -177,15 +178,37 @@ fn draw_line(area: &Area, axis: &GridAxis, cells: &[Cell], colours: &Colours, va
         .axis_desc_style((FONT_FAMILY, 18))
         .draw()
         .map_err(text_err)?;
+    let x_of = |i: usize| a0 + d1 * i as f64;
     let dots = ys
         .iter()
         .zip(cells)
         .enumerate()
         .filter(|(_, (y, _))| y.is_finite())
-        .map(|(i, (y, c))| Circle::new((a0 + d1 * i as f64, *y), 3, colours.of(c).filled()));
+        .map(|(i, (y, c))| Circle::new((x_of(i), *y), 3, colours.of(c).filled()));
     chart.draw_series(dots).map_err(text_err)?;
+    // A point without a value gets a grey square low in the margin below the lowest value,
+    // where no dot is drawn, so that a gap in the dots reads as "none here" rather than as a
+    // point left out.
+    let y_none = ylo + 0.02 * (yhi - ylo);
+    let none = ys.iter().enumerate().filter(|(_, y)| !y.is_finite()).map(|(i, _)| x_of(i));
+    chart.draw_series(none.map(|x| missing_mark((x, y_none)))).map_err(text_err)?;
     Ok(())
 }
+
+/// The mark of a 1-D point without a value, centred on `at`: a grey square outlined in a
+/// darker grey (the grey alone is faint on white).
+fn missing_mark<C, DB: DrawingBackend>(at: C) -> MissingMark<C, DB> {
+    EmptyElement::at(at)
+        + Rectangle::new([(-MARK, -MARK), (MARK, MARK)], MISSING.filled())
+        + Rectangle::new([(-MARK, -MARK), (MARK, MARK)], MISSING_EDGE)
+}
+
+/// A filled square and its outline, in pixels about a point of the chart.
+type MissingMark<C, DB> = ComposedElement<C, DB, Rectangle<(i32, i32)>, Rectangle<(i32, i32)>>;
+
+/// Half the side of [`missing_mark`], px.
+const MARK: i32 = 5;
+const MISSING_EDGE: RGBColor = RGBColor(120, 120, 130);
 
 /// What the picture calls the metric's values: `value` beside the colour bar (with its unit),
 /// `missing` beside the grey swatch of the cells without a value.
@@ -209,8 +232,8 @@ fn tick_label(v: f64) -> String {
     }
 }
 
-/// The colour bar (numbers), with a grey swatch for the cells without a value where `grid`
-/// shows them, or the legend (categories, with their counts).
+/// The colour bar (numbers), with a grey swatch and the count of the cells without a value
+/// (a square like their marks in a 1-D plot), or the legend (categories, with their counts).
 fn draw_key(side: &Area, colours: &Colours, labels: &ValueLabels, grid: bool) -> DrawResult {
     if colours.categories.is_empty() {
         let bar = side.margin(60, 110, 10, 40);
@@ -235,9 +258,13 @@ fn draw_key(side: &Area, colours: &Colours, labels: &ValueLabels, grid: bool) ->
         }
         let (_, side_h) = side.dim_in_pixel();
         side.draw_text(labels.value, &style, (0, 30)).map_err(text_err)?;
-        if grid && colours.missing > 0 {
+        if colours.missing > 0 {
             let y = side_h as i32 - 90;
-            side.draw(&Rectangle::new([(0, y), (24, y + 16)], MISSING.filled())).map_err(text_err)?;
+            if grid {
+                side.draw(&Rectangle::new([(0, y), (24, y + 16)], MISSING.filled())).map_err(text_err)?;
+            } else {
+                side.draw(&missing_mark((12, y + 8))).map_err(text_err)?;
+            }
             side.draw_text(&format!("{} ({})", labels.missing, colours.missing), &style, (30, y)).map_err(text_err)?;
         }
     } else {
@@ -309,19 +336,32 @@ mod tests {
         assert_eq!(tick_label(2.5e5), "2.500e5");
     }
 
-    /// Pixels of the grey of cells without a value in the key's panel.
-    fn grey_in_key(cells: &[Cell]) -> usize {
-        let axes = [("x (rad)".to_string(), 0.0, 1.0, 2), ("y (rad)".to_string(), 0.0, 1.0, 2)];
+    /// Pixels of the grey of cells without a value in the plot's panel and in the key's, on a
+    /// 2 × 2 grid or, with `one_axis`, a line of four points.
+    fn grey_pixels(cells: &[Cell], one_axis: bool) -> (usize, usize) {
+        let mut axes = vec![("x (rad)".to_string(), 0.0, 1.0, 2), ("y (rad)".to_string(), 0.0, 1.0, 2)];
+        if one_axis {
+            axes = vec![("x (rad)".to_string(), 0.0, 3.0, 4)];
+        }
         let labels = ValueLabels { value: "flip_time (s)", missing: "no flip within t_end" };
         let rgb = render("t", &axes, cells, &labels).unwrap_or_default();
         let RGBColor(r, g, b) = MISSING;
-        rgb.chunks_exact(3).enumerate().filter(|(i, p)| (*i as u32 % SIZE.0) >= MAIN_WIDTH && *p == [r, g, b]).count()
+        let grey = rgb.chunks_exact(3).enumerate().filter(|(_, p)| *p == [r, g, b]).map(|(i, _)| i as u32 % SIZE.0);
+        grey.fold((0, 0), |(plot, key), x| if x < MAIN_WIDTH { (plot + 1, key) } else { (plot, key + 1) })
     }
 
     #[test]
-    fn cells_without_a_value_get_a_grey_swatch_in_the_key() {
+    fn cells_without_a_value_are_grey_and_counted_in_the_key() {
         let some = |v: f64| Cell::Number(Some(v));
-        assert!(grey_in_key(&[some(1.0), Cell::Number(None), some(2.0), some(3.0)]) > 100);
-        assert_eq!(grey_in_key(&[some(1.0), some(4.0), some(2.0), some(3.0)]), 0);
+        let with_a_gap = [some(1.0), Cell::Number(None), some(2.0), some(3.0)];
+        let full = [some(1.0), some(4.0), some(2.0), some(3.0)];
+        for one_axis in [false, true] {
+            let (plot, key) = grey_pixels(&with_a_gap, one_axis);
+            assert!(plot > 50 && key > 50, "one axis: {one_axis}: {plot} grey pixels in the plot, {key} in the key");
+            assert_eq!(grey_pixels(&full, one_axis), (0, 0), "one axis: {one_axis}");
+        }
+        // The 1-D mark is one square per point without a value: two gaps, twice the grey.
+        let two_gaps = [some(1.0), Cell::Number(None), Cell::Number(Some(f64::NAN)), some(3.0)];
+        assert_eq!(grey_pixels(&two_gaps, true).0, 2 * grey_pixels(&with_a_gap, true).0);
     }
 }
