@@ -41,11 +41,23 @@ impl PartialEq for Scenario {
 
 impl Scenario {
     fn load(origin: Origin, overrides: Vec<(String, String)>) -> PyResult<Self> {
-        let resolved = match &origin {
-            Origin::Preset(source) => load(source, &overrides),
-            Origin::Text { label, text, name } => load(&Source::Text { label, text, name }, &overrides),
-        }
-        .map_err(bad_input)?;
+        let text_source;
+        let source = match &origin {
+            Origin::Preset(source) => source,
+            Origin::Text { label, text, name } => {
+                text_source = Source::Text { label, text, name };
+                &text_source
+            }
+        };
+        let resolved = load(source, &overrides).map_err(|mut e| {
+            // The command line names a bad override by its flag (`--set KEY=VALUE: …`); Python
+            // has no flags, so the message names the scenario the keys were set on instead, as
+            // it does for every other fault (`preset 3: model.pole_rte: unknown key; …`).
+            if e.origin.starts_with("--set ") {
+                e.origin = source.label();
+            }
+            bad_input(e)
+        })?;
         Ok(Self { origin, overrides, resolved })
     }
 

@@ -89,8 +89,18 @@ def test_bad_input_raises_the_cli_message(values, flags, cli, tmp_path):
     message = done.stderr.strip().removeprefix("error: ")
     with pytest.raises(rotpend.ScenarioError) as caught:
         rotpend.Scenario.preset(3).with_(values)
-    assert str(caught.value) == message
+    # The same message, but where the command line names its flag Python names the scenario.
+    assert str(caught.value) == message.replace(f"--set {flags[1]}: ", "preset 3: ", 1)
+    assert "--set" not in str(caught.value)
     assert isinstance(caught.value, ValueError)
+
+
+def test_a_bad_key_names_the_scenario_it_was_set_on():
+    says = r": model.pole_rte: unknown key; did you mean `model.pole_rate`\?$"
+    with pytest.raises(rotpend.ScenarioError, match="^scenario" + says):
+        rotpend.Scenario.from_toml("[model]\npole_rate = 1.0\n").with_({"model.pole_rte": 2})
+    with pytest.raises(rotpend.ScenarioError, match=r"^Scenario\(\.\.\.\)" + says):
+        rotpend.Scenario(**{"model.pole_rte": 2})
 
 
 @pytest.mark.parametrize("value, says", [([1, 2], "cannot use a list as"), (None, "cannot use None as"),

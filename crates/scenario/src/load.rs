@@ -53,7 +53,8 @@ impl Source<'static> {
 }
 
 impl Source<'_> {
-    fn label(&self) -> String {
+    /// How messages name the source: its path, `preset 3`, `preset spin-up`, or a text's label.
+    pub fn label(&self) -> String {
         match self {
             Source::File(p) => p.display().to_string(),
             Source::Text { label, .. } => label.to_string(),
