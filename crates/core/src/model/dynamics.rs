@@ -95,6 +95,11 @@ pub struct Model {
     /// Axial inertias `A1`, `A2`, kg·m².
     pub(crate) a1: f64,
     pub(crate) a2: f64,
+    /// `I1 − A1`, `I2 − A2` and `I1 I2`, kg·m² and kg²·m⁴: the right-hand side's constant
+    /// subexpressions, once (the same doubles as computed in place).
+    pub(crate) i1_minus_a1: f64,
+    pub(crate) i2_minus_a2: f64,
+    pub(crate) i1_i2: f64,
     /// Ω², rad²/s².
     pub(crate) omega2: f64,
     /// Damping matrix `D`, N·m·s/rad.
@@ -108,6 +113,10 @@ pub struct Model {
     pub(crate) has_offset: bool,
     /// Whether either hinge has dry friction (PHYSICS §11).
     pub(crate) has_dry_friction: bool,
+    /// Whether `D` has a non-zero entry. Without one the right-hand side skips the viscous
+    /// forces, which are then zeros: adding them could change only the sign of a force that is
+    /// exactly zero (`−0 + 0 = +0`). 2.4 % fewer instructions for the lanes on an undamped rig.
+    pub(crate) has_viscous: bool,
     /// Which hinges stick and which way the others slip: the mode the equations are in. Only a
     /// [`super::StickSlip`] integration changes it, at the events where it switches.
     pub(crate) contact: super::Contact,
@@ -118,6 +127,9 @@ impl Model {
         let (l1, l2) = (params.link1, params.link2);
         let g = params.g;
         let r = params.hub_offset;
+        let i1 = l1.m * l1.a * l1.a + l2.m * l1.l * l1.l + l1.j;
+        let i2 = l2.m * l2.a * l2.a + l2.j;
+        let d = params.damping.matrix();
         Self {
             r1: r * (l1.m * l1.a + l2.m * l1.l),
             r2: r * l2.m * l2.a,
@@ -125,15 +137,19 @@ impl Model {
             has_offset: r != 0.0,
             has_dry_friction: params.dry_friction.hinge1 > 0.0 || params.dry_friction.hinge2 > 0.0,
             contact: super::Contact::default(),
-            i1: l1.m * l1.a * l1.a + l2.m * l1.l * l1.l + l1.j,
-            i2: l2.m * l2.a * l2.a + l2.j,
+            i1,
+            i2,
+            i1_minus_a1: i1 - l1.axial,
+            i2_minus_a2: i2 - l2.axial,
+            i1_i2: i1 * i2,
             b: l2.m * l1.l * l2.a,
             g1: (l1.m * l1.a + l2.m * l1.l) * g,
             g2: l2.m * l2.a * g,
             a1: l1.axial,
             a2: l2.axial,
             omega2: params.pole_rate * params.pole_rate,
-            d: params.damping.matrix(),
+            d,
+            has_viscous: d.iter().flatten().any(|&x| x != 0.0),
             params,
         }
     }
@@ -302,7 +318,7 @@ impl Model {
     ) -> [T; 2] {
         let (i1, i2) = (k.of(self.i1), k.of(self.i2));
         let (m12, [r1, r2]) = self.force_formula_in(k, trig, theta1_dot, theta2_dot, omega2);
-        let inv_det = k.of(1.0) / (i1 * i2 - m12 * m12);
+        let inv_det = k.of(1.0) / (k.of(self.i1_i2) - m12 * m12);
         [(i2 * r1 - m12 * r2) * inv_det, (i1 * r2 - m12 * r1) * inv_det]
     }
 
@@ -330,18 +346,21 @@ impl Model {
         theta2_dot: T,
         omega2: T,
     ) -> (T, [T; 2]) {
-        let (i1, i2, b, g1, g2) = (k.of(self.i1), k.of(self.i2), k.of(self.b), k.of(self.g1), k.of(self.g2));
-        let (a1, a2) = (k.of(self.a1), k.of(self.a2));
+        let (b, g1, g2) = (k.of(self.b), k.of(self.g1), k.of(self.g2));
+        let (i1_minus_a1, i2_minus_a2) = (k.of(self.i1_minus_a1), k.of(self.i2_minus_a2));
         let cos_d = c1 * c2 + s1 * s2;
         let sin_d = s1 * c2 - c1 * s2;
-        let [q1, q2] = self.friction_formula_in(k, theta1_dot, theta2_dot);
-        let [mut spin1, mut spin2] = [(i1 - a1) * s1 * c1 + b * c1 * s2, (i2 - a2) * s2 * c2 + b * s1 * c2];
+        let [mut spin1, mut spin2] = [i1_minus_a1 * s1 * c1 + b * c1 * s2, i2_minus_a2 * s2 * c2 + b * s1 * c2];
         if self.has_offset {
             spin1 = spin1 + k.of(self.r1) * c1;
             spin2 = spin2 + k.of(self.r2) * c2;
         }
-        let r1 = -b * sin_d * theta2_dot * theta2_dot - g1 * s1 + omega2 * spin1 + q1;
-        let r2 = b * sin_d * theta1_dot * theta1_dot - g2 * s2 + omega2 * spin2 + q2;
+        let mut r1 = -b * sin_d * theta2_dot * theta2_dot - g1 * s1 + omega2 * spin1;
+        let mut r2 = b * sin_d * theta1_dot * theta1_dot - g2 * s2 + omega2 * spin2;
+        if self.has_viscous {
+            let [q1, q2] = self.friction_formula_in(k, theta1_dot, theta2_dot);
+            (r1, r2) = (r1 + q1, r2 + q2);
+        }
         (b * cos_d, [r1, r2])
     }
 
