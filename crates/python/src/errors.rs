@@ -1,5 +1,5 @@
 //! The package's exceptions: `ScenarioError` (a `ValueError`) for bad input, with the CLI's
-//! one-line message; `IntegrationError` (a `RuntimeError`) for a run that could not proceed,
+//! one-line message (naming the scenario where the CLI names its `--set` flag); `IntegrationError` (a `RuntimeError`) for a run that could not proceed,
 //! with t (and h where a step failed); `OSError` for an output path that cannot be written.
 
 use pyo3::create_exception;
@@ -19,7 +19,8 @@ pub fn one_line(e: &anyhow::Error) -> String {
     format!("{e:#}").replace('\n', " ")
 }
 
-/// Bad input: a `ScenarioError` with the CLI's message.
+/// Bad input: a `ScenarioError` with the CLI's message (an override's error relabelled first,
+/// see `Scenario::load`).
 pub fn bad_input(e: impl Into<anyhow::Error>) -> PyErr {
     ScenarioError::new_err(one_line(&e.into()))
 }

@@ -53,7 +53,7 @@ impl Scenario {
             // The command line names a bad override by its flag (`--set KEY=VALUE: …`); Python
             // has no flags, so the message names the scenario the keys were set on instead, as
             // it does for every other fault (`preset 3: model.pole_rte: unknown key; …`).
-            if e.origin.starts_with("--set ") {
+            if e.is_in_an_override() {
                 e.origin = source.label();
             }
             bad_input(e)

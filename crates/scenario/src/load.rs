@@ -64,6 +64,17 @@ impl Source<'_> {
     }
 }
 
+/// How an error in an override names its origin: `--set KEY=VALUE`, the flag that gave it.
+const OVERRIDE_ORIGIN: &str = "--set ";
+
+impl ScenarioError {
+    /// Whether the error is in one of [`load`]'s overrides (its origin the `--set` flag) rather
+    /// than in the source, so that a caller without flags can name the source instead.
+    pub fn is_in_an_override(&self) -> bool {
+        self.origin.starts_with(OVERRIDE_ORIGIN)
+    }
+}
+
 /// Reads, overrides, checks and resolves a scenario. `overrides` are `(dotted.key, value)` pairs
 /// applied in order on top of the source.
 pub fn load(source: &Source, overrides: &[(String, String)]) -> Result<Scenario, ScenarioError> {
@@ -82,7 +93,7 @@ pub fn load(source: &Source, overrides: &[(String, String)]) -> Result<Scenario,
     let mut table: toml::Table = text.parse().map_err(|e: toml::de::Error| fail(toml_problem(&text, &e)))?;
     for (key, value) in overrides {
         apply_override(&mut table, key, value)
-            .map_err(|e| ScenarioError::key(format!("--set {}={}", quote(key), quote(value)), e))?;
+            .map_err(|e| ScenarioError::key(format!("{OVERRIDE_ORIGIN}{}={}", quote(key), quote(value)), e))?;
     }
     keys::check(&table, "").map_err(|e| fail(e.into()))?;
     let file: ScenarioFile = serde_path_to_error::deserialize(toml::Value::Table(table))

@@ -208,6 +208,7 @@ type MissingMark<C, DB> = ComposedElement<C, DB, Rectangle<(i32, i32)>, Rectangl
 
 /// Half the side of [`missing_mark`], px.
 const MARK: i32 = 5;
+/// The outline of [`missing_mark`]: a darker grey than [`MISSING`].
 const MISSING_EDGE: RGBColor = RGBColor(120, 120, 130);
 
 /// What the picture calls the metric's values: `value` beside the colour bar (with its unit),
@@ -350,6 +351,9 @@ mod tests {
         grey.fold((0, 0), |(plot, key), x| if x < MAIN_WIDTH { (plot + 1, key) } else { (plot, key + 1) })
     }
 
+    /// Fewer grey pixels than a mark's inside (9 × 9 = 81) or a swatch's mean none is drawn.
+    const MIN_GREY: usize = 50;
+
     #[test]
     fn cells_without_a_value_are_grey_and_counted_in_the_key() {
         let some = |v: f64| Cell::Number(Some(v));
@@ -357,7 +361,10 @@ mod tests {
         let full = [some(1.0), some(4.0), some(2.0), some(3.0)];
         for one_axis in [false, true] {
             let (plot, key) = grey_pixels(&with_a_gap, one_axis);
-            assert!(plot > 50 && key > 50, "one axis: {one_axis}: {plot} grey pixels in the plot, {key} in the key");
+            assert!(
+                plot > MIN_GREY && key > MIN_GREY,
+                "one axis: {one_axis}: {plot} grey pixels in the plot, {key} in the key"
+            );
             assert_eq!(grey_pixels(&full, one_axis), (0, 0), "one axis: {one_axis}");
         }
         // The 1-D mark is one square per point without a value: two gaps, twice the grey.

@@ -114,8 +114,9 @@ pub struct Model {
     /// Whether either hinge has dry friction (PHYSICS §11).
     pub(crate) has_dry_friction: bool,
     /// Whether `D` has a non-zero entry. Without one the right-hand side skips the viscous
-    /// forces, which are then zeros: adding them could change only the sign of a force that is
-    /// exactly zero (`−0 + 0 = +0`). 2.4 % fewer instructions for the lanes on an undamped rig.
+    /// forces, which are then zeros for finite rates: adding them could change only the sign of
+    /// a force that is exactly zero (`−0 + 0 = +0`). With the constants above, 2.4 % fewer
+    /// instructions for the lanes on an undamped rig.
     pub(crate) has_viscous: bool,
     /// Which hinges stick and which way the others slip: the mode the equations are in. Only a
     /// [`super::StickSlip`] integration changes it, at the events where it switches.
@@ -381,10 +382,10 @@ impl Model {
     #[inline(always)]
     pub(crate) fn izz_rate_formula<T: Scalar>(&self, [s1, c1, s2, c2]: [T; 4], theta1_dot: T, theta2_dot: T) -> T {
         let k = T::constant;
-        let (i1, i2, b, a1, a2) = (k(self.i1), k(self.i2), k(self.b), k(self.a1), k(self.a2));
-        let mut sum = (i1 - a1) * s1 * c1 * theta1_dot
+        let (i1_minus_a1, i2_minus_a2, b) = (k(self.i1_minus_a1), k(self.i2_minus_a2), k(self.b));
+        let mut sum = i1_minus_a1 * s1 * c1 * theta1_dot
             + b * (c1 * s2 * theta1_dot + s1 * c2 * theta2_dot)
-            + (i2 - a2) * s2 * c2 * theta2_dot;
+            + i2_minus_a2 * s2 * c2 * theta2_dot;
         if self.has_offset {
             sum = sum + k(self.r1) * c1 * theta1_dot + k(self.r2) * c2 * theta2_dot;
         }

@@ -17,7 +17,7 @@ impl Model {
         let Trig { s1, c1, s2, c2 } = Trig::of(theta1, theta2);
         let w2 = self.omega2;
         let (mut spin1, mut spin2) =
-            ((self.i1 - self.a1) * s1 * c1 + self.b * c1 * s2, (self.i2 - self.a2) * s2 * c2 + self.b * s1 * c2);
+            (self.i1_minus_a1 * s1 * c1 + self.b * c1 * s2, self.i2_minus_a2 * s2 * c2 + self.b * s1 * c2);
         if self.has_offset {
             spin1 += self.r1 * c1;
             spin2 += self.r2 * c2;
@@ -30,8 +30,8 @@ impl Model {
         let Trig { s1, c1, s2, c2 } = Trig::of(theta1, theta2);
         let w2 = self.omega2;
         let (mut curve1, mut curve2) = (
-            (self.i1 - self.a1) * (c1 * c1 - s1 * s1) - self.b * s1 * s2,
-            (self.i2 - self.a2) * (c2 * c2 - s2 * s2) - self.b * s1 * s2,
+            self.i1_minus_a1 * (c1 * c1 - s1 * s1) - self.b * s1 * s2,
+            self.i2_minus_a2 * (c2 * c2 - s2 * s2) - self.b * s1 * s2,
         );
         if self.has_offset {
             curve1 -= self.r1 * s1;

@@ -10,7 +10,8 @@ __version__: str
 COLUMNS: List[str]
 
 class ScenarioError(ValueError):
-    """A scenario, key or argument that rotpend refuses (the CLI's one-line message)."""
+    """A scenario, key or argument that rotpend refuses (the CLI's one-line message, naming the
+    scenario where the CLI names its ``--set`` flag)."""
 
 class IntegrationError(RuntimeError):
     """An integration that could not proceed (says where: t, and h where a step failed)."""
