@@ -1,6 +1,7 @@
 //! The package's exceptions: `ScenarioError` (a `ValueError`) for bad input, with the CLI's
-//! one-line message (naming the scenario where the CLI names its `--set` flag); `IntegrationError` (a `RuntimeError`) for a run that could not proceed,
-//! with t (and h where a step failed); `OSError` for an output path that cannot be written.
+//! one-line message (naming the scenario where the CLI names its `--set` flag);
+//! `IntegrationError` (a `RuntimeError`) for a run that could not proceed, with t (and h where a
+//! step failed); `OSError` for an output path that cannot be written.
 
 use pyo3::create_exception;
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
