@@ -146,7 +146,7 @@ fn draw_grid(area: &Area, axes: &[GridAxis], cells: &[Cell], colours: &Colours) 
 
 /// A 1-D grid: the value (or the category's rank) against the axis, as dots.
 fn draw_line(area: &Area, axis: &GridAxis, cells: &[Cell], colours: &Colours, value_label: &str) -> DrawResult {
-    let (k1, a0, a1, _) = axis;
+    let (k1, a0, _, _) = axis;
     let d1 = grid_step(axis);
     let ys: Vec<f64> = cells
         .iter()
@@ -168,7 +168,7 @@ fn draw_line(area: &Area, axis: &GridAxis, cells: &[Cell], colours: &Colours, va
         .margin(14)
         .x_label_area_size(50)
         .y_label_area_size(70)
-        .build_cartesian_2d(a0.min(*a1)..a0.max(*a1).max(a0.min(*a1) + 1e-9), ylo..yhi)
+        .build_cartesian_2d(x_range(axis), ylo..yhi)
         .map_err(text_err)?;
     chart
         .configure_mesh()
@@ -193,6 +193,15 @@ fn draw_line(area: &Area, axis: &GridAxis, cells: &[Cell], colours: &Colours, va
     let none = ys.iter().enumerate().filter(|(_, y)| !y.is_finite()).map(|(i, _)| x_of(i));
     chart.draw_series(none.map(|x| missing_mark((x, y_none)))).map_err(text_err)?;
     Ok(())
+}
+
+/// The x range of a 1-D plot: the axis's values and half a step beyond each end, so that the
+/// first and last points' dots and marks are drawn whole (as a 2-D map's end cells are).
+fn x_range(axis: &GridAxis) -> std::ops::Range<f64> {
+    let (_, a0, a1, _) = axis;
+    let half = 0.5 * grid_step(axis).abs();
+    let (lo, hi) = (a0.min(*a1) - half, a0.max(*a1) + half);
+    lo..hi.max(lo + 1e-9)
 }
 
 /// The mark of a 1-D point without a value, centred on `at`: a grey square outlined in a
@@ -367,8 +376,13 @@ mod tests {
             );
             assert_eq!(grey_pixels(&full, one_axis), (0, 0), "one axis: {one_axis}");
         }
-        // The 1-D mark is one square per point without a value: two gaps, twice the grey.
+        // The 1-D mark is one square per point without a value: two gaps, twice the grey; and
+        // a mark at the first or last point is drawn whole, as one between them is.
         let two_gaps = [some(1.0), Cell::Number(None), Cell::Number(Some(f64::NAN)), some(3.0)];
         assert_eq!(grey_pixels(&two_gaps, true).0, 2 * grey_pixels(&with_a_gap, true).0);
+        let first = [Cell::Number(None), some(1.0), some(2.0), some(3.0)];
+        let last = [some(1.0), some(2.0), some(3.0), Cell::Number(None)];
+        assert_eq!(grey_pixels(&first, true).0, grey_pixels(&with_a_gap, true).0);
+        assert_eq!(grey_pixels(&last, true).0, grey_pixels(&with_a_gap, true).0);
     }
 }
