@@ -115,15 +115,13 @@ fn grid_step(&(_, from, to, n): &GridAxis) -> f64 {
 
 /// A 2-D grid: one filled rectangle per cell.
 fn draw_grid(area: &Area, axes: &[GridAxis], cells: &[Cell], colours: &Colours) -> DrawResult {
-    let ((k1, a0, a1, n1), (k2, b0, b1, _)) = (&axes[0], &axes[1]);
+    let ((k1, a0, _, n1), (k2, b0, _, _)) = (&axes[0], &axes[1]);
     let (d1, d2) = (grid_step(&axes[0]), grid_step(&axes[1]));
-    let (x0, x1) = (a0.min(*a1) - 0.5 * d1.abs(), a0.max(*a1) + 0.5 * d1.abs());
-    let (y0, y1) = (b0.min(*b1) - 0.5 * d2.abs(), b0.max(*b1) + 0.5 * d2.abs());
     let mut chart = ChartBuilder::on(area)
         .margin(14)
         .x_label_area_size(50)
         .y_label_area_size(70)
-        .build_cartesian_2d(x0..x1, y0..y1)
+        .build_cartesian_2d(axis_range(&axes[0]), axis_range(&axes[1]))
         .map_err(text_err)?;
     chart
         .configure_mesh()
@@ -168,7 +166,7 @@ fn draw_line(area: &Area, axis: &GridAxis, cells: &[Cell], colours: &Colours, va
         .margin(14)
         .x_label_area_size(50)
         .y_label_area_size(70)
-        .build_cartesian_2d(x_range(axis), ylo..yhi)
+        .build_cartesian_2d(axis_range(axis), ylo..yhi)
         .map_err(text_err)?;
     chart
         .configure_mesh()
@@ -195,9 +193,9 @@ fn draw_line(area: &Area, axis: &GridAxis, cells: &[Cell], colours: &Colours, va
     Ok(())
 }
 
-/// The x range of a 1-D plot: the axis's values and half a step beyond each end, so that the
-/// first and last points' dots and marks are drawn whole (as a 2-D map's end cells are).
-fn x_range(axis: &GridAxis) -> std::ops::Range<f64> {
+/// The range an axis is drawn over: its values and half a step beyond each end, so that a 2-D
+/// map's end cells and a 1-D plot's first and last dots and marks are drawn whole.
+fn axis_range(axis: &GridAxis) -> std::ops::Range<f64> {
     let (_, a0, a1, _) = axis;
     let half = 0.5 * grid_step(axis).abs();
     let (lo, hi) = (a0.min(*a1) - half, a0.max(*a1) + half);
