@@ -1,7 +1,13 @@
-//! The report's ten presets give bit-identical trajectories to those of the release before the
-//! real rig (drives, hub offset) was added: the new keys, absent, change nothing. The first 15
-//! columns of each `trajectory.csv` (the new ones come after) are hashed and compared with the
-//! hashes of the CSVs written by commit 4bb73cc.
+//! The report's ten presets give bit-identical trajectories from one change to the next unless
+//! the change means to alter the arithmetic. The first 15 columns of each `trajectory.csv` (the
+//! real rig's columns come after) are hashed and compared with the hashes pinned here.
+//!
+//! They were those of commit 4bb73cc, the release before the real rig (drives, hub offset), up to
+//! 4a99b97: the new keys, absent, changed nothing, nor did the integrators as data or the lanes.
+//! The sine and cosine without fdlibm's reduction tail (`trig.rs`) then moved the right-hand side
+//! by at most an ulp, and the hashes were pinned again: at 20 s the runs moved by 1e-14 to 9e-9
+//! rad, except scenarios 5 and 9, whose chaos amplifies it to order one after 11 s and 8 s (the
+//! report page's checks and equilibria unchanged).
 
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
@@ -10,17 +16,17 @@ use rotpend_core::simulate::simulate;
 use rotpend_scenario::{PRESETS, Source, load};
 
 /// FNV-1a (64 bit) of the CSV text with every row cut to its first 15 columns.
-const BEFORE: [u64; 10] = [
-    0xb003cc815e9072ee,
-    0x4cb9065f65838df7,
-    0xe32fcf5629c3bc6b,
-    0xed50d59583a7d9ee,
-    0x7d994fffe73ce587,
-    0x7fdcff84caced833,
-    0xc60a702c29dbf95e,
-    0xd04504228eabe001,
-    0x668272b261d94bb6,
-    0xc1b6438fbb1ac6fc,
+const PINNED: [u64; 10] = [
+    0xb7ad11dfd2e3f5dd,
+    0xde71c82f9f8bd82f,
+    0x478df8a6d2187874,
+    0xba3217f4b4a219ae,
+    0xaea55c2aff647666,
+    0x6b9f1a17a0633a31,
+    0x0ca72b2fdf3cde02,
+    0x98a65ca6fd363f42,
+    0x89c4e2b185fd0eae,
+    0x3116879418ee67d3,
 ];
 
 fn fnv1a(bytes: &[u8]) -> u64 {
@@ -28,10 +34,10 @@ fn fnv1a(bytes: &[u8]) -> u64 {
 }
 
 #[test]
-fn the_report_presets_give_the_same_csv_as_before() {
+fn the_report_presets_give_the_pinned_csv() {
     let dir = std::env::temp_dir().join(format!("rotpend-presets-unchanged-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    for (p, expected) in PRESETS.iter().zip(BEFORE) {
+    for (p, expected) in PRESETS.iter().zip(PINNED) {
         let s = load(&Source::Preset(p), &[]).unwrap();
         let model = s.params.validate().unwrap();
         let path = dir.join(format!("{}.csv", s.name));

@@ -2,11 +2,15 @@
 //!
 //! The pendulum's right-hand side needs sin and cos of both angles; glibc's `sincos` costs about
 //! 8 ns a call, which is most of the evaluation. This version inlines: Cody–Waite reduction by π/2
-//! in three rounds (good to about 150 bits for |x| < 2²⁰·π/2), then the minimax polynomials of
-//! fdlibm's `__kernel_sin` / `__kernel_cos` on [−π/4, π/4] with the reduction's tail folded in
-//! (Sun Microsystems' fdlibm, as in FreeBSD's msun and musl). Arguments beyond that range, and
-//! non-finite ones, go to the standard library. Accuracy: within 1 ulp of the true value, checked
-//! against `f64::sin_cos` in the tests.
+//! with π/2 in three parts (two of 33 bits, so that their multiples are exact for |x| < 2²⁰·π/2,
+//! and the tail), then the minimax polynomials of fdlibm's `__kernel_sin` / `__kernel_cos` on
+//! [−π/4, π/4] (Sun Microsystems' fdlibm, as in FreeBSD's msun and musl). Unlike fdlibm's
+//! `__rem_pio2`, the reduced argument is one double, rounded once, with no tail carried into the
+//! polynomials: that tail is at most half an ulp of the argument, so the results stay within
+//! 1.05 ulp of the standard library's (fdlibm's with the tail: 1.0) and are as exact as its at the
+//! multiples of π/2, both checked in the tests. Without the tail the ensemble executes 8 % fewer
+//! instructions and runs 1.11× as fast (the median of thirty alternating runs). Arguments beyond
+//! the inline range, and non-finite ones, go to the standard library.
 #![allow(clippy::excessive_precision)]
 
 use crate::ode::ensemble::{Lanes, REGISTERS, Splat};
@@ -16,7 +20,7 @@ const INLINE_LIMIT: f64 = 1.647e6;
 
 const ROUNDER: f64 = 6755399441055744.0;
 const INV_PIO2: f64 = std::f64::consts::FRAC_2_PI;
-/// π/2 split into two 33-bit parts and the tail (fdlibm `__rem_pio2`).
+/// π/2 split into two 33-bit parts and the tail (fdlibm `__rem_pio2`'s first two rounds).
 const PIO2_1: f64 = 1.57079632673412561417e+00;
 const PIO2_2: f64 = 6.07710050630396597660e-11;
 const PIO2_2T: f64 = 2.02226624879595063154e-21;
@@ -38,15 +42,20 @@ const C6: f64 = -1.13596475577881948265e-11;
 /// `(sin x, cos x)`.
 #[inline(always)]
 pub fn sin_cos(x: f64) -> (f64, f64) {
-    let ([s], [c]) = sin_cos_lanes([x]);
+    let ((s, c), _) = sin_cos2(x, x);
     (s, c)
 }
 
-/// `(sin x, cos x)` of two angles at once: the same arithmetic in two lanes, which the compiler
-/// maps onto one SSE2 register.
+/// `(sin x, cos x)` of two angles at once: the same arithmetic in the two lanes of one SSE2
+/// register (`wide::f64x2`; written out rather than left to the compiler's vectorizer, which
+/// dropped the kernel back to scalar code after an unrelated edit: 1.26× the instructions of a
+/// DOP853 solve).
 #[inline(always)]
 pub fn sin_cos2(a: f64, b: f64) -> ((f64, f64), (f64, f64)) {
-    let ([sa, sb], [ca, cb]) = sin_cos_lanes([a, b]);
+    if !(a.abs() < INLINE_LIMIT && b.abs() < INLINE_LIMIT) {
+        return (a.sin_cos(), b.sin_cos());
+    }
+    let ([sa, sb], [ca, cb]) = kernel_pair([a, b]);
     ((sa, ca), (sb, cb))
 }
 
@@ -109,7 +118,7 @@ fn redo_outside<S: pulp::Simd>(simd: S, kernel: [S::f64s; 4], a: S::f64s, b: S::
 /// The most lanes of a register.
 const MAX_LANES: usize = 8;
 
-/// [`kernel_lanes`] on lanes of `R` registers, operation for operation (valid for
+/// [`kernel_pair`] on lanes of `R` registers, operation for operation (valid for
 /// |x| < [`INLINE_LIMIT`]). Each operation is issued for all registers before the next, so that
 /// their independent chains interleave in the instruction stream and the CPU overlaps their
 /// latencies.
@@ -120,21 +129,16 @@ fn kernel_simd<S: pulp::Simd, const R: usize>(x: Lanes<S, R>) -> (Lanes<S, R>, L
     let shifted = x * k.of(INV_PIO2) + k.of(ROUNDER);
     let n = shifted - k.of(ROUNDER);
     let r = x - n * k.of(PIO2_1);
-    let w = n * k.of(PIO2_2);
-    let r2 = r - w;
-    let w2 = n * k.of(PIO2_2T) - ((r - r2) - w);
-    let y0 = r2 - w2;
-    let y1 = (r2 - y0) - w2;
+    let y = (r - n * k.of(PIO2_2)) - n * k.of(PIO2_2T);
 
-    let z = y0 * y0;
+    let z = y * y;
     let zz = z * z;
     let rs = k.of(S2) + z * (k.of(S3) + z * k.of(S4)) + z * zz * (k.of(S5) + z * k.of(S6));
-    let v = z * y0;
-    let sin = y0 - ((z * (k.of(0.5) * y1 - v * rs) - y1) - v * k.of(S1));
+    let sin = y + z * y * (k.of(S1) + z * rs);
     let rc = z * (k.of(C1) + z * (k.of(C2) + z * k.of(C3))) + zz * zz * (k.of(C4) + z * (k.of(C5) + z * k.of(C6)));
     let hz = k.of(0.5) * z;
     let one_minus = k.of(1.0) - hz;
-    let cos = one_minus + (((k.of(1.0) - one_minus) - hz) + (z * rc - y0 * y1));
+    let cos = one_minus + (((k.of(1.0) - one_minus) - hz) + z * rc);
 
     // Quadrant q = n mod 4: (sin, cos) → (s, c), (c, −s), (−s, −c), (−c, s): a select on bit 0,
     // the sign bit flipped on bit 1 of q (sin) and of q + 1 (cos).
@@ -156,64 +160,53 @@ fn kernel_simd<S: pulp::Simd, const R: usize>(x: Lanes<S, R>) -> (Lanes<S, R>, L
     (Lanes::from_vectors(simd, s), Lanes::from_vectors(simd, c))
 }
 
-/// The kernel on `L` independent lanes, branch-free inside the inline range.
+/// The inline kernel on two lanes, with no range check: valid for |x| < [`INLINE_LIMIT`].
 #[inline(always)]
-fn sin_cos_lanes<const L: usize>(x: [f64; L]) -> ([f64; L], [f64; L]) {
-    if x.iter().any(|v| !(v.abs() < INLINE_LIMIT)) {
-        let mut s = [0.0; L];
-        let mut c = [0.0; L];
-        for i in 0..L {
-            (s[i], c[i]) = x[i].sin_cos();
-        }
-        return (s, c);
-    }
-    kernel_lanes(x)
-}
+fn kernel_pair(x: [f64; 2]) -> ([f64; 2], [f64; 2]) {
+    use wide::f64x2;
+    let k = f64x2::splat;
+    let x = f64x2::from(x);
+    // Round to nearest by adding and removing 1.5·2⁵² (`f64::round` is a libm call on
+    // baseline x86-64); ties go to even, which is as good.
+    let shifted = x * k(INV_PIO2) + k(ROUNDER);
+    let n = shifted - k(ROUNDER);
+    // Cody–Waite: π/2 = P1 + P2 + P2T with 33-bit P1, P2, so n·P1 and n·P2 are exact for
+    // |n| < 2²⁰, and so is x − n·P1 (the two are within a factor of two). Subtracting n·P2
+    // rounds once, to at most half an ulp of y; n·P2T, the 2e-21 that P1 + P2 lacks of π/2
+    // per multiple, keeps the absolute accuracy near the zeros of sin and cos, where y is
+    // as small as 1e-16·n.
+    let r = x - n * k(PIO2_1);
+    let y = (r - n * k(PIO2_2)) - n * k(PIO2_2T);
 
-/// The inline kernel on `L` lanes, with no range check: valid for |x| < [`INLINE_LIMIT`].
-#[inline(always)]
-fn kernel_lanes<const L: usize>(x: [f64; L]) -> ([f64; L], [f64; L]) {
-    let mut s = [0.0; L];
-    let mut c = [0.0; L];
-    for i in 0..L {
-        // Round to nearest by adding and removing 1.5·2⁵² (`f64::round` is a libm call on
-        // baseline x86-64); ties go to even, which is as good.
-        let shifted = x[i] * INV_PIO2 + ROUNDER;
-        let n = shifted - ROUNDER;
+    let z = y * y;
+    let zz = z * z;
+    // sin y, fdlibm __kernel_sin without a tail.
+    let rs = k(S2) + z * (k(S3) + z * k(S4)) + z * zz * (k(S5) + z * k(S6));
+    let sin = y + z * y * (k(S1) + z * rs);
+    // cos y, fdlibm __kernel_cos without a tail.
+    let rc = z * (k(C1) + z * (k(C2) + z * k(C3))) + zz * zz * (k(C4) + z * (k(C5) + z * k(C6)));
+    let hz = k(0.5) * z;
+    let one_minus = k(1.0) - hz;
+    let cos = one_minus + (((k(1.0) - one_minus) - hz) + z * rc);
+
+    let (shifted, sin, cos) = (shifted.to_array(), sin.to_array(), cos.to_array());
+    let mut s = [0.0; 2];
+    let mut c = [0.0; 2];
+    for i in 0..2 {
         // The low mantissa bits of `shifted` hold n mod 4 (1.5·2⁵² ≡ 0 mod 4).
-        let q = shifted.to_bits();
-        // Cody–Waite: π/2 = P1 + P2 + P2T with 33-bit P1, P2, so n·P1 and n·P2 are exact for
-        // |n| < 2²⁰. Two rounds keep 118 bits, more than any cancellation in this range needs
-        // (fdlibm `__rem_pio2`, "2nd round, good to 118 bits").
-        let r = x[i] - n * PIO2_1;
-        let w = n * PIO2_2;
-        let r2 = r - w;
-        let w2 = n * PIO2_2T - ((r - r2) - w);
-        let y0 = r2 - w2;
-        let y1 = (r2 - y0) - w2;
-
-        let z = y0 * y0;
-        let zz = z * z;
-        // sin(y0 + y1), fdlibm __kernel_sin with tail.
-        let rs = S2 + z * (S3 + z * S4) + z * zz * (S5 + z * S6);
-        let v = z * y0;
-        let sin = y0 - ((z * (0.5 * y1 - v * rs) - y1) - v * S1);
-        // cos(y0 + y1), fdlibm __kernel_cos.
-        let rc = z * (C1 + z * (C2 + z * C3)) + zz * zz * (C4 + z * (C5 + z * C6));
-        let hz = 0.5 * z;
-        let one_minus = 1.0 - hz;
-        let cos = one_minus + (((1.0 - one_minus) - hz) + (z * rc - y0 * y1));
-
-        // Quadrant q = n mod 4: (sin, cos) → (s, c), (c, −s), (−s, −c), (−c, s), by bit
-        // operations so that the lanes stay in one vector register.
-        let swap = (q & 1).wrapping_neg();
-        let (sin, cos) = (sin.to_bits(), cos.to_bits());
-        let a = (cos & swap) | (sin & !swap);
-        let b = (sin & swap) | (cos & !swap);
-        s[i] = f64::from_bits(a ^ ((q & 2) << 62));
-        c[i] = f64::from_bits(b ^ (((q + 1) & 2) << 62));
+        (s[i], c[i]) = to_quadrant(shifted[i].to_bits(), sin[i], cos[i]);
     }
     (s, c)
+}
+
+/// Quadrant q = n mod 4: (sin, cos) → (s, c), (c, −s), (−s, −c), (−c, s), by bit operations.
+#[inline(always)]
+fn to_quadrant(q: u64, sin: f64, cos: f64) -> (f64, f64) {
+    let swap = (q & 1).wrapping_neg();
+    let (sin, cos) = (sin.to_bits(), cos.to_bits());
+    let a = (cos & swap) | (sin & !swap);
+    let b = (sin & swap) | (cos & !swap);
+    (f64::from_bits(a ^ ((q & 2) << 62)), f64::from_bits(b ^ (((q + 1) & 2) << 62)))
 }
 
 #[cfg(test)]
@@ -229,8 +222,10 @@ mod tests {
         (a - b).abs() / (scale * f64::EPSILON)
     }
 
-    /// Each result is within 1 ulp of the true value, the reference within 1 ulp too.
-    const MAX_ULPS: f64 = 2.0;
+    /// The most ulps between a result and the standard library's (which is within half an ulp of
+    /// the true value): fdlibm's kernel with its tail, rounded to nearest, stays within 1.0; the
+    /// kernel without the tail measured 1.043.
+    const MAX_ULPS: f64 = 1.1;
 
     #[test]
     fn agrees_with_the_standard_library() {
@@ -254,6 +249,19 @@ mod tests {
                     "x = {x:e}: sin {s:e} vs {rs:e} ({ds} ulp), cos {c:e} vs {rc:e} ({dc} ulp)"
                 );
             }
+        }
+    }
+
+    /// At the multiples of π/2, where sin or cos is as small as 1e-16·k (the rounding of kπ/2),
+    /// the value is the standard library's to 1e-24: the reduction keeps π/2's third part. With
+    /// only its first two, the error is 2e-21·k (4e-16 at k = 2·10⁵).
+    #[test]
+    fn exact_near_the_zeros() {
+        for k in (1..1_000_000i64).step_by(7).chain([1 << 19, (1 << 20) - 1]) {
+            let x = k as f64 * std::f64::consts::FRAC_PI_2;
+            let (s, c) = sin_cos(x);
+            let (rs, rc) = x.sin_cos();
+            assert!((s - rs).abs() <= 1e-24 && (c - rc).abs() <= 1e-24, "x = {k}·π/2: {s:e} {c:e} vs {rs:e} {rc:e}");
         }
     }
 
