@@ -7,7 +7,10 @@
 //! The sine and cosine without fdlibm's reduction tail (`trig.rs`) then moved the right-hand side
 //! by at most an ulp, and the hashes were pinned again: at 20 s the runs moved by 1e-14 to 9e-9
 //! rad, except scenarios 5 and 9, whose chaos amplifies it to order one after 11 s and 8 s (the
-//! report page's checks and equilibria unchanged).
+//! report page's checks and equilibria unchanged). The generalized forces written with four
+//! multiplications fewer (`model/dynamics.rs`, `force_formula_in`) moved them again: by at most
+//! 8.5e-9 rad over the 20 s, except scenario 5 (6e-4 rad) and scenario 9 (order one after
+//! 12.8 s), with the same checks and equilibria.
 
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
@@ -17,16 +20,16 @@ use rotpend_scenario::{PRESETS, Source, load};
 
 /// FNV-1a (64 bit) of the CSV text with every row cut to its first 15 columns.
 const PINNED: [u64; 10] = [
-    0xb7ad11dfd2e3f5dd,
-    0xde71c82f9f8bd82f,
-    0x478df8a6d2187874,
-    0xba3217f4b4a219ae,
-    0xaea55c2aff647666,
-    0x6b9f1a17a0633a31,
-    0x0ca72b2fdf3cde02,
-    0x98a65ca6fd363f42,
-    0x89c4e2b185fd0eae,
-    0x3116879418ee67d3,
+    0x7147d5ff262490d4,
+    0xf63bacbd01a80bd4,
+    0x8c0570c3e008ebe0,
+    0x6527344ab7b46231,
+    0x58d269946c20fd50,
+    0x859686b05ca1f986,
+    0xadd7227e8899b3bb,
+    0x1d13988606772f71,
+    0x0d5dd6d23619081b,
+    0xb62cd8e38268e37f,
 ];
 
 fn fnv1a(bytes: &[u8]) -> u64 {

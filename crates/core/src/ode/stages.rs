@@ -59,14 +59,24 @@ macro_rules! unrolled_stages {
 }
 pub(crate) use unrolled_stages;
 
-/// `y + h Σ_j w_j k_j` over the first `W` stages, skipping zero weights.
+/// `y + h Σ_j w_j k_j` over the first `W` stages, skipping zero weights; the sum starts from its
+/// first term (not from zero plus it: one addition fewer per component, the same value but for
+/// the sign of a zero sum).
 #[inline(always)]
 pub(crate) fn combine<const N: usize, const W: usize>(y: &[f64; N], h: f64, w: &[f64; W], k: &Stages<N>) -> [f64; N] {
     let mut sum = [0.0; N];
-    for (j, &wj) in w.iter().enumerate() {
-        if wj != 0.0 {
-            for n in 0..N {
-                sum[n] += wj * k[j][n];
+    // The first nonzero weight found first, rather than a flag tested in the loop: with the
+    // flag, LLVM no longer packed a DOP853 step's scalar arithmetic into SSE2 pairs (1.49× the
+    // instructions of a solve).
+    if let Some(first) = w.iter().position(|&wj| wj != 0.0) {
+        for n in 0..N {
+            sum[n] = w[first] * k[first][n];
+        }
+        for j in first + 1..W {
+            if w[j] != 0.0 {
+                for n in 0..N {
+                    sum[n] += w[j] * k[j][n];
+                }
             }
         }
     }

@@ -277,13 +277,19 @@ const ROWS: [Row; STAGES] = {
     let mut i = 0;
     while i < STAGES {
         rows[i] = Row::of(&TABLEAU.a[i]);
+        // `combine` starts each sum from the row's first weight.
+        assert!(i == 0 || rows[i].len > 0, "a stage row without weights");
         i += 1;
     }
     rows
 };
 
 /// Vern9's error weights, zero weights left out.
-const ERROR_ROW: Row = Row::of(&ERROR);
+const ERROR_ROW: Row = {
+    let row = Row::of(&ERROR);
+    assert!(row.len > 0, "error weights all zero");
+    row
+};
 
 /// `stages::combine` on lanes: `y + h Σ_j w_j k_j` over the row's nonzero weights, in the
 /// scalar loop's order (which skips zero weights too). A loop over the stages rather than each
@@ -297,9 +303,14 @@ fn combine<Sd: Simd, const N: usize>(
     k: &LaneStages<Sd, N>,
 ) -> [Lanes<Sd>; N] {
     let simd = h.simd();
-    let mut sum = [Lanes::splat(simd, 0.0); N];
-    for (&j, &w) in row.columns.iter().zip(&row.weights).take(row.len) {
-        let w = Lanes::splat(simd, w);
+    // The sum starts from its first term, as the scalar loop's (every row has one: `ROWS`).
+    let w = Lanes::splat(simd, row.weights[0]);
+    let mut sum = [w; N];
+    for n in 0..N {
+        sum[n] = w * k[row.columns[0]][n];
+    }
+    for i in 1..row.len {
+        let (j, w) = (row.columns[i], Lanes::splat(simd, row.weights[i]));
         for n in 0..N {
             sum[n] = sum[n] + w * k[j][n];
         }
