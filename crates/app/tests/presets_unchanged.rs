@@ -7,7 +7,7 @@
 //! The sine and cosine without fdlibm's reduction tail (`trig.rs`) then moved the right-hand side
 //! by at most an ulp, and the hashes were pinned again: at 20 s the runs moved by 1e-14 to 9e-9
 //! rad, except scenarios 5 and 9, whose chaos amplifies it to order one after 11 s and 8 s (the
-//! report page's checks and equilibria unchanged). The generalized forces written with four
+//! report page's checks and equilibria unchanged). The generalized forces written with two
 //! multiplications fewer (`model/dynamics.rs`, `force_formula_in`) moved them again: by at most
 //! 8.5e-9 rad over the 20 s, except scenario 5 (6e-4 rad) and scenario 9 (order one after
 //! 12.8 s), with the same checks and equilibria.
