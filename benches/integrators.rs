@@ -44,9 +44,9 @@ const GRID: [f64; 21] = [
 /// the loosest tolerance whose error is at most the peer's is what a user who wants that error
 /// would choose.
 const FINE_GRID_DECADES: (i32, i32) = (4, 13);
-/// How many of our fastest runs at equal error (by their grid time) are timed again beside the
-/// peer; the fastest of them is the figure. The grid's single timings are noisy enough that its
-/// first pick is often not the fastest.
+/// How many of our runs at equal error (one per method, ranked by grid time) are timed again
+/// beside the peer; the fastest of them is the figure. The grid's single timings are noisy
+/// enough that its first pick is often not the fastest.
 const CANDIDATES: usize = 3;
 /// The adaptive methods on the grid.
 const GRID_METHODS: [Method; 4] = [Method::Dopri5, Method::Dop853, Method::Vern7, Method::Vern9];
@@ -164,12 +164,22 @@ fn print_run(prefix: &str, time_s: f64, error: f64, stats: Option<SolverStats>) 
     }
 }
 
-/// The [`CANDIDATES`] fastest of `ours` whose final error is at most `error`, fastest first.
+/// Each method's run at its loosest tolerance whose final error is at most `error` (what a user
+/// who wants that error would choose, and that method's cheapest such run), the [`CANDIDATES`]
+/// fastest of them by grid time, fastest first. The runs are chosen by tolerance and only then
+/// ranked by time: ranking all runs by their single grid timings let one slow minute drop the
+/// right run (at 1e-12, Vern9 at 5.62e-12 lost to Vern7 at 1.78e-11 in three runs out of three
+/// one evening, 0.63–0.72× the peer's time instead of ~0.5×).
 fn fastest_within(ours: &[Figure], error: f64) -> Vec<&Figure> {
-    let mut within: Vec<&Figure> = ours.iter().filter(|f| f.error <= error).collect();
-    within.sort_by(|a, b| a.time_s.total_cmp(&b.time_s));
-    within.truncate(CANDIDATES);
-    within
+    let mut picks: Vec<&Figure> = GRID_METHODS
+        .iter()
+        .filter_map(|&method| {
+            ours.iter().filter(|f| f.method == method && f.error <= error).max_by(|a, b| a.tol.total_cmp(&b.tol))
+        })
+        .collect();
+    picks.sort_by(|a, b| a.time_s.total_cmp(&b.time_s));
+    picks.truncate(CANDIDATES);
+    picks
 }
 
 /// Vern7 and Vern9 on [`FINE_GRID_DECADES`]' quarter decades (median of 11 runs each).
