@@ -5,7 +5,7 @@
 
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
-use super::dynamics::Scalar;
+use super::dynamics::{Scalar, Trig};
 use super::{Model, PoleDrive, State, WithPole};
 use crate::ode::Jacobian;
 
@@ -85,10 +85,10 @@ impl<const K: usize> Neg for Dual<K> {
 }
 
 /// `[sin θ1, cos θ1, sin θ2, cos θ2]` as duals: d sin θ = cos θ dθ, d cos θ = −sin θ dθ, along
-/// θ1 (direction 0) and θ2 (direction 1).
+/// θ1 (direction 0) and θ2 (direction 1). The values are the right-hand side's own ([`Trig`],
+/// the inline kernel), so the Jacobian's accelerations are its bits.
 fn dual_trig<const K: usize>(s: &State) -> [Dual<K>; 4] {
-    let (s1, c1) = s.theta1.sin_cos();
-    let (s2, c2) = s.theta2.sin_cos();
+    let Trig { s1, c1, s2, c2 } = Trig::of(s.theta1, s.theta2);
     [Dual::along(s1, 0, c1), Dual::along(c1, 0, -s1), Dual::along(s2, 1, c2), Dual::along(c2, 1, -s2)]
 }
 
@@ -216,11 +216,8 @@ mod tests {
                     [(1.7 * x).sin() * 3.0, (2.3 * x + 1.0).cos() * 3.0, (0.9 * x).cos() * 4.0, (1.3 * x).sin() * 5.0];
                 let (acc, exact) = m.acceleration_jacobian(&State::from_array(&y));
                 let rhs = m.accelerations(&State::from_array(&y));
-                // The values agree to rounding (std's sin/cos here, fdlibm's in the right-hand side).
-                assert!(
-                    (acc[0] - rhs[0]).abs() < 1e-12 * rhs[0].abs().max(1.0)
-                        && (acc[1] - rhs[1]).abs() < 1e-12 * rhs[1].abs().max(1.0)
-                );
+                // The same sines and cosines through the same formula: the same bits.
+                assert_eq!(acc.map(f64::to_bits), rhs.map(f64::to_bits), "accelerations at {y:?}");
                 let fd = fd_jacobian(&m, &y);
                 for i in 0..2 {
                     for j in 0..4 {
