@@ -304,10 +304,10 @@ fn combine<Sd: Simd, const N: usize>(
 ) -> [Lanes<Sd>; N] {
     let simd = h.simd();
     // The sum starts from its first term, as the scalar loop's (every row has one: `ROWS`).
-    let w = Lanes::splat(simd, row.weights[0]);
-    let mut sum = [w; N];
+    let (first, w) = (row.columns[0], Lanes::splat(simd, row.weights[0]));
+    let mut sum = k[first];
     for n in 0..N {
-        sum[n] = w * k[row.columns[0]][n];
+        sum[n] = w * sum[n];
     }
     for i in 1..row.len {
         let (j, w) = (row.columns[i], Lanes::splat(simd, row.weights[i]));
