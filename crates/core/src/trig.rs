@@ -13,6 +13,7 @@
 //! the inline range, and non-finite ones, go to the standard library.
 #![allow(clippy::excessive_precision)]
 
+use crate::model::{Arithmetic, Constants};
 use crate::ode::ensemble::{Lanes, REGISTERS, Splat};
 
 /// Largest |x| handled inline (2²⁰·π/2); beyond, `f64::sin_cos`.
@@ -118,27 +119,14 @@ fn redo_outside<S: pulp::Simd>(simd: S, kernel: [S::f64s; 4], a: S::f64s, b: S::
 /// The most lanes of a register.
 const MAX_LANES: usize = 8;
 
-/// [`kernel_pair`] on lanes of `R` registers, operation for operation (valid for
-/// |x| < [`INLINE_LIMIT`]). Each operation is issued for all registers before the next, so that
-/// their independent chains interleave in the instruction stream and the CPU overlaps their
-/// latencies.
+/// The kernel on lanes of `R` registers: [`reduce_and_expand`], as in [`kernel_pair`], then the
+/// quadrant on vectors (valid for |x| < [`INLINE_LIMIT`]). Each operation is issued for all
+/// registers before the next, so that their independent chains interleave in the instruction
+/// stream and the CPU overlaps their latencies.
 #[inline(always)]
 fn kernel_simd<S: pulp::Simd, const R: usize>(x: Lanes<S, R>) -> (Lanes<S, R>, Lanes<S, R>) {
     let simd = x.simd();
-    let k = Splat(simd);
-    let shifted = x * k.of(INV_PIO2) + k.of(ROUNDER);
-    let n = shifted - k.of(ROUNDER);
-    let r = x - n * k.of(PIO2_1);
-    let y = (r - n * k.of(PIO2_2)) - n * k.of(PIO2_2T);
-
-    let z = y * y;
-    let zz = z * z;
-    let rs = k.of(S2) + z * (k.of(S3) + z * k.of(S4)) + z * zz * (k.of(S5) + z * k.of(S6));
-    let sin = y + z * y * (k.of(S1) + z * rs);
-    let rc = z * (k.of(C1) + z * (k.of(C2) + z * k.of(C3))) + zz * zz * (k.of(C4) + z * (k.of(C5) + z * k.of(C6)));
-    let hz = k.of(0.5) * z;
-    let one_minus = k.of(1.0) - hz;
-    let cos = one_minus + (((k.of(1.0) - one_minus) - hz) + z * rc);
+    let (shifted, sin, cos) = reduce_and_expand(Splat(simd), x);
 
     // Quadrant q = n mod 4: (sin, cos) → (s, c), (c, −s), (−s, −c), (−c, s): a select on bit 0,
     // the sign bit flipped on bit 1 of q (sin) and of q + 1 (cos).
@@ -160,40 +148,56 @@ fn kernel_simd<S: pulp::Simd, const R: usize>(x: Lanes<S, R>) -> (Lanes<S, R>, L
     (Lanes::from_vectors(simd, s), Lanes::from_vectors(simd, c))
 }
 
-/// The inline kernel on two lanes, with no range check: valid for |x| < [`INLINE_LIMIT`].
+/// The kernel's arithmetic before the quadrant, in any lane type (the scalar pair's
+/// `wide::f64x2`, the ensemble's `Lanes`), so that both compute the same operations in the same
+/// order: `(shifted, sin y, cos y)` for the reduced angle `y`, the low mantissa bits of `shifted`
+/// holding the quadrant `n mod 4` (1.5·2⁵² ≡ 0 mod 4). Valid for |x| < [`INLINE_LIMIT`].
 #[inline(always)]
-fn kernel_pair(x: [f64; 2]) -> ([f64; 2], [f64; 2]) {
-    use wide::f64x2;
-    let k = f64x2::splat;
-    let x = f64x2::from(x);
+fn reduce_and_expand<T: Arithmetic>(k: impl Constants<T>, x: T) -> (T, T, T) {
     // Round to nearest by adding and removing 1.5·2⁵² (`f64::round` is a libm call on
     // baseline x86-64); ties go to even, which is as good.
-    let shifted = x * k(INV_PIO2) + k(ROUNDER);
-    let n = shifted - k(ROUNDER);
+    let shifted = x * k.of(INV_PIO2) + k.of(ROUNDER);
+    let n = shifted - k.of(ROUNDER);
     // Cody–Waite: π/2 = P1 + P2 + P2T with 33-bit P1, P2, so n·P1 and n·P2 are exact for
     // |n| < 2²⁰, and so is x − n·P1 (the two are within a factor of two). Subtracting n·P2
     // rounds once, to at most half an ulp of y; n·P2T, the 2e-21 that P1 + P2 lacks of π/2
     // per multiple, keeps the absolute accuracy near the zeros of sin and cos, where y is
     // as small as 1e-16·n.
-    let r = x - n * k(PIO2_1);
-    let y = (r - n * k(PIO2_2)) - n * k(PIO2_2T);
+    let r = x - n * k.of(PIO2_1);
+    let y = (r - n * k.of(PIO2_2)) - n * k.of(PIO2_2T);
 
     let z = y * y;
     let zz = z * z;
     // sin y, fdlibm __kernel_sin without a tail.
-    let rs = k(S2) + z * (k(S3) + z * k(S4)) + z * zz * (k(S5) + z * k(S6));
-    let sin = y + z * y * (k(S1) + z * rs);
+    let rs = k.of(S2) + z * (k.of(S3) + z * k.of(S4)) + z * zz * (k.of(S5) + z * k.of(S6));
+    let sin = y + z * y * (k.of(S1) + z * rs);
     // cos y, fdlibm __kernel_cos without a tail.
-    let rc = z * (k(C1) + z * (k(C2) + z * k(C3))) + zz * zz * (k(C4) + z * (k(C5) + z * k(C6)));
-    let hz = k(0.5) * z;
-    let one_minus = k(1.0) - hz;
-    let cos = one_minus + (((k(1.0) - one_minus) - hz) + z * rc);
+    let rc = z * (k.of(C1) + z * (k.of(C2) + z * k.of(C3))) + zz * zz * (k.of(C4) + z * (k.of(C5) + z * k.of(C6)));
+    let hz = k.of(0.5) * z;
+    let one_minus = k.of(1.0) - hz;
+    let cos = one_minus + (((k.of(1.0) - one_minus) - hz) + z * rc);
+    (shifted, sin, cos)
+}
 
+/// Constants of the scalar pair: both lanes `x`.
+#[derive(Clone, Copy)]
+struct Pair;
+
+impl Constants<wide::f64x2> for Pair {
+    #[inline(always)]
+    fn of(self, x: f64) -> wide::f64x2 {
+        wide::f64x2::splat(x)
+    }
+}
+
+/// The inline kernel on two lanes, with no range check: valid for |x| < [`INLINE_LIMIT`].
+#[inline(always)]
+fn kernel_pair(x: [f64; 2]) -> ([f64; 2], [f64; 2]) {
+    let (shifted, sin, cos) = reduce_and_expand(Pair, wide::f64x2::from(x));
     let (shifted, sin, cos) = (shifted.to_array(), sin.to_array(), cos.to_array());
     let mut s = [0.0; 2];
     let mut c = [0.0; 2];
     for i in 0..2 {
-        // The low mantissa bits of `shifted` hold n mod 4 (1.5·2⁵² ≡ 0 mod 4).
         (s[i], c[i]) = to_quadrant(shifted[i].to_bits(), sin[i], cos[i]);
     }
     (s, c)

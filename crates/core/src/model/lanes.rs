@@ -25,9 +25,9 @@ impl LaneSystem<4> for Model {
 }
 
 /// Lanes make their constants with the instruction set's token.
-impl<S: pulp::Simd> Constants<Lanes<S>> for Splat<S> {
+impl<S: pulp::Simd, const R: usize> Constants<Lanes<S, R>> for Splat<S> {
     #[inline(always)]
-    fn of(self, x: f64) -> Lanes<S> {
+    fn of(self, x: f64) -> Lanes<S, R> {
         Lanes::splat(self.0, x)
     }
 }

@@ -22,6 +22,7 @@ mod with_pole;
 pub use damping::Damping;
 pub use drive::{PoleDrive, RampShape, RateCurve, RateFunction, RateProfile, TorqueLaw};
 pub use dry_friction::{Contact, ContactSolution, DryFriction, Hinge};
+pub(crate) use dynamics::{Arithmetic, Constants};
 pub use dynamics::{Model, WithWork};
 pub use energy::Energies;
 pub use error::ParamError;
