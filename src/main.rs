@@ -26,13 +26,13 @@ fn main() -> ExitCode {
                 .map(str::trim)
                 .filter(|l| !l.is_empty() && !l.starts_with("Usage:") && !l.starts_with("For more information"))
                 .collect();
-            eprintln!("{}", lines.join(" "));
+            rotpend_app::note!("{}", lines.join(" "));
             return ExitCode::from(2);
         }
     };
     // Ctrl-C and SIGTERM remove the staging folders of unfinished output before exiting.
     if let Err(e) = rotpend_app::output::staging::remove_on_interrupt() {
-        eprintln!("warning: {e:#}");
+        rotpend_app::note!("warning: {e:#}");
     }
     let result = match cli.command {
         #[cfg(feature = "viewer")]
@@ -46,9 +46,13 @@ fn main() -> ExitCode {
             ExitCode::from(rotpend_app::output::staging::INTERRUPTED_EXIT_CODE as u8)
         }
         Ok(()) => ExitCode::SUCCESS,
+        // The reader of standard output went away (`rotpend presets | head -1`): nothing to say.
+        Err(e) if rotpend_app::terminal::is_closed_pipe(&e) => {
+            ExitCode::from(rotpend_app::terminal::CLOSED_PIPE_EXIT_CODE)
+        }
         Err(e) => {
             // One line: the error and its causes, joined by ": ".
-            eprintln!("error: {}", format!("{e:#}").replace('\n', " "));
+            rotpend_app::note!("error: {}", format!("{e:#}").replace('\n', " "));
             ExitCode::from(2)
         }
     }

@@ -121,6 +121,59 @@ fn run_all_writes_ten_folders() {
 }
 
 #[test]
+fn a_closed_pipe_on_stdout_ends_quietly_after_the_output_is_written() {
+    // `rotpend … | head -1`: the reader has gone before the first line. No panic, no message,
+    // the exit code of a tool that SIGPIPE stops, and a run's folder whole.
+    let dir = tempfile::tempdir().unwrap();
+    let run = ["run", "--preset", "1", "--t-end", "0.5", "--video", "none", "--out", "r1"];
+    let commands: [&[&str]; 5] = [
+        &["presets"],
+        &["presets", "--toml", "3"],
+        &["equilibria", "--preset", "3"],
+        &["equilibria", "--preset", "3", "--json"],
+        &run,
+    ];
+    for args in commands {
+        let (reader, writer) = std::io::pipe().unwrap();
+        drop(reader);
+        let o = Command::new(env!("CARGO_BIN_EXE_rotpend"))
+            .current_dir(dir.path())
+            .args(args)
+            .stdout(writer)
+            .output()
+            .unwrap();
+        assert_eq!(o.status.code(), Some(141), "{args:?}: {}", stderr(&o));
+        assert_eq!(stderr(&o), "", "{args:?}");
+    }
+    let mut files: Vec<_> = std::fs::read_dir(dir.path().join("r1")).unwrap().map(|e| e.unwrap().file_name()).collect();
+    files.sort();
+    assert_eq!(
+        files,
+        [
+            ".rotpend-output",
+            "energy.png",
+            "energy.svg",
+            "scenario.toml",
+            "states.png",
+            "states.svg",
+            "summary.json",
+            "trajectory.csv"
+        ]
+    );
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1, "a staging folder was left");
+    // With stderr closed too, a bad input still exits 2 (`eprintln!` would panic: 101).
+    let (reader, writer) = std::io::pipe().unwrap();
+    drop(reader);
+    let status = Command::new(env!("CARGO_BIN_EXE_rotpend"))
+        .current_dir(dir.path())
+        .args(["run", "--preset", "99"])
+        .stderr(writer)
+        .status()
+        .unwrap();
+    assert_eq!(status.code(), Some(2));
+}
+
+#[test]
 fn presets_lists_all_ten() {
     let dir = tempfile::tempdir().unwrap();
     let o = rotpend(dir.path(), &["presets"]);

@@ -7,6 +7,7 @@ pub mod cli;
 pub mod commands;
 pub mod output;
 pub mod report;
+pub mod terminal;
 
 use anyhow::Result;
 

@@ -107,23 +107,24 @@ fn panels(bif: &Bifurcation) -> [Panel; 2] {
     ]
 }
 
-fn print_table(critical: &[CriticalRow]) {
-    println!("{:>16} {:>12} {:>12}  {:<9}  change", "Ω (rad/s)", "θ1 (rad)", "θ2 (rad)", "type");
+fn print_table(critical: &[CriticalRow]) -> std::io::Result<()> {
+    crate::say!("{:>16} {:>12} {:>12}  {:<9}  change", "Ω (rad/s)", "θ1 (rad)", "θ2 (rad)", "type")?;
     for c in critical {
         let name = c.kind.name();
         let arrow = match c.kind {
             CriticalKind::Pitchfork => "→",
             CriticalKind::Fold => "meets",
         };
-        println!(
+        crate::say!(
             "{:>16.12} {:>12.6} {:>12.6}  {name:<9}  {} {arrow} {}",
             c.pole_rate,
             c.theta1,
             c.theta2,
             c.kind_below.name(),
             c.kind_above.name()
-        );
+        )?;
     }
+    Ok(())
 }
 
 /// `rotpend bifurcation`.
@@ -158,9 +159,9 @@ pub fn bifurcation(args: &BifurcationArgs) -> Result<()> {
     }
     if !args.out.quiet {
         let n = bif.branches.len();
-        println!("{}: {n} branches over Ω ∈ [{from}, {to}] rad/s, {} critical spins:", s.name, critical.len());
-        print_table(&critical);
-        println!("→ {}", dir.display());
+        crate::say!("{}: {n} branches over Ω ∈ [{from}, {to}] rad/s, {} critical spins:", s.name, critical.len())?;
+        print_table(&critical)?;
+        crate::say!("→ {}", dir.display())?;
     }
     Ok(())
 }

@@ -72,7 +72,7 @@ pub fn progress_bar(len: u64, unit: &str, hidden: bool) -> indicatif::ProgressBa
 
 /// Prints a value as pretty JSON on stdout.
 pub fn print_json(value: &impl serde::Serialize) -> Result<()> {
-    println!("{}", serde_json::to_string_pretty(value)?);
+    crate::say!("{}", serde_json::to_string_pretty(value)?)?;
     Ok(())
 }
 

@@ -63,11 +63,17 @@ pub fn equilibria(args: &EquilibriaArgs) -> Result<()> {
     if args.scenario.json {
         return print_json(&rows);
     }
-    println!("Relative equilibria of {} (Ω = {} rad/s): {}", s.name, s.params.pole_rate, rows.len());
-    println!(
+    crate::say!("Relative equilibria of {} (Ω = {} rad/s): {}", s.name, s.params.pole_rate, rows.len())?;
+    crate::say!(
         "{:>10} {:>10} {:>8} {:>8} {:>12}  {:<10} {:<36} natural frequencies (rad/s)",
-        "θ1 (rad)", "θ2 (rad)", "θ1 (°)", "θ2 (°)", "U (J)", "kind", "eigenvalues (1/s)"
-    );
+        "θ1 (rad)",
+        "θ2 (rad)",
+        "θ1 (°)",
+        "θ2 (°)",
+        "U (J)",
+        "kind",
+        "eigenvalues (1/s)"
+    )?;
     for r in &rows {
         let ev: Vec<String> = r
             .eigenvalues
@@ -75,7 +81,7 @@ pub fn equilibria(args: &EquilibriaArgs) -> Result<()> {
             .map(|[re, im]| if im.abs() > 1e-12 { format!("{re:.3}{im:+.3}i") } else { format!("{re:.3}") })
             .collect();
         let nf: Vec<String> = r.natural_frequencies.iter().map(|w| format!("{w:.4}")).collect();
-        println!(
+        crate::say!(
             "{:>10.6} {:>10.6} {:>8.2} {:>8.2} {:>12.6}  {:<10} {:<36} {}",
             r.theta1,
             r.theta2,
@@ -85,7 +91,7 @@ pub fn equilibria(args: &EquilibriaArgs) -> Result<()> {
             r.kind.name(),
             ev.join(" "),
             nf.join(", ")
-        );
+        )?;
     }
     Ok(())
 }

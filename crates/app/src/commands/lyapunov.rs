@@ -140,12 +140,12 @@ pub fn lyapunov(args: &LyapunovArgs) -> Result<()> {
         return print_json(&out);
     }
     if !args.out.quiet {
-        println!("{}: Lyapunov spectrum over {t_end} s (1/s):", s.name);
+        crate::say!("{}: Lyapunov spectrum over {t_end} s (1/s):", s.name)?;
         for (j, e) in out.exponents.iter().enumerate() {
-            println!("  λ{} = {e:+.6}", j + 1);
+            crate::say!("  λ{} = {e:+.6}", j + 1)?;
         }
-        println!("  sum = {sum:+.3e}; time average of −tr(M⁻¹D) = {mean_minus_trace:+.3e}");
-        println!("→ {}", dir.display());
+        crate::say!("  sum = {sum:+.3e}; time average of −tr(M⁻¹D) = {mean_minus_trace:+.3e}")?;
+        crate::say!("→ {}", dir.display())?;
     }
     Ok(())
 }

@@ -121,14 +121,18 @@ pub fn poincare(args: &PoincareArgs) -> Result<()> {
         return print_json(&PoincareJson { section: args.section.clone(), jacobi: h0, t_end, starts: rows });
     }
     if !args.out.quiet {
-        println!("{}: section {}, h = {h0} J, {} starts × {t_end} s", s.name, args.section, rows.len());
+        crate::say!("{}: section {}, h = {h0} J, {} starts × {t_end} s", s.name, args.section, rows.len())?;
         for (k, r) in rows.iter().enumerate() {
-            println!(
+            crate::say!(
                 "  start {k:>2}: θ = ({:+.4}, {:+.4}) rad, θ̇ = ({:+.4}, {:+.4}) rad/s → {} crossings",
-                r.theta1, r.theta2, r.theta1_dot, r.theta2_dot, r.crossings
-            );
+                r.theta1,
+                r.theta2,
+                r.theta1_dot,
+                r.theta2_dot,
+                r.crossings
+            )?;
         }
-        println!("→ {}", dir.display());
+        crate::say!("→ {}", dir.display())?;
     }
     Ok(())
 }

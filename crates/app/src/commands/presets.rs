@@ -8,21 +8,23 @@ use rotpend_scenario::{EXAMPLES, PRESETS, Source};
 pub fn presets(args: &PresetsArgs) -> Result<()> {
     match &args.toml {
         Some(name) => match Source::preset(name).map_err(|e| anyhow!(e.replace("--preset", "--toml")))? {
-            Source::Preset(p) => print!("{}", p.to_toml()),
-            Source::Example(e) => print!("{}", e.toml),
+            Source::Preset(p) => crate::terminal::text(&p.to_toml())?,
+            Source::Example(e) => crate::terminal::text(e.toml)?,
             Source::File(_) | Source::Text { .. } => bail!("--toml: \"{name}\" is not a preset"),
         },
         None => {
-            println!("The report's ten scenarios (m = 1 kg, l = 1 m, g = 9.81 m/s², 20 s, DOP853 at 1e-10):");
+            crate::say!("The report's ten scenarios (m = 1 kg, l = 1 m, g = 9.81 m/s², 20 s, DOP853 at 1e-10):")?;
             for p in &PRESETS {
-                println!("{}", p.describe());
+                crate::say!("{}", p.describe())?;
             }
-            println!("\nExamples of a real rig (PHYSICS §10), by name:");
+            crate::say!("\nExamples of a real rig (PHYSICS §10), by name:")?;
             for e in &EXAMPLES {
-                println!("    {:<10}  {}", e.name, e.summary);
+                crate::say!("    {:<10}  {}", e.name, e.summary)?;
             }
-            println!("\nRun one with `rotpend run --preset N` or `--preset NAME`, the ten with `rotpend run --all`;");
-            println!("`rotpend presets --toml N` (or NAME) prints one as a scenario file to edit.");
+            crate::say!(
+                "\nRun one with `rotpend run --preset N` or `--preset NAME`, the ten with `rotpend run --all`;"
+            )?;
+            crate::say!("`rotpend presets --toml N` (or NAME) prints one as a scenario file to edit.")?;
         }
     }
     Ok(())

@@ -8,6 +8,6 @@ use crate::report::{RunRecord, write_page};
 pub fn report(args: &ReportArgs) -> Result<()> {
     let runs = args.runs.iter().map(|d| RunRecord::load(d)).collect::<Result<Vec<_>>>()?;
     let page = write_page(&runs, &args.out)?;
-    println!("{} runs → {}", runs.len(), page.display());
+    crate::say!("{} runs → {}", runs.len(), page.display())?;
     Ok(())
 }

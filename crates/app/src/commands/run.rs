@@ -92,7 +92,7 @@ pub fn run(args: &RunArgs) -> Result<()> {
     let outcome = run_one(&scenario, &dir, args.quiet, &video, &bar)?;
     bar.finish_and_clear();
     if !args.quiet {
-        println!("{}", one_line(&scenario, &outcome));
+        crate::say!("{}", one_line(&scenario, &outcome))?;
     }
     Ok(())
 }
@@ -124,9 +124,9 @@ fn run_all(args: &RunArgs, overrides: &[(String, String)], video: &VideoOptions)
     let page = write_page(&records, &root)?;
     if !args.quiet {
         for l in lines {
-            println!("{l}");
+            crate::say!("{l}")?;
         }
-        println!("report page → {}", page.display());
+        crate::say!("report page → {}", page.display())?;
     }
     Ok(())
 }
@@ -187,7 +187,7 @@ pub fn run_one(
         && let Some(tau) = eq.e_folding_time()
         && !quiet
     {
-        progress.suspend(|| eprintln!(
+        progress.suspend(|| crate::note!(
             "note: {} starts at rest on an unstable equilibrium (θ1 = {:.6}, θ2 = {:.6} rad); when and which way it leaves is set by round-off. Fastest e-folding time {tau:.4} s.",
             scenario.name, scenario.initial.theta1, scenario.initial.theta2
         ));

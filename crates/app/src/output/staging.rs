@@ -267,7 +267,7 @@ pub fn remove_on_interrupt() -> Result<()> {
         INTERRUPTED.store(true, Ordering::SeqCst);
         remove_all_live();
         CLEANED.store(true, Ordering::SeqCst);
-        eprintln!("interrupted: no output written");
+        crate::note!("interrupted: no output written");
         std::process::exit(INTERRUPTED_EXIT_CODE);
     })
     .context("cannot install the Ctrl-C handler")

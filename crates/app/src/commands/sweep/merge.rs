@@ -87,6 +87,6 @@ pub fn merge(args: &MergeArgs) -> Result<()> {
     let meta = SweepMeta { shard: None, points_written: rows.len() as u64, ..first.clone() };
     let lines: Vec<String> = rows.into_iter().map(|r| r.1).collect();
     let out = write_sweep(&args.out, &meta, &lines)?;
-    println!("{} shards, {} grid points → {}", metas.len(), meta.points_total, out.display());
+    crate::say!("{} shards, {} grid points → {}", metas.len(), meta.points_total, out.display())?;
     Ok(())
 }

@@ -119,7 +119,7 @@ pub fn sweep(args: &SweepArgs) -> Result<()> {
     if !args.out.quiet {
         let keys: Vec<String> = grid.axes.iter().map(|a| a.key.clone()).collect();
         if let Some(note) = args.metric.lanes_hint(&base, &keys, "`--set simulate.integrator=auto`") {
-            eprintln!("note: {note}");
+            crate::note!("note: {note}");
         }
     }
     let bar = super::common::progress_bar(indices.len() as u64, "runs", args.out.quiet);
@@ -141,13 +141,13 @@ pub fn sweep(args: &SweepArgs) -> Result<()> {
         return super::common::print_json(&meta);
     }
     if !args.out.quiet {
-        println!(
+        crate::say!(
             "{}: {} of {total} grid points, metric {} → {}",
             base.name,
             rows.len(),
             args.metric.name(),
             out.display()
-        );
+        )?;
     }
     Ok(())
 }
