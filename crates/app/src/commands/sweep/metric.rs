@@ -119,8 +119,13 @@ impl Metric {
     /// four-state model with a constant drive and no dry friction. The lanes give every run's end
     /// state bit for bit, so the columns are [`Metric::evaluate`]'s.
     pub fn lanes_model(self, s: &Scenario) -> Option<Model> {
+        // The metric first: validating the parameters is a tenth of a small run's cost, and
+        // the other metrics ask for every point.
+        if self != Metric::FinalState {
+            return None;
+        }
         let model = s.params.validate().ok()?;
-        (self == Metric::FinalState && !model.has_free_pole() && model.has_lanes()).then_some(model)
+        (!model.has_free_pole() && model.has_lanes()).then_some(model)
     }
 
     /// The final-state columns of a run of `model` (one of [`Metric::lanes_model`]'s) ending in `y`
