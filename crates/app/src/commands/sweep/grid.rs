@@ -1,5 +1,7 @@
 //! The grid of a sweep: its axes over numeric scenario keys, the points and the shards.
 
+use std::fmt::Write;
+
 use anyhow::{Result, anyhow, bail};
 use rotpend_scenario::expr::quote;
 use rotpend_scenario::keys::{self, Key};
@@ -53,11 +55,19 @@ impl Axis {
     }
 }
 
+/// Axes of at most this many values have their values' text formatted once, in [`Grid::new`]
+/// (at most a few MB); longer ones format each point's value as it comes. Shortest round-trip
+/// formatting of the two values was a sixth of a sweep's instructions over runs of 1 µs.
+const LABELLED_VALUES: usize = 1 << 16;
+
 /// The axes of a sweep with their keys looked up once.
 pub struct Grid {
     /// The axes, first varying fastest.
     pub axes: Vec<Axis>,
     keys: Vec<&'static Key>,
+    /// Each axis's values as the CSV writes them (`{:?}`: the shortest text that reads back as
+    /// the value), or nothing for an axis of more than [`LABELLED_VALUES`] values.
+    labels: Vec<Vec<String>>,
 }
 
 impl Grid {
@@ -77,7 +87,17 @@ impl Grid {
             bail!("--grid: more than {MAX_POINTS} points");
         }
         let keys = axes.iter().map(|a| keys::find_number(&a.key)).collect::<Result<_, _>>()?;
-        Ok(Grid { axes, keys })
+        let labels = axes
+            .iter()
+            .map(|a| {
+                if a.n <= LABELLED_VALUES {
+                    (0..a.n).map(|i| format!("{:?}", a.value(i))).collect()
+                } else {
+                    Vec::new()
+                }
+            })
+            .collect();
+        Ok(Grid { axes, keys, labels })
     }
 
     /// Number of points.
@@ -97,6 +117,23 @@ impl Grid {
                 (*k, a.value(i))
             })
             .collect()
+    }
+
+    /// Appends `,value` for each axis of point `index` to `line` (the CSV row's values, in the
+    /// axes' order: `{:?}`, which reads back as exactly the grid value).
+    pub fn write_values(&self, index: u64, line: &mut String) {
+        let mut rest = index as usize;
+        for (a, labels) in self.axes.iter().zip(&self.labels) {
+            let i = rest % a.n;
+            rest /= a.n;
+            line.push(',');
+            match labels.get(i) {
+                Some(text) => line.push_str(text),
+                None => {
+                    let _ = write!(line, "{:?}", a.value(i));
+                }
+            }
+        }
     }
 
     /// The corners of the grid (every axis at its first or last value), for checking up front.
@@ -150,6 +187,23 @@ mod tests {
         assert_eq!(values(5), [1.0, 4.0]);
         let corners: Vec<Vec<f64>> = grid.corners().iter().map(|c| c.iter().map(|(_, v)| *v).collect()).collect();
         assert_eq!(corners, [[0.0, 2.0], [0.0, 4.0], [1.0, 2.0], [1.0, 4.0]]);
+    }
+
+    #[test]
+    fn a_rows_values_are_the_points_values_read_back_exactly_formatted_once_or_as_they_come() {
+        // The second axis is longer than LABELLED_VALUES: its values are formatted per point.
+        let axis = |key: &str, n| Axis { key: key.into(), from: -std::f64::consts::PI, to: 0.1, n };
+        let grid = Grid::new(vec![axis("initial.theta1", 7), axis("initial.theta2", LABELLED_VALUES + 1)])
+            .unwrap_or_else(|e| panic!("{e}"));
+        assert!(!grid.labels[0].is_empty() && grid.labels[1].is_empty());
+        for index in [0, 1, 6, 7, 12_345, grid.total() - 1] {
+            let mut line = String::new();
+            grid.write_values(index, &mut line);
+            let values: Vec<f64> = grid.point(index).iter().map(|(_, v)| *v).collect();
+            assert_eq!(line, format!(",{:?},{:?}", values[0], values[1]));
+            let read: Vec<f64> = line[1..].split(',').map(|t| t.parse().unwrap_or(f64::NAN)).collect();
+            assert_eq!(read, values, "point {index}");
+        }
     }
 
     #[test]

@@ -27,11 +27,10 @@ use output::{SweepMeta, write_sweep};
 /// Grid point `index`: the start of its CSV row (index and axis values) and its scenario.
 fn point(base: &Scenario, grid: &Grid, index: u64) -> Result<(String, Scenario)> {
     let point = grid.point(index);
-    let mut line = index.to_string();
-    for (_, v) in &point {
-        // Round-trip formatting: the value is exactly the grid value.
-        let _ = write!(line, ",{v:?}");
-    }
+    // Room for the index, the values and the metric's columns (a final state's are ~200 bytes).
+    let mut line = String::with_capacity(256);
+    let _ = write!(line, "{index}");
+    grid.write_values(index, &mut line);
     let s = base.with_numbers(&point).map_err(|e| anyhow!("{}: {e}", at(index, &line)))?;
     Ok((line, s))
 }
@@ -55,23 +54,33 @@ fn row(base: &Scenario, grid: &Grid, metric: Metric, index: u64) -> Result<Strin
 /// ([`Metric::evaluate_batch`]; one unless the metric and the base run on SIMD lanes).
 fn rows(base: &Scenario, grid: &Grid, metric: Metric, indices: &[u64], bar: &ProgressBar) -> Result<Vec<String>> {
     let batch = metric.batch_size(base);
+    let finish = |mut line: String, index: u64, columns: Result<String>| {
+        let columns = columns.map_err(|e| anyhow!("{}: {e}", at(index, &line)))?;
+        line.push(',');
+        line.push_str(&columns);
+        Ok(line)
+    };
+    if batch == 1 {
+        // Point by point, without a batch's vectors: a twentieth of a sweep's instructions
+        // over runs of 1 µs went to moving scenarios between them.
+        return indices
+            .par_iter()
+            .map(|&index| {
+                let (line, s) = point(base, grid, index)?;
+                let row = finish(line, index, metric.evaluate(&s));
+                bar.inc(1);
+                row
+            })
+            .collect();
+    }
     let batches: Result<Vec<Vec<String>>> = indices
         .par_chunks(batch)
         .map(|batch| {
             let points = batch.iter().map(|&i| point(base, grid, i)).collect::<Result<Vec<_>>>()?;
             let (lines, scenarios): (Vec<String>, Vec<Scenario>) = points.into_iter().unzip();
             let columns = metric.evaluate_batch(base, &scenarios);
-            let rows = lines
-                .into_iter()
-                .zip(batch)
-                .zip(columns)
-                .map(|((mut line, &index), m)| {
-                    let m = m.map_err(|e| anyhow!("{}: {e}", at(index, &line)))?;
-                    line.push(',');
-                    line.push_str(&m);
-                    Ok(line)
-                })
-                .collect();
+            let rows =
+                lines.into_iter().zip(batch).zip(columns).map(|((line, &index), m)| finish(line, index, m)).collect();
             bar.inc(batch.len() as u64);
             rows
         })
