@@ -1,10 +1,11 @@
-//! What the commands print on standard output.
+//! What the commands print: lines on standard output, notes and errors on standard error.
 //!
 //! `println!` panics when a write fails, and one fails whenever the reader of a pipe has gone
 //! (`rotpend presets | head -1`). The [`say!`] macro writes the same line but returns the
 //! error; the commands pass it on with `?`, and the binary ends quietly on it
 //! ([`is_closed_pipe`]) with [`CLOSED_PIPE_EXIT_CODE`], as a Unix tool that SIGPIPE stops. The
 //! commands print only after their output is written, so a closed pipe never leaves half of it.
+//! [`note!`] is `eprintln!` without its panic.
 
 use std::fmt;
 use std::io::{self, Write};

@@ -51,7 +51,8 @@ fn row(base: &Scenario, grid: &Grid, metric: Metric, index: u64) -> Result<Strin
 }
 
 /// Every row, in the order of `indices`: in batches of [`Metric::batch_size`] points
-/// ([`Metric::evaluate_batch`]; one unless the metric and the base run on SIMD lanes).
+/// ([`Metric::evaluate_batch`]) where the metric and the base run on SIMD lanes, else point by
+/// point ([`Metric::evaluate`]).
 fn rows(base: &Scenario, grid: &Grid, metric: Metric, indices: &[u64], bar: &ProgressBar) -> Result<Vec<String>> {
     let batch = metric.batch_size(base);
     let finish = |mut line: String, index: u64, columns: Result<String>| {
