@@ -1,11 +1,11 @@
 //! What the commands print: lines on standard output, notes and errors on standard error.
 //!
 //! `println!` panics when a write fails, and one fails whenever the reader of a pipe has gone
-//! (`rotpend presets | head -1`). The [`say!`] macro writes the same line but returns the
-//! error; the commands pass it on with `?`, and the binary ends quietly on it
+//! (`rotpend presets | head -1`). The [`say!`](crate::say) macro writes the same line but
+//! returns the error; the commands pass it on with `?`, and the binary ends quietly on it
 //! ([`is_closed_pipe`]) with [`CLOSED_PIPE_EXIT_CODE`], as a Unix tool that SIGPIPE stops. The
 //! commands print only after their output is written, so a closed pipe never leaves half of it.
-//! [`note!`] is `eprintln!` without its panic.
+//! [`note!`](crate::note) is `eprintln!` without its panic.
 
 use std::fmt;
 use std::io::{self, Write};
@@ -46,7 +46,8 @@ macro_rules! note {
     };
 }
 
-/// Writes `args` and a newline on standard error, dropping a failed write (see [`note!`]).
+/// Writes `args` and a newline on standard error, dropping a failed write (see
+/// [`note!`](crate::note)).
 pub fn note_line(args: fmt::Arguments) {
     let mut err = io::stderr().lock();
     let _ = err.write_fmt(args).and_then(|()| err.write_all(b"\n"));
