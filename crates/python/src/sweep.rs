@@ -220,31 +220,38 @@ pub fn sweep(
     // Points in batches on SIMD lanes where the metric and the scenario allow it (the same
     // values, bit for bit), one by one otherwise; a batch checks for Ctrl-C before it starts.
     let batch = metric.batch_size(&base);
-    let values: Result<Vec<Vec<Value>>, Option<String>> = interruptible(py, |cancel| {
+    let scenario_at = |i: u64| base.with_numbers(&point(&axes, i)).map_err(|e| Some(format!("grid point {i}: {e}")));
+    let value = |i: u64, columns: anyhow::Result<String>| -> Result<Value, Option<String>> {
+        let columns = columns.map_err(|e| Some(format!("grid point {i}: {e:#}")))?;
+        Ok(value_of(metric, &columns))
+    };
+    let values: Result<Vec<Value>, Option<String>> = interruptible(py, |cancel| {
         pool.install(|| {
-            indices
+            if batch == 1 {
+                // Point by point, without a batch's vectors (as `rotpend sweep` does).
+                return indices
+                    .par_iter()
+                    .map(|&i| {
+                        if cancel.requested() {
+                            return Err(None);
+                        }
+                        value(i, metric.evaluate(&scenario_at(i)?))
+                    })
+                    .collect();
+            }
+            let batches: Result<Vec<Vec<Value>>, Option<String>> = indices
                 .par_chunks(batch)
                 .map(|batch| {
                     if cancel.requested() {
                         return Err(None);
                     }
-                    let scenarios = batch
-                        .iter()
-                        .map(|&i| base.with_numbers(&point(&axes, i)).map_err(|e| Some(format!("grid point {i}: {e}"))))
-                        .collect::<Result<Vec<_>, _>>()?;
-                    batch
-                        .iter()
-                        .zip(metric.evaluate_batch(&base, &scenarios))
-                        .map(|(i, columns)| {
-                            let columns = columns.map_err(|e| Some(format!("grid point {i}: {e:#}")))?;
-                            Ok(value_of(metric, &columns))
-                        })
-                        .collect()
+                    let scenarios = batch.iter().map(|&i| scenario_at(i)).collect::<Result<Vec<_>, _>>()?;
+                    batch.iter().zip(metric.evaluate_batch(&base, &scenarios)).map(|(&i, c)| value(i, c)).collect()
                 })
-                .collect()
+                .collect();
+            batches.map(|v| v.into_iter().flatten().collect())
         })
     })?;
-    let values = values.map(|v| v.into_iter().flatten().collect::<Vec<_>>());
     let values = match values {
         Ok(v) => v,
         Err(None) => return Err(failed(anyhow::anyhow!("interrupted"))),
