@@ -107,25 +107,23 @@ impl Grid {
 
     /// The keys and values of point `index` (the first axis varies fastest).
     pub fn point(&self, index: u64) -> Vec<(&'static Key, f64)> {
+        self.axes.iter().zip(&self.keys).zip(self.value_indices(index)).map(|((a, k), i)| (*k, a.value(i))).collect()
+    }
+
+    /// Which value of each axis point `index` takes (the first axis varies fastest).
+    fn value_indices(&self, index: u64) -> impl Iterator<Item = usize> + '_ {
         let mut rest = index as usize;
-        self.axes
-            .iter()
-            .zip(&self.keys)
-            .map(|(a, k)| {
-                let i = rest % a.n;
-                rest /= a.n;
-                (*k, a.value(i))
-            })
-            .collect()
+        self.axes.iter().map(move |a| {
+            let i = rest % a.n;
+            rest /= a.n;
+            i
+        })
     }
 
     /// Appends `,value` for each axis of point `index` to `line` (the CSV row's values, in the
     /// axes' order: `{:?}`, which reads back as exactly the grid value).
     pub fn write_values(&self, index: u64, line: &mut String) {
-        let mut rest = index as usize;
-        for (a, labels) in self.axes.iter().zip(&self.labels) {
-            let i = rest % a.n;
-            rest /= a.n;
+        for ((a, labels), i) in self.axes.iter().zip(&self.labels).zip(self.value_indices(index)) {
             line.push(',');
             match labels.get(i) {
                 Some(text) => line.push_str(text),
