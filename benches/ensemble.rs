@@ -12,9 +12,10 @@
 //! lines; the lanes' results are checked to be bit for bit the scalar solver's first.
 //!
 //! Last, `objdump -dC` of this bench and of the `rotpend` binary: SIMD intrinsics or closures
-//! called out of line from code on lanes (LLVM did not inline them, so they run without the
-//! instruction set's features, at a fraction of the speed; ARCHITECTURE.md, "Code on SIMD
-//! lanes"). Each binary should show none; the bench fails if one does.
+//! called out of line from code on lanes, and calls of the runtime library's `fma` from code
+//! compiled with FMA (LLVM did not inline them, so they run without the instruction set's
+//! features, at a fraction of the speed; ARCHITECTURE.md, "Code on SIMD lanes"). Each binary
+//! should show none; the bench fails if one does.
 
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
@@ -27,7 +28,7 @@ use std::time::Instant;
 
 use rotpend_core::model::{Model, ModelParams};
 use rotpend_core::ode::ensemble::{Trajectory, lane_width, lane_widths, solve_ensemble, solve_ensemble_with};
-use rotpend_core::ode::{Method, OdeSystem, SolveError, Solver, SolverOptions};
+use rotpend_core::ode::{FusedRhs, Method, SolveError, Solver, SolverOptions};
 
 const T_END: f64 = 20.0;
 const TOL: f64 = 1e-8;
@@ -54,7 +55,8 @@ fn torus() -> Vec<Trajectory<4>> {
         .collect()
 }
 
-struct Peer<'a>(&'a Model);
+/// Our right-hand side for the peer, compiled with FMA as our solver's (`FusedRhs`).
+struct Peer<'a>(FusedRhs<&'a Model>);
 impl ode_solvers::System<f64, ode_solvers::Vector4<f64>> for Peer<'_> {
     fn system(&self, t: f64, y: &ode_solvers::Vector4<f64>, dy: &mut ode_solvers::Vector4<f64>) {
         let f = self.0.rhs(t, &[y[0], y[1], y[2], y[3]]);
@@ -69,7 +71,7 @@ fn peer(model: &Model, trs: &[Trajectory<4>]) -> Results {
             let y0 = ode_solvers::Vector4::new(tr.y0[0], tr.y0[1], tr.y0[2], tr.y0[3]);
             let span = tr.t_end - tr.t0;
             let mut s = ode_solvers::Dop853::from_param(
-                Peer(model),
+                Peer(FusedRhs::new(model)),
                 tr.t0,
                 tr.t_end,
                 span,
@@ -244,7 +246,9 @@ fn out_of_line_simd_calls(binary: &Path) -> Option<Vec<String>> {
         let callee = callee.trim_end_matches('>');
         let intrinsic = callee.contains("core::core_arch") && !callee.contains("xgetbv") && !callee.contains("cpuid");
         let closure = callee.contains("closure") && function.contains("vectorize");
-        if intrinsic || closure {
+        // A fused multiply–add left to the runtime library's `fma` in code compiled with FMA.
+        let fma = function.contains("vectorize") && (callee == "fma" || callee.starts_with("fma@"));
+        if intrinsic || closure || fma {
             calls.insert(format!("{function} -> {callee}"));
         }
     }

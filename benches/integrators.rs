@@ -19,7 +19,7 @@ use std::time::Instant;
 use divan::Bencher;
 use rotpend_core::model::{Model, ModelParams, State};
 use rotpend_core::ode::controller::StepController;
-use rotpend_core::ode::{Method, OdeSystem, Solver, SolverOptions, SolverStats};
+use rotpend_core::ode::{FusedRhs, Method, Solver, SolverOptions, SolverStats};
 use rotpend_core::simulate::{RunSpec, simulate};
 
 const T_END: f64 = 20.0;
@@ -74,7 +74,8 @@ fn ours(tol: f64) -> ([f64; 4], SolverStats) {
     solve(&preset3(), Method::Dop853, tol, None)
 }
 
-struct Peer(Model);
+/// Our right-hand side for the peer, compiled with FMA as our solver's (`FusedRhs`).
+struct Peer(FusedRhs<Model>);
 impl ode_solvers::System<f64, ode_solvers::Vector4<f64>> for Peer {
     fn system(&self, t: f64, y: &ode_solvers::Vector4<f64>, dy: &mut ode_solvers::Vector4<f64>) {
         let f = self.0.rhs(t, &[y[0], y[1], y[2], y[3]]);
@@ -86,7 +87,7 @@ impl ode_solvers::System<f64, ode_solvers::Vector4<f64>> for Peer {
 fn peer(tol: f64) -> ([f64; 4], ode_solvers::dop_shared::Stats) {
     let y0 = start();
     let mut s = ode_solvers::Dop853::from_param(
-        Peer(preset3()),
+        Peer(FusedRhs::new(preset3())),
         0.0,
         T_END,
         0.0,
@@ -535,10 +536,11 @@ fn main() {
     divan::main();
 }
 
-/// One evaluation of the right-hand side (4-state model).
+/// One evaluation of the right-hand side (4-state model), compiled with FMA as the solver's
+/// (`FusedRhs`; the call into it included).
 #[divan::bench]
 fn rhs(bencher: Bencher) {
-    let model = preset3();
+    let model = FusedRhs::new(preset3());
     let y = start();
     bencher.bench_local(|| black_box(&model).rhs(0.0, black_box(&y)));
 }
@@ -595,12 +597,13 @@ fn sin_cos_std(bencher: Bencher) {
     });
 }
 
-/// Both angles' sine and cosine with rotpend's inlined kernel.
+/// Both angles' sine and cosine with rotpend's kernel, compiled with FMA as in the solver
+/// (`sin_cos2_fused`, the call into it included; inlined there, it is not a call).
 #[divan::bench]
 fn sin_cos_inline(bencher: Bencher) {
     let y = start();
     bencher.bench_local(|| {
         let y = black_box(&y);
-        rotpend_core::trig::sin_cos2(y[0], y[1])
+        rotpend_core::trig::sin_cos2_fused(y[0], y[1])
     });
 }

@@ -10,7 +10,10 @@
 //! report page's checks and equilibria unchanged). The generalized forces written with two
 //! multiplications fewer (`model/dynamics.rs`, `force_formula_in`) moved them again: by at most
 //! 8.5e-9 rad over the 20 s, except scenario 5 (6e-4 rad) and scenario 9 (order one after
-//! 12.8 s), with the same checks and equilibria.
+//! 12.8 s), with the same checks and equilibria. Fused multiply–adds in the right-hand side and
+//! the stage sums (`model::Arithmetic::mul_add`, `ode/fused.rs`) moved them once more: by at
+//! most 6.8e-9 rad (scenario 6; the others 1e-15 to 9e-10), except scenario 5 (3.8e-3 rad,
+//! beyond 1e-3 from 17.4 s) and scenario 9 (order one after 13.5 s).
 
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
@@ -20,16 +23,16 @@ use rotpend_scenario::{PRESETS, Source, load};
 
 /// FNV-1a (64 bit) of the CSV text with every row cut to its first 15 columns.
 const PINNED: [u64; 10] = [
-    0x7147d5ff262490d4,
-    0xf63bacbd01a80bd4,
-    0x8c0570c3e008ebe0,
-    0x6527344ab7b46231,
-    0x58d269946c20fd50,
-    0x859686b05ca1f986,
-    0xadd7227e8899b3bb,
-    0x1d13988606772f71,
-    0x0d5dd6d23619081b,
-    0xb62cd8e38268e37f,
+    0xc1647c5a0a7c81ab,
+    0x7b88bfa0daa8d0b1,
+    0x07a35600a0e3ab7c,
+    0x59d7be98542e66fd,
+    0x54349edb35d2e278,
+    0x27e190b70bf83053,
+    0xd93bc1f1308cbc07,
+    0xa25ed9cd60b689ec,
+    0x387652f91f39dfd9,
+    0x66181b4662d843c6,
 ];
 
 fn fnv1a(bytes: &[u8]) -> u64 {

@@ -60,6 +60,25 @@ pub fn sin_cos2(a: f64, b: f64) -> ((f64, f64), (f64, f64)) {
     ((sa, ca), (sb, cb))
 }
 
+/// [`sin_cos2`] for callers outside the solver: compiled with FMA where the CPU has it
+/// (`ode::fused`), where [`sin_cos2`] inlined into code without it calls the runtime's `fma`
+/// for each of its fused multiply–adds (the same bits, ~4× the time).
+#[inline]
+pub fn sin_cos2_fused(a: f64, b: f64) -> ((f64, f64), (f64, f64)) {
+    crate::ode::fused::run(SinCos2(a, b))
+}
+
+/// [`sin_cos2`] as a pulp operation.
+struct SinCos2(f64, f64);
+
+impl pulp::WithSimd for SinCos2 {
+    type Output = ((f64, f64), (f64, f64));
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _simd: S) -> Self::Output {
+        sin_cos2(self.0, self.1)
+    }
+}
+
 /// [`sin_cos2`] of a [`Lanes`] of pairs of angles at once, lane `j` bit for bit
 /// `sin_cos2(a[j], b[j])`: `(sin a, cos a, sin b, cos b)`. The kernel runs branch-free on all
 /// lanes in the instruction set `S`, the registers of both angles interleaved; a lane with an
@@ -155,28 +174,40 @@ fn kernel_simd<S: pulp::Simd, const R: usize>(x: Lanes<S, R>) -> (Lanes<S, R>, L
 #[inline(always)]
 fn reduce_and_expand<T: Arithmetic>(k: impl Constants<T>, x: T) -> (T, T, T) {
     // Round to nearest by adding and removing 1.5·2⁵² (`f64::round` is a libm call on
-    // baseline x86-64); ties go to even, which is as good.
-    let shifted = x * k.of(INV_PIO2) + k.of(ROUNDER);
+    // baseline x86-64); ties go to even, which is as good. Fused, x·2/π is rounded only once,
+    // to the integer.
+    let shifted = x.mul_add(k.of(INV_PIO2), k.of(ROUNDER));
     let n = shifted - k.of(ROUNDER);
     // Cody–Waite: π/2 = P1 + P2 + P2T with 33-bit P1, P2, so n·P1 and n·P2 are exact for
     // |n| < 2²⁰, and so is x − n·P1 (the two are within a factor of two). Subtracting n·P2
     // rounds once, to at most half an ulp of y; n·P2T, the 2e-21 that P1 + P2 lacks of π/2
     // per multiple, keeps the absolute accuracy near the zeros of sin and cos, where y is
-    // as small as 1e-16·n.
-    let r = x - n * k.of(PIO2_1);
-    let y = (r - n * k.of(PIO2_2)) - n * k.of(PIO2_2T);
+    // as small as 1e-16·n. Each product and its difference are rounded once (`mul_add`).
+    let r = n.neg_mul_add(k.of(PIO2_1), x);
+    let y = n.neg_mul_add(k.of(PIO2_2T), n.neg_mul_add(k.of(PIO2_2), r));
 
     let z = y * y;
     let zz = z * z;
-    // sin y, fdlibm __kernel_sin without a tail.
-    let rs = k.of(S2) + z * (k.of(S3) + z * k.of(S4)) + z * zz * (k.of(S5) + z * k.of(S6));
-    let sin = y + z * y * (k.of(S1) + z * rs);
+    // sin y, fdlibm __kernel_sin without a tail, its Horner steps fused.
+    let rs = (z * zz).mul_add(z.mul_add(k.of(S6), k.of(S5)), z.mul_add(z.mul_add(k.of(S4), k.of(S3)), k.of(S2)));
+    let sin = (z * y).mul_add(z.mul_add(rs, k.of(S1)), y);
     // cos y, fdlibm __kernel_cos without a tail.
-    let rc = z * (k.of(C1) + z * (k.of(C2) + z * k.of(C3))) + zz * zz * (k.of(C4) + z * (k.of(C5) + z * k.of(C6)));
+    let low = z * z.mul_add(z.mul_add(k.of(C3), k.of(C2)), k.of(C1));
+    let rc = (zz * zz).mul_add(z.mul_add(z.mul_add(k.of(C6), k.of(C5)), k.of(C4)), low);
     let hz = k.of(0.5) * z;
     let one_minus = k.of(1.0) - hz;
-    let cos = one_minus + (((k.of(1.0) - one_minus) - hz) + z * rc);
+    let cos = one_minus + z.mul_add(rc, (k.of(1.0) - one_minus) - hz);
     (shifted, sin, cos)
+}
+
+/// The scalar pair's fused multiply–add, lane by lane `f64::mul_add` (`wide`'s own rounds twice
+/// where it was not compiled with FMA).
+impl crate::model::Arithmetic for wide::f64x2 {
+    #[inline(always)]
+    fn mul_add(self, a: Self, b: Self) -> Self {
+        let (x, a, b) = (self.to_array(), a.to_array(), b.to_array());
+        wide::f64x2::from([x[0].mul_add(a[0], b[0]), x[1].mul_add(a[1], b[1])])
+    }
 }
 
 /// Constants of the scalar pair: both lanes `x`.
@@ -267,6 +298,23 @@ mod tests {
             let (rs, rc) = x.sin_cos();
             assert!((s - rs).abs() <= 1e-24 && (c - rc).abs() <= 1e-24, "x = {k}·π/2: {s:e} {c:e} vs {rs:e} {rc:e}");
         }
+    }
+
+    /// The pair's and `f64`'s `Arithmetic::mul_add` round once: `a · b + c` is exactly −2⁻⁶⁰
+    /// fused and 0 when the product is rounded first.
+    #[test]
+    fn the_formulas_multiply_adds_round_once() {
+        use crate::model::Arithmetic;
+        let (a, b, c) = (1.0 + 2f64.powi(-30), 1.0 - 2f64.powi(-30), -1.0);
+        let fused = -(2f64.powi(-60));
+        assert_eq!(std::hint::black_box(a) * b + c, 0.0);
+        assert_eq!(Arithmetic::mul_add(a, b, c), fused);
+        assert_eq!(Arithmetic::neg_mul_add(-a, b, c), fused);
+        // The trait's method, as the generic kernel calls it (`wide`'s own `mul_add` rounds
+        // twice where it was not compiled with FMA).
+        let k = wide::f64x2::splat;
+        assert_eq!(Arithmetic::mul_add(k(a), k(b), k(c)).to_array(), [fused; 2]);
+        assert_eq!(Arithmetic::neg_mul_add(k(-a), k(b), k(c)).to_array(), [fused; 2]);
     }
 
     #[test]

@@ -12,7 +12,7 @@ use crate::ode::{Jacobian, OdeSystem, SolveError, Solver, SolverOptions};
 pub struct Variational<S, const N: usize, const M: usize>(pub S);
 
 impl<S: Jacobian<N>, const N: usize, const M: usize> OdeSystem<M> for Variational<S, N, M> {
-    #[inline]
+    #[inline(always)]
     fn rhs(&self, t: f64, x: &[f64; M]) -> [f64; M] {
         let mut y = [0.0; N];
         y.copy_from_slice(&x[..N]);

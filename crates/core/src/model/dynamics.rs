@@ -1,11 +1,11 @@
 //! Mass matrix and equations of motion (PHYSICS §2, §4).
 
 use super::{ExtendedState, ModelParams, PoleDrive, State};
-use crate::ode::OdeSystem;
-use crate::trig::sin_cos2;
+use crate::ode::{OdeSystem, fused};
+use crate::trig::{sin_cos2, sin_cos2_fused};
 
 /// The arithmetic the equations of motion are written in: `f64`, the dual numbers of the exact
-/// Jacobian, and SIMD lanes (`ode::ensemble::Lanes`).
+/// Jacobian, SIMD lanes (`ode::ensemble::Lanes`) and the scalar sine pair's two lanes.
 pub(crate) trait Arithmetic:
     Copy
     + std::ops::Add<Output = Self>
@@ -14,16 +14,23 @@ pub(crate) trait Arithmetic:
     + std::ops::Div<Output = Self>
     + std::ops::Neg<Output = Self>
 {
+    /// `self · a + b`, rounded once (IEEE 754's fusedMultiplyAdd) in `f64` and on lanes, so
+    /// that the scalar solver and the lanes give the same bits; one instruction where the code
+    /// runs with FMA (`ode::fused`).
+    fn mul_add(self, a: Self, b: Self) -> Self;
+
+    /// `b − self · a`, rounded once as [`Arithmetic::mul_add`] (the negation is exact).
+    #[inline(always)]
+    fn neg_mul_add(self, a: Self, b: Self) -> Self {
+        (-self).mul_add(a, b)
+    }
 }
 
-impl<T> Arithmetic for T where
-    T: Copy
-        + std::ops::Add<Output = T>
-        + std::ops::Sub<Output = T>
-        + std::ops::Mul<Output = T>
-        + std::ops::Div<Output = T>
-        + std::ops::Neg<Output = T>
-{
+impl Arithmetic for f64 {
+    #[inline(always)]
+    fn mul_add(self, a: f64, b: f64) -> f64 {
+        f64::mul_add(self, a, b)
+    }
 }
 
 /// A number type whose constants need nothing but their value (`f64`, dual numbers); lanes
@@ -70,10 +77,32 @@ pub(crate) struct Trig {
 }
 
 impl Trig {
-    #[inline(always)]
+    /// For callers outside the solver: the kernel compiled with FMA where the CPU has it
+    /// (`ode::fused`), so that its fused multiply–adds are instructions, not calls.
+    #[inline]
     pub(crate) fn of(theta1: f64, theta2: f64) -> Self {
+        let ((s1, c1), (s2, c2)) = sin_cos2_fused(theta1, theta2);
+        Self { s1, c1, s2, c2 }
+    }
+
+    /// [`Trig::of`] in the caller's instruction set: for the right-hand sides, which the solver
+    /// compiles with FMA.
+    #[inline(always)]
+    pub(crate) fn here(theta1: f64, theta2: f64) -> Self {
         let ((s1, c1), (s2, c2)) = sin_cos2(theta1, theta2);
         Self { s1, c1, s2, c2 }
+    }
+}
+
+/// [`Model::accelerations_with`] at `Ω²` as a pulp operation (see `ode::fused`).
+struct AccelerationsAt<'a>(&'a Model, &'a State, f64);
+
+impl pulp::WithSimd for AccelerationsAt<'_> {
+    type Output = [f64; 2];
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _simd: S) -> [f64; 2] {
+        let AccelerationsAt(m, s, omega2) = self;
+        m.accelerations_with(&Trig::here(s.theta1, s.theta2), s, omega2)
     }
 }
 
@@ -256,7 +285,7 @@ impl Model {
     ) -> [T; 2] {
         // Written out rather than with `map`, which is not always inlined into SIMD code.
         let d = [[k.of(self.d[0][0]), k.of(self.d[0][1])], [k.of(self.d[1][0]), k.of(self.d[1][1])]];
-        [-(d[0][0] * theta1_dot + d[0][1] * theta2_dot), -(d[1][0] * theta1_dot + d[1][1] * theta2_dot)]
+        [-d[0][0].mul_add(theta1_dot, d[0][1] * theta2_dot), -d[1][0].mul_add(theta1_dot, d[1][1] * theta2_dot)]
     }
 
     /// Angular accelerations `[θ̈1, θ̈2]`, rad/s², from PHYSICS §4:
@@ -271,14 +300,14 @@ impl Model {
     /// This is at the model's constant rate; [`Model::accelerations_at`] takes any Ω.
     #[inline(always)]
     pub fn accelerations(&self, s: &State) -> [f64; 2] {
-        self.accelerations_with(&Trig::of(s.theta1, s.theta2), s, self.omega2)
+        fused::run(AccelerationsAt(self, s, self.omega2))
     }
 
     /// `[θ̈1, θ̈2]` with the pole turning at `omega` (rad/s) at this instant: Ω̇ does not enter
     /// (PHYSICS §10).
     #[inline(always)]
     pub fn accelerations_at(&self, s: &State, omega: f64) -> [f64; 2] {
-        self.accelerations_with(&Trig::of(s.theta1, s.theta2), s, omega * omega)
+        fused::run(AccelerationsAt(self, s, omega * omega))
     }
 
     /// `[θ̈1, θ̈2]` at Ω², with the hinges' dry friction in the model's contact mode when it has
@@ -319,8 +348,8 @@ impl Model {
     ) -> [T; 2] {
         let (i1, i2) = (k.of(self.i1), k.of(self.i2));
         let (m12, [r1, r2]) = self.force_formula_in(k, trig, theta1_dot, theta2_dot, omega2);
-        let inv_det = k.of(1.0) / (k.of(self.i1_i2) - m12 * m12);
-        [(i2 * r1 - m12 * r2) * inv_det, (i1 * r2 - m12 * r1) * inv_det]
+        let inv_det = k.of(1.0) / m12.neg_mul_add(m12, k.of(self.i1_i2));
+        [m12.neg_mul_add(r2, i2 * r1) * inv_det, m12.neg_mul_add(r1, i1 * r2) * inv_det]
     }
 
     /// The two sides of PHYSICS §4 before they are solved: the mass matrix's off-diagonal
@@ -349,21 +378,23 @@ impl Model {
     ) -> (T, [T; 2]) {
         let (b, g1, g2) = (k.of(self.b), k.of(self.g1), k.of(self.g2));
         let (i1_minus_a1, i2_minus_a2) = (k.of(self.i1_minus_a1), k.of(self.i2_minus_a2));
-        let cos_d = c1 * c2 + s1 * s2;
-        let sin_d = s1 * c2 - c1 * s2;
+        // Each product and the sum it joins rounded once (`mul_add`), in the scalar solver and
+        // on the lanes alike, so that their bits agree (`ode::fused`).
+        let cos_d = c1.mul_add(c2, s1 * s2);
+        let sin_d = c1.neg_mul_add(s2, s1 * c2);
         // Ω² [(I1 − A1) s1 c1 + B c1 s2] as c1 [Ω²(I1 − A1) s1 + Ω²B s2] (and its twin), and
         // B sin δ θ̇² as (B sin δ)(θ̇²), without the negated constant: two multiplications fewer
         // in the accelerations (28 of them), and fewer still where Ω² is constant and the
         // compiler takes its products out of the stage loop: 2.7 % of an ensemble's instructions.
         let (k1, kb, k2) = (omega2 * i1_minus_a1, omega2 * b, omega2 * i2_minus_a2);
-        let [mut spin1, mut spin2] = [k1 * s1 + kb * s2, k2 * s2 + kb * s1];
+        let [mut spin1, mut spin2] = [k1.mul_add(s1, kb * s2), k2.mul_add(s2, kb * s1)];
         if self.has_offset {
-            spin1 = spin1 + omega2 * k.of(self.r1);
-            spin2 = spin2 + omega2 * k.of(self.r2);
+            spin1 = omega2.mul_add(k.of(self.r1), spin1);
+            spin2 = omega2.mul_add(k.of(self.r2), spin2);
         }
         let b_sin_d = b * sin_d;
-        let mut r1 = c1 * spin1 - g1 * s1 - b_sin_d * (theta2_dot * theta2_dot);
-        let mut r2 = c2 * spin2 - g2 * s2 + b_sin_d * (theta1_dot * theta1_dot);
+        let mut r1 = b_sin_d.neg_mul_add(theta2_dot * theta2_dot, g1.neg_mul_add(s1, c1 * spin1));
+        let mut r2 = b_sin_d.mul_add(theta1_dot * theta1_dot, g2.neg_mul_add(s2, c2 * spin2));
         if self.has_viscous {
             let [q1, q2] = self.friction_formula_in(k, theta1_dot, theta2_dot);
             (r1, r2) = (r1 + q1, r2 + q2);
@@ -485,7 +516,7 @@ impl OdeSystem<4> for Model {
     #[inline(always)]
     fn rhs(&self, t: f64, y: &[f64; 4]) -> [f64; 4] {
         let s = State::from_array(y);
-        let [a1, a2] = self.accelerations_with(&Trig::of(s.theta1, s.theta2), &s, self.prescribed_omega2(t));
+        let [a1, a2] = self.accelerations_with(&Trig::here(s.theta1, s.theta2), &s, self.prescribed_omega2(t));
         [y[2], y[3], a1, a2]
     }
 }
@@ -501,7 +532,7 @@ impl OdeSystem<6> for WithWork {
         let x = ExtendedState::from_array(y);
         let s = &x.state;
         let m = &self.0;
-        let trig = Trig::of(s.theta1, s.theta2);
+        let trig = Trig::here(s.theta1, s.theta2);
         let (a, motor_power) = match &m.params.drive {
             PoleDrive::Profile(p) => {
                 let (omega, omega_dot) = p.rate(t);

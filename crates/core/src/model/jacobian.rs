@@ -5,9 +5,9 @@
 
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
-use super::dynamics::{Scalar, Trig};
+use super::dynamics::{Arithmetic, Scalar, Trig};
 use super::{Model, PoleDrive, State, WithPole};
-use crate::ode::Jacobian;
+use crate::ode::{Jacobian, fused};
 
 /// `v + Σ d[k] ε_k` with `ε_j ε_k = 0`: a value and its derivatives along `K` state directions
 /// (θ1, θ2, θ̇1, θ̇2, and Ω for a free pole).
@@ -84,11 +84,21 @@ impl<const K: usize> Neg for Dual<K> {
     }
 }
 
+impl<const K: usize> Arithmetic for Dual<K> {
+    /// The value rounded once, as `f64`'s (so that it stays the right-hand side's bits); the
+    /// derivatives by the product rule, `(u a + b)' = u' a + u a' + b'`.
+    #[inline(always)]
+    fn mul_add(self, a: Self, b: Self) -> Self {
+        Self { v: self.v.mul_add(a.v, b.v), d: std::array::from_fn(|k| self.d[k] * a.v + self.v * a.d[k] + b.d[k]) }
+    }
+}
+
 /// `[sin θ1, cos θ1, sin θ2, cos θ2]` as duals: d sin θ = cos θ dθ, d cos θ = −sin θ dθ, along
 /// θ1 (direction 0) and θ2 (direction 1). The values are the right-hand side's own ([`Trig`],
 /// the inline kernel), so the Jacobian's accelerations are its bits.
+#[inline(always)]
 fn dual_trig<const K: usize>(s: &State) -> [Dual<K>; 4] {
-    let Trig { s1, c1, s2, c2 } = Trig::of(s.theta1, s.theta2);
+    let Trig { s1, c1, s2, c2 } = Trig::here(s.theta1, s.theta2);
     [Dual::along(s1, 0, c1), Dual::along(c1, 0, -s1), Dual::along(s2, 1, c2), Dual::along(c2, 1, -s2)]
 }
 
@@ -96,9 +106,10 @@ impl Model {
     /// `[θ̈1, θ̈2]` and their exact partial derivatives `∂θ̈ᵢ/∂(θ1, θ2, θ̇1, θ̇2)`, at the model's
     /// constant rate.
     pub fn acceleration_jacobian(&self, s: &State) -> ([f64; 2], [[f64; 4]; 2]) {
-        self.acceleration_jacobian_at(s, self.omega2)
+        fused::run(AccelerationJacobian(self, s))
     }
 
+    #[inline(always)]
     fn acceleration_jacobian_at(&self, s: &State, omega2: f64) -> ([f64; 2], [[f64; 4]; 2]) {
         let trig = dual_trig::<4>(s);
         let [a1, a2] = self.acceleration_formula(
@@ -115,6 +126,45 @@ impl Jacobian<4> for Model {
     /// `∂f/∂y` for `y = [θ1, θ2, θ̇1, θ̇2]`, exact (forward-mode dual numbers), with Ω(t) of a
     /// prescribed drive.
     fn jacobian(&self, t: f64, y: &[f64; 4]) -> [[f64; 4]; 4] {
+        fused::run(Here(self, t, y))
+    }
+}
+
+/// A Jacobian computed with FMA where the CPU has it (`ode::fused`): its values' fused
+/// multiply–adds are instructions, not calls.
+struct Here<'a, S, const N: usize>(&'a S, f64, &'a [f64; N]);
+
+impl pulp::WithSimd for Here<'_, Model, 4> {
+    type Output = [[f64; 4]; 4];
+    #[inline(always)]
+    fn with_simd<Sd: pulp::Simd>(self, _simd: Sd) -> Self::Output {
+        self.0.jacobian_here(self.1, self.2)
+    }
+}
+
+impl pulp::WithSimd for Here<'_, WithPole, 6> {
+    type Output = [[f64; 6]; 6];
+    #[inline(always)]
+    fn with_simd<Sd: pulp::Simd>(self, _simd: Sd) -> Self::Output {
+        self.0.jacobian_here(self.1, self.2)
+    }
+}
+
+/// [`Model::acceleration_jacobian`] as a pulp operation.
+struct AccelerationJacobian<'a>(&'a Model, &'a State);
+
+impl pulp::WithSimd for AccelerationJacobian<'_> {
+    type Output = ([f64; 2], [[f64; 4]; 2]);
+    #[inline(always)]
+    fn with_simd<Sd: pulp::Simd>(self, _simd: Sd) -> Self::Output {
+        self.0.acceleration_jacobian_at(self.1, self.0.omega2)
+    }
+}
+
+impl Model {
+    /// [`Jacobian::jacobian`] in the caller's instruction set.
+    #[inline(always)]
+    fn jacobian_here(&self, t: f64, y: &[f64; 4]) -> [[f64; 4]; 4] {
         let (omega, _) = self.prescribed_rate(t);
         let omega2 = if self.has_constant_rate() { self.omega2 } else { omega * omega };
         let (_, [row1, row2]) = self.acceleration_jacobian_at(&State::from_array(y), omega2);
@@ -126,6 +176,14 @@ impl Jacobian<6> for WithPole {
     /// `∂f/∂y` for `y = [θ1, θ2, θ̇1, θ̇2, φ, Ω]`, exact; nothing depends on φ, and with a
     /// prescribed drive nothing depends on Ω either (Ω(t) is imposed).
     fn jacobian(&self, t: f64, y: &[f64; 6]) -> [[f64; 6]; 6] {
+        fused::run(Here(self, t, y))
+    }
+}
+
+impl WithPole {
+    /// [`Jacobian::jacobian`] in the caller's instruction set.
+    #[inline(always)]
+    fn jacobian_here(&self, t: f64, y: &[f64; 6]) -> [[f64; 6]; 6] {
         let m = &self.0;
         let s = State::from_array(&[y[0], y[1], y[2], y[3]]);
         let trig = dual_trig::<5>(&s);

@@ -2,7 +2,7 @@
 //! [`Model::acceleration_formula`] as the scalar right-hand side, evaluated on [`Lanes`].
 
 use super::Model;
-use super::dynamics::Constants;
+use super::dynamics::{Arithmetic, Constants};
 use crate::ode::ensemble::{LaneSystem, Lanes, Splat};
 use crate::trig::sin_cos2_simd;
 
@@ -21,6 +21,20 @@ impl LaneSystem<4> for Model {
         let trig = sin_cos2_simd(y[0], y[1]);
         let [a1, a2] = self.acceleration_formula_in(k, trig, y[2], y[3], k.of(self.omega2));
         [y[2], y[3], a1, a2]
+    }
+}
+
+/// The formulas' fused multiply–adds on lanes: [`Lanes::mul_add`], each lane rounded once as
+/// `f64::mul_add`.
+impl<S: pulp::Simd, const R: usize> Arithmetic for Lanes<S, R> {
+    #[inline(always)]
+    fn mul_add(self, a: Self, b: Self) -> Self {
+        Lanes::mul_add(self, a, b)
+    }
+
+    #[inline(always)]
+    fn neg_mul_add(self, a: Self, b: Self) -> Self {
+        Lanes::neg_mul_add(self, a, b)
     }
 }
 

@@ -31,7 +31,7 @@ impl WithPole {
 /// `(θ̈, φ', Ω', τ)` at `(t, s, Ω)`: the derivatives every drive shares, and the torque on the pole.
 #[inline(always)]
 fn pole_derivatives(m: &Model, t: f64, s: &State, omega_state: f64) -> ([f64; 2], f64, f64, f64) {
-    let trig = Trig::of(s.theta1, s.theta2);
+    let trig = Trig::here(s.theta1, s.theta2);
     let Trig { s1, c1, s2, c2 } = trig;
     let sc = [s1, c1, s2, c2];
     match &m.params().drive {

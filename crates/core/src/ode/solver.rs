@@ -4,7 +4,7 @@ use super::controller::{Previous, StepController};
 use super::dense::DenseSegment;
 use super::methods::{Scheme, with_scheme};
 use super::stages::{MAX_STAGES, Stages};
-use super::{Method, OdeSystem, SolveError, SolverOptions, SolverStats};
+use super::{Method, OdeSystem, SolveError, SolverOptions, SolverStats, fused};
 
 /// How the steps are sized.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -80,7 +80,7 @@ impl<S: OdeSystem<N>, const N: usize> Solver<S, N> {
                 });
             }
         };
-        let f = system.rhs(t0, &y0);
+        let f = fused::rhs(&system, t0, &y0);
         let mut solver = Self {
             system,
             options,
@@ -154,7 +154,7 @@ impl<S: OdeSystem<N>, const N: usize> Solver<S, N> {
         self.t = t;
         self.y = y;
         self.t_bound = self.t_bound.max(t);
-        self.f = self.system.rhs(t, &y);
+        self.f = fused::rhs(&self.system, t, &y);
         self.stats.rhs_evals += 1;
         self.t_prev = t;
         self.y_prev = y;
@@ -172,7 +172,7 @@ impl<S: OdeSystem<N>, const N: usize> Solver<S, N> {
         self.y_prev = y;
         self.t_prev = self.t;
         self.h_last = 0.0;
-        self.f = self.system.rhs(self.t, &y);
+        self.f = fused::rhs(&self.system, self.t, &y);
         self.stats.rhs_evals += 1;
         self.dense = None;
     }
@@ -198,6 +198,12 @@ impl<S: OdeSystem<N>, const N: usize> Solver<S, N> {
 
     /// Takes one accepted step, not past `t_bound`.
     pub fn step(&mut self) -> Result<(), SolveError> {
+        fused::run(Step(self))
+    }
+
+    /// [`Solver::step`] in the caller's instruction set.
+    #[inline(always)]
+    fn step_here(&mut self) -> Result<(), SolveError> {
         let remaining = self.t_bound - self.t;
         if remaining <= 0.0 {
             return Err(SolveError::OutOfRange { t: self.t, t_min: self.t_prev, t_max: self.t_bound });
@@ -205,6 +211,7 @@ impl<S: OdeSystem<N>, const N: usize> Solver<S, N> {
         with_scheme!(self.method, M => self.step_with::<M>())
     }
 
+    #[inline(always)]
     fn step_with<M: Scheme>(&mut self) -> Result<(), SolveError> {
         match self.rule {
             StepRule::Fixed(dt) => self.step_fixed::<M>(dt),
@@ -242,6 +249,15 @@ impl<S: OdeSystem<N>, const N: usize> Solver<S, N> {
     /// extra evaluations on it, Vern7 five and Vern9 nine).
     pub fn dense_segment(&mut self) -> &DenseSegment<N> {
         if self.dense.is_none() {
+            fused::run(Dense(self));
+        }
+        self.dense_segment_here()
+    }
+
+    /// [`Solver::dense_segment`] in the caller's instruction set.
+    #[inline(always)]
+    fn dense_segment_here(&mut self) -> &DenseSegment<N> {
+        if self.dense.is_none() {
             let (t0, h, y0, y1) = (self.t_prev, self.h_last, self.y_prev, self.y);
             let (seg, evals) = with_scheme!(self.method, M => M::dense(&self.system, t0, h, &y0, &y1, &mut self.k));
             self.stats.rhs_evals += evals;
@@ -255,12 +271,14 @@ impl<S: OdeSystem<N>, const N: usize> Solver<S, N> {
 
     /// Size of the next step: shortened so that the step ends exactly on `t_bound` when it would
     /// come within 1 % of it. Returns `(h, ends_on_bound)`.
+    #[inline(always)]
     fn clip_to_bound(&self, h: f64) -> (f64, bool) {
         let h = h.min(self.options.h_max);
         let remaining = self.t_bound - self.t;
         if self.t + 1.01 * h >= self.t_bound { (remaining, true) } else { (h, false) }
     }
 
+    #[inline(always)]
     fn check_budget(&self) -> Result<(), SolveError> {
         if self.stats.steps + self.stats.rejected >= self.options.max_steps {
             return Err(SolveError::StepBudgetExhausted { t: self.t, max_steps: self.options.max_steps });
@@ -269,6 +287,7 @@ impl<S: OdeSystem<N>, const N: usize> Solver<S, N> {
     }
 
     /// Records an accepted step ending at `(t_new, y_new)` with end slope in `k[last]`.
+    #[inline(always)]
     fn accept(&mut self, h: f64, ends_on_bound: bool, y_new: [f64; N], last_stage: usize) {
         self.t_prev = self.t;
         self.y_prev = self.y;
@@ -280,6 +299,7 @@ impl<S: OdeSystem<N>, const N: usize> Solver<S, N> {
         self.stats.steps += 1;
     }
 
+    #[inline(always)]
     fn step_fixed<M: Scheme>(&mut self, dt: f64) -> Result<(), SolveError> {
         self.check_budget()?;
         let (h, ends_on_bound) = self.clip_to_bound(dt);
@@ -292,6 +312,7 @@ impl<S: OdeSystem<N>, const N: usize> Solver<S, N> {
         Ok(())
     }
 
+    #[inline(always)]
     fn step_adaptive<M: Scheme>(&mut self, controller: StepController) -> Result<(), SolveError> {
         let (closing_in_error, last) = (M::CLOSING_IN_ERROR, M::STAGES - 1);
         let mut h = self.h_next;
@@ -338,6 +359,7 @@ impl<S: OdeSystem<N>, const N: usize> Solver<S, N> {
 
     /// Runs the stages of one step of size `h` from the current state and returns the propagated
     /// solution (stages left in `self.k`; the closing stage only if `closing`).
+    #[inline(always)]
     fn trial_step<M: Scheme>(&mut self, h: f64, closing: bool) -> [f64; N] {
         self.k[0] = self.f;
         let y_new = M::stages(&self.system, self.t, &self.y, h, &mut self.k, closing);
@@ -348,6 +370,8 @@ impl<S: OdeSystem<N>, const N: usize> Solver<S, N> {
     /// Takes one step of exactly `h` (s) with no error control, whatever the method, and returns
     /// the method's scaled error estimate (0 for RK4). Meant for convergence studies and for
     /// callers that choose their own grid; `t + h` must not pass `t_bound`.
+    /// Not compiled for the CPU's instruction set, unlike [`Solver::step`] (`ode::fused`): the
+    /// same bits, more slowly where the CPU has FMA; meant for studies, not for speed.
     pub fn step_exact(&mut self, h: f64) -> Result<f64, SolveError> {
         self.check_budget()?;
         if !(h > 0.0 && self.t + h <= self.t_bound) {
@@ -388,7 +412,7 @@ impl<S: OdeSystem<N>, const N: usize> Solver<S, N> {
         for n in 0..N {
             y1[n] += h0 * self.f[n];
         }
-        let f1 = self.system.rhs(self.t + h0, &y1);
+        let f1 = fused::rhs(&self.system, self.t + h0, &y1);
         self.stats.rhs_evals += 1;
         let mut diff = [0.0; N];
         for n in 0..N {
@@ -401,6 +425,28 @@ impl<S: OdeSystem<N>, const N: usize> Solver<S, N> {
             (0.01 / d1.max(d2)).powf(1.0 / (order as f64 + 1.0))
         };
         (100.0 * h0).min(h1).min(self.options.h_max)
+    }
+}
+
+/// The solver's step and dense output as pulp operations, run by [`fused::run`] in the CPU's instruction
+/// set: `with_simd` and everything it reaches are `#[inline(always)]` (not closures, which are not
+/// always inlined), so that they are compiled with its features.
+struct Step<'a, S, const N: usize>(&'a mut Solver<S, N>);
+struct Dense<'a, S, const N: usize>(&'a mut Solver<S, N>);
+
+impl<S: OdeSystem<N>, const N: usize> pulp::WithSimd for Step<'_, S, N> {
+    type Output = Result<(), SolveError>;
+    #[inline(always)]
+    fn with_simd<Sd: pulp::Simd>(self, _simd: Sd) -> Self::Output {
+        self.0.step_here()
+    }
+}
+
+impl<S: OdeSystem<N>, const N: usize> pulp::WithSimd for Dense<'_, S, N> {
+    type Output = ();
+    #[inline(always)]
+    fn with_simd<Sd: pulp::Simd>(self, _simd: Sd) {
+        self.0.dense_segment_here();
     }
 }
 

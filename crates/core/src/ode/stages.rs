@@ -61,7 +61,8 @@ pub(crate) use unrolled_stages;
 
 /// `y + h Σ_j w_j k_j` over the first `W` stages, skipping zero weights; the sum starts from its
 /// first term (not from zero plus it: one addition fewer per component, the same value but for
-/// the sign of a zero sum).
+/// the sign of a zero sum), and each further term and `y + h · sum` are fused multiply–adds,
+/// rounded once (one instruction where the solver runs with FMA: `ode::fused`).
 #[inline(always)]
 pub(crate) fn combine<const N: usize, const W: usize>(y: &[f64; N], h: f64, w: &[f64; W], k: &Stages<N>) -> [f64; N] {
     let mut sum = [0.0; N];
@@ -75,14 +76,14 @@ pub(crate) fn combine<const N: usize, const W: usize>(y: &[f64; N], h: f64, w: &
         for j in first + 1..W {
             if w[j] != 0.0 {
                 for n in 0..N {
-                    sum[n] += w[j] * k[j][n];
+                    sum[n] = w[j].mul_add(k[j][n], sum[n]);
                 }
             }
         }
     }
     let mut out = *y;
     for n in 0..N {
-        out[n] += h * sum[n];
+        out[n] = h.mul_add(sum[n], out[n]);
     }
     out
 }

@@ -103,6 +103,20 @@ impl<S: Simd, const R: usize> Lanes<S, R> {
         per_register!(self, |r| self.simd.min_f64s(self.v[r], other.v[r]))
     }
 
+    /// Lane by lane `self · a + b`, rounded once in every instruction set (pulp's
+    /// `mul_add_f64s`, not its `_e` forms, which may round twice): each lane `f64::mul_add`'s
+    /// bits, as the scalar solver's (`ode::fused`).
+    #[inline(always)]
+    pub fn mul_add(self, a: Self, b: Self) -> Self {
+        per_register!(self, |r| self.simd.mul_add_f64s(self.v[r], a.v[r], b.v[r]))
+    }
+
+    /// Lane by lane `b − self · a`, rounded once as [`Lanes::mul_add`].
+    #[inline(always)]
+    pub fn neg_mul_add(self, a: Self, b: Self) -> Self {
+        per_register!(self, |r| self.simd.negate_mul_add_f64s(self.v[r], a.v[r], b.v[r]))
+    }
+
     /// Lane by lane `√x` (correctly rounded, as `f64::sqrt`).
     #[inline(always)]
     pub fn sqrt(self) -> Self {

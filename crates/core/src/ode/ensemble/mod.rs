@@ -9,9 +9,9 @@
 //! the next trajectory of the list.
 //!
 //! Every lane computes exactly the scalar [`Solver`]'s arithmetic for its trajectory (the same
-//! operations in the same order, lane by lane; no fused multiply–adds, no sums across lanes), so
-//! each result is bit for bit `Solver::new(..).advance_to(t_end)`'s, whatever the packing, the
-//! lane width or the CPU. A trajectory the lanes cannot finish as the solver would (a step-size
+//! operations in the same order, lane by lane, its fused multiply–adds fused too, rounded once
+//! as the solver's: [`crate::ode::fused`]; no sums across lanes), so each result is bit for bit
+//! `Solver::new(..).advance_to(t_end)`'s, whatever the packing, the lane width or the CPU. A trajectory the lanes cannot finish as the solver would (a step-size
 //! underflow, a non-finite state, the step budget) is rerun by the scalar solver, which then
 //! gives its result or its error. One method runs on lanes: Vern9 (what `Method::Auto` runs at a
 //! sweep's tolerances of 1e-6 and below); any other method, and a system without lanes

@@ -312,12 +312,12 @@ fn combine<Sd: Simd, const N: usize>(
     for i in 1..row.len {
         let (j, w) = (row.columns[i], Lanes::splat(simd, row.weights[i]));
         for n in 0..N {
-            sum[n] = sum[n] + w * k[j][n];
+            sum[n] = w.mul_add(k[j][n], sum[n]);
         }
     }
     let mut out = *y;
     for n in 0..N {
-        out[n] = out[n] + h * sum[n];
+        out[n] = h.mul_add(sum[n], out[n]);
     }
     out
 }

@@ -412,6 +412,7 @@ impl Scheme for Dop853 {
     }
 
     /// Hairer's `contd8`: seventh order, three extra evaluations, stored in `k[13..16]`.
+    #[inline(always)]
     fn dense<Sys: OdeSystem<N>, const N: usize>(
         sys: &Sys,
         t0: f64,

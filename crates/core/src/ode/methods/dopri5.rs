@@ -68,6 +68,7 @@ impl Scheme for Dopri5 {
     }
 
     /// Hairer's `contd5`: fourth order, no extra evaluations.
+    #[inline(always)]
     fn dense<Sys: OdeSystem<N>, const N: usize>(
         _: &Sys,
         t0: f64,

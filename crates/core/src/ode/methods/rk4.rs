@@ -49,6 +49,7 @@ impl Scheme for Rk4 {
     }
 
     /// Cubic Hermite from the end values and slopes: fourth order, no extra evaluations.
+    #[inline(always)]
     fn dense<Sys: OdeSystem<N>, const N: usize>(
         _: &Sys,
         t0: f64,

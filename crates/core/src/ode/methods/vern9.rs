@@ -869,6 +869,7 @@ impl Scheme for Vern9 {
         rms_error(h, y0, y1, k, rtol, atol, &ERROR)
     }
 
+    #[inline(always)]
     fn dense<Sys: OdeSystem<N>, const N: usize>(
         sys: &Sys,
         t0: f64,
