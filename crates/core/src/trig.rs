@@ -62,7 +62,7 @@ pub fn sin_cos2(a: f64, b: f64) -> ((f64, f64), (f64, f64)) {
 
 /// [`sin_cos2`] for callers outside the solver: compiled with FMA where the CPU has it
 /// (`ode::fused`), where [`sin_cos2`] inlined into code without it calls the runtime's `fma`
-/// for each of its fused multiply–adds (the same bits, ~4× the time).
+/// for each of its fused multiply–adds (the same bits, more slowly).
 #[inline]
 pub fn sin_cos2_fused(a: f64, b: f64) -> ((f64, f64), (f64, f64)) {
     crate::ode::fused::run(SinCos2(a, b))

@@ -52,24 +52,17 @@ pub(crate) fn rhs<S: OdeSystem<N>, const N: usize>(system: &S, t: f64, y: &[f64;
 }
 
 /// A system's right-hand side for callers outside the solver, such as a peer integrator run on
-/// our model in a benchmark: each call compiled with FMA where the CPU has it (detected once, by
-/// [`FusedRhs::new`]), as the solver's own evaluations are, rather than with the fused
-/// multiply–adds called out of line.
+/// our model in a benchmark: each call compiled with FMA where the CPU has it, as the solver's
+/// own evaluations are, rather than with the fused multiply–adds called out of line.
 #[derive(Debug, Clone, Copy)]
 pub struct FusedRhs<S> {
     system: S,
-    #[cfg(target_arch = "x86_64")]
-    v3: Option<pulp::x86::V3>,
 }
 
 impl<S> FusedRhs<S> {
-    /// `system`, with the CPU's instruction set detected.
+    /// `system`, evaluated through [`FusedRhs::rhs`].
     pub fn new(system: S) -> Self {
-        Self {
-            system,
-            #[cfg(target_arch = "x86_64")]
-            v3: v3(),
-        }
+        Self { system }
     }
 
     /// `f(t, y)`, the bits of `system.rhs(t, y)`.
@@ -78,12 +71,7 @@ impl<S> FusedRhs<S> {
     where
         S: OdeSystem<N>,
     {
-        let op = Rhs(&self.system, t, y);
-        #[cfg(target_arch = "x86_64")]
-        if let Some(v3) = self.v3 {
-            return pulp::Simd::vectorize(v3, op);
-        }
-        pulp::WithSimd::with_simd(op, pulp::Scalar::new())
+        rhs(&self.system, t, y)
     }
 }
 
