@@ -26,6 +26,9 @@ pub enum Command {
     Run(Box<RunArgs>),
     /// List the report's ten scenarios, or print one as an editable scenario file.
     Presets(PresetsArgs),
+    /// Every key a scenario file may hold: its path (for --set and --grid), unit, default and
+    /// meaning.
+    Keys(KeysArgs),
     /// Gather run folders into one HTML page (index.html): an overview, the report's claims
     /// checked against the runs, and a section per run.
     Report(ReportArgs),
@@ -419,6 +422,14 @@ impl IntegratorArg {
     pub fn name(self) -> &'static str {
         IntegratorKind::from(self).name()
     }
+}
+
+#[derive(Debug, Args)]
+pub struct KeysArgs {
+    /// Print the keys as Markdown tables, one per table of the file (docs/scenarios.md holds
+    /// them).
+    #[arg(long)]
+    pub markdown: bool,
 }
 
 #[derive(Debug, Args)]

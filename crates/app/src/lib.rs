@@ -16,6 +16,7 @@ pub fn run(cli: cli::Cli) -> Result<()> {
     match &cli.command {
         cli::Command::Run(args) => commands::run::run(args),
         cli::Command::Presets(args) => commands::presets::presets(args),
+        cli::Command::Keys(args) => commands::keys::keys(args),
         cli::Command::Report(args) => commands::report::report(args),
         cli::Command::Equilibria(args) => commands::equilibria::equilibria(args),
         cli::Command::Bifurcation(args) => commands::bifurcation::bifurcation(args),

@@ -21,6 +21,7 @@ mod error;
 pub mod examples;
 pub mod expr;
 pub mod file;
+pub mod key_table;
 pub mod keys;
 mod load;
 mod names;

@@ -3,6 +3,7 @@
 pub mod bifurcation;
 pub mod common;
 pub mod equilibria;
+pub mod keys;
 pub mod lyapunov;
 pub mod poincare;
 pub mod presets;
