@@ -4,12 +4,13 @@
 //! from starts at rest over the whole torus (a 16 × 16 grid of θ1, θ2 in [−π, π)), on one thread:
 //! the scalar solver trajectory by trajectory, then `solve_ensemble` on SIMD lanes (and each lane
 //! width by name), `ode_solvers`' DOP853 trajectory by trajectory at the same tolerance as
-//! the peer, and our own DOP853 trajectory by trajectory (the baseline: the speed of the
-//! shared machine varies about 3× from hour to hour, so the ratio to it says more than the
-//! rate). Each of the three comparisons alternates the lanes' runs with the other's, so that a
-//! ratio is of the same minutes. Then what a user types: `rotpend sweep` over a 64 × 64 grid of
-//! the same starts, `auto` against `dop853`, the process's wall time. Prints `NAME: VALUE UNIT`
-//! lines; the lanes' results are checked to be bit for bit the scalar solver's first.
+//! the peer, and our own DOP853 trajectory by trajectory (the baseline the lanes were built
+//! against; the shared machine's speed varies from hour to hour, so the ratio to it says more
+//! than the rate: see docs/performance.md, Measurement notes). Each of the three comparisons
+//! alternates the lanes' runs with the other's, so that a ratio is of the same minutes. Then what
+//! a user types: `rotpend sweep` over a 64 × 64 grid of the same starts, `auto` against `dop853`,
+//! the process's wall time. Prints `NAME: VALUE UNIT` lines; the lanes' results are checked to be
+//! bit for bit the scalar solver's first.
 //!
 //! Last, `objdump -dC` of this bench and of the `rotpend` binary: SIMD intrinsics or closures
 //! called out of line from code on lanes, and calls of the runtime library's `fma` from code
@@ -28,7 +29,7 @@ use std::time::Instant;
 
 use rotpend_core::model::{Model, ModelParams};
 use rotpend_core::ode::ensemble::{Trajectory, lane_width, lane_widths, solve_ensemble, solve_ensemble_with};
-use rotpend_core::ode::{FusedRhs, Method, SolveError, Solver, SolverOptions};
+use rotpend_core::ode::{DispatchedRhs, Method, SolveError, Solver, SolverOptions};
 
 const T_END: f64 = 20.0;
 const TOL: f64 = 1e-8;
@@ -55,8 +56,8 @@ fn torus() -> Vec<Trajectory<4>> {
         .collect()
 }
 
-/// Our right-hand side for the peer, compiled with FMA as our solver's (`FusedRhs`).
-struct Peer<'a>(FusedRhs<&'a Model>);
+/// Our right-hand side for the peer, compiled with FMA as our solver's (`DispatchedRhs`).
+struct Peer<'a>(DispatchedRhs<&'a Model>);
 impl ode_solvers::System<f64, ode_solvers::Vector4<f64>> for Peer<'_> {
     fn system(&self, t: f64, y: &ode_solvers::Vector4<f64>, dy: &mut ode_solvers::Vector4<f64>) {
         let f = self.0.rhs(t, &[y[0], y[1], y[2], y[3]]);
@@ -71,7 +72,7 @@ fn peer(model: &Model, trs: &[Trajectory<4>]) -> Results {
             let y0 = ode_solvers::Vector4::new(tr.y0[0], tr.y0[1], tr.y0[2], tr.y0[3]);
             let span = tr.t_end - tr.t0;
             let mut s = ode_solvers::Dop853::from_param(
-                Peer(FusedRhs::new(model)),
+                Peer(DispatchedRhs::new(model)),
                 tr.t0,
                 tr.t_end,
                 span,
@@ -153,9 +154,8 @@ fn main() {
     let (lanes_rate, peer_rate) = throughputs_alternating(lanes, || peer(&model, &trs), n);
     println!("{name}_ode_solvers_dop853: {peer_rate:.0} traj/s/core");
     println!("{name}_lanes_over_ode_solvers: {:.2} x", lanes_rate / peer_rate);
-    // The baseline: a sweep with our DOP853 (what the presets name), trajectory by
-    // trajectory; it measured 1 900–2 800 traj/s/core then, against a target of 10 000 for the
-    // lanes.
+    // The baseline the lanes' target was set against: a sweep with our DOP853 (what the presets
+    // name), trajectory by trajectory (see docs/performance.md, Measurement notes).
     let dop853 = SolverOptions { method: Method::Dop853, ..options() };
     let (lanes_rate, dop_rate) = throughputs_alternating(lanes, || scalar_with(&model, &trs, dop853), n);
     println!("{name}_scalar_dop853: {dop_rate:.0} traj/s/core");

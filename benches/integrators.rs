@@ -19,7 +19,7 @@ use std::time::Instant;
 use divan::Bencher;
 use rotpend_core::model::{Model, ModelParams, State};
 use rotpend_core::ode::controller::StepController;
-use rotpend_core::ode::{FusedRhs, Method, Solver, SolverOptions, SolverStats};
+use rotpend_core::ode::{DispatchedRhs, Method, Solver, SolverOptions, SolverStats};
 use rotpend_core::simulate::{RunSpec, simulate};
 
 const T_END: f64 = 20.0;
@@ -74,8 +74,8 @@ fn ours(tol: f64) -> ([f64; 4], SolverStats) {
     solve(&preset3(), Method::Dop853, tol, None)
 }
 
-/// Our right-hand side for the peer, compiled with FMA as our solver's (`FusedRhs`).
-struct Peer(FusedRhs<Model>);
+/// Our right-hand side for the peer, compiled with FMA as our solver's (`DispatchedRhs`).
+struct Peer(DispatchedRhs<Model>);
 impl ode_solvers::System<f64, ode_solvers::Vector4<f64>> for Peer {
     fn system(&self, t: f64, y: &ode_solvers::Vector4<f64>, dy: &mut ode_solvers::Vector4<f64>) {
         let f = self.0.rhs(t, &[y[0], y[1], y[2], y[3]]);
@@ -87,7 +87,7 @@ impl ode_solvers::System<f64, ode_solvers::Vector4<f64>> for Peer {
 fn peer(tol: f64) -> ([f64; 4], ode_solvers::dop_shared::Stats) {
     let y0 = start();
     let mut s = ode_solvers::Dop853::from_param(
-        Peer(FusedRhs::new(preset3())),
+        Peer(DispatchedRhs::new(preset3())),
         0.0,
         T_END,
         0.0,
@@ -169,8 +169,7 @@ fn print_run(prefix: &str, time_s: f64, error: f64, stats: Option<SolverStats>) 
 /// who wants that error would choose, and that method's cheapest such run), the [`CANDIDATES`]
 /// fastest of them by grid time, fastest first. The runs are chosen by tolerance and only then
 /// ranked by time: ranking all runs by their single grid timings let one slow minute drop the
-/// right run (at 1e-12, Vern9 at 5.62e-12 lost to Vern7 at 1.78e-11 in three runs out of three
-/// one evening, 0.63–0.72× the peer's time instead of ~0.5×).
+/// right run (see docs/performance.md, Measurement notes).
 fn fastest_within(ours: &[Figure], error: f64) -> Vec<&Figure> {
     let mut picks: Vec<&Figure> = GRID_METHODS
         .iter()
@@ -371,7 +370,7 @@ fn start_scipy(m: &Model) -> Option<ScipyPeer> {
     }
     let p = m.params();
     let (l1, l2) = (p.link1, p.link2);
-    // The model's constants (PHYSICS.md §4), as `Model::from_valid` computes them.
+    // The model's constants (docs/physics.md §4), as `Model::from_valid` computes them.
     let constants = [
         l1.m * l1.a * l1.a + l2.m * l1.l * l1.l + l1.j,
         l2.m * l2.a * l2.a + l2.j,
@@ -537,10 +536,10 @@ fn main() {
 }
 
 /// One evaluation of the right-hand side (4-state model), compiled with FMA as the solver's
-/// (`FusedRhs`; the call into it included).
+/// (`DispatchedRhs`; the call into it included).
 #[divan::bench]
 fn rhs(bencher: Bencher) {
-    let model = FusedRhs::new(preset3());
+    let model = DispatchedRhs::new(preset3());
     let y = start();
     bencher.bench_local(|| black_box(&model).rhs(0.0, black_box(&y)));
 }
@@ -598,12 +597,12 @@ fn sin_cos_std(bencher: Bencher) {
 }
 
 /// Both angles' sine and cosine with rotpend's kernel, compiled with FMA as in the solver
-/// (`sin_cos2_fused`, the call into it included; inlined there, it is not a call).
+/// (`sin_cos2_dispatched`, the call into it included; inlined there, it is not a call).
 #[divan::bench]
 fn sin_cos_inline(bencher: Bencher) {
     let y = start();
     bencher.bench_local(|| {
         let y = black_box(&y);
-        rotpend_core::trig::sin_cos2_fused(y[0], y[1])
+        rotpend_core::trig::sin_cos2_dispatched(y[0], y[1])
     });
 }

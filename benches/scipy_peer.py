@@ -1,6 +1,6 @@
 """scipy's DOP853 on rotpend's model, for `cargo bench --bench integrators`.
 
-The right-hand side is PHYSICS.md §4 (the model's `acceleration_formula` in
+The right-hand side is docs/physics.md §4 (the model's `acceleration_formula` in
 crates/core/src/model/dynamics.rs) with numpy, no friction; the bench passes the model's
 constants (I1, I2, B, G1, G2, A1, A2, Ω²), the start and the tolerances. For each tolerance it
 prints one line: `tol seconds nfev y0 y1 y2 y3` (the best time of --repeats runs, the final

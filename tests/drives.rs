@@ -1,4 +1,4 @@
-//! The real rig from the command line (PHYSICS §10): the named examples, the new CSV columns and
+//! The real rig from the command line (docs/physics.md §10): the named examples, the new CSV columns and
 //! summary fields, the analysis commands that need a constant Ω, folds, sweeps over the new keys.
 
 #![allow(clippy::unwrap_used, clippy::expect_used)]

@@ -58,7 +58,7 @@ fn deeply_nested_expressions_are_one_line_errors() {
 fn a_run_whose_energy_balance_misses_its_tolerance_says_so_and_the_presets_do_not() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
-    // Ω = 100 001 rad/s at the default tolerances: the run ends, but its energy balance closes
+    // Ω = 300 001 rad/s at the default tolerances: the run ends, but its energy balance closes
     // hundreds of times worse than rtol promises.
     let o = rotpend(
         d,
@@ -67,7 +67,7 @@ fn a_run_whose_energy_balance_misses_its_tolerance_says_so_and_the_presets_do_no
             "--preset",
             "3",
             "--set",
-            "model.pole_rate=100001",
+            "model.pole_rate=300001",
             "--t-end",
             "0.2",
             "--video",

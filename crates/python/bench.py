@@ -33,7 +33,7 @@ def final_state(run):
 
 
 def numpy_rhs(sc):
-    """The equations of motion (PHYSICS.md §4) for the scenario's links, no damping, in numpy."""
+    """The equations of motion (docs/physics.md §4) for the scenario's links, no damping, in numpy."""
     g = sc.get("model.g")
     omega = sc.get("model.pole_rate")
     m1, l1, a1, j1, ax1 = (sc.get(f"model.link1.{k}") for k in ("m", "l", "a", "j", "axial"))

@@ -1,19 +1,10 @@
 //! The report's ten presets give bit-identical trajectories from one change to the next unless
 //! the change means to alter the arithmetic. The first 15 columns of each `trajectory.csv` (the
-//! real rig's columns come after) are hashed and compared with the hashes pinned here.
-//!
-//! They were those of commit 4bb73cc, the release before the real rig (drives, hub offset), up to
-//! 4a99b97: the new keys, absent, changed nothing, nor did the integrators as data or the lanes.
-//! The sine and cosine without fdlibm's reduction tail (`trig.rs`) then moved the right-hand side
-//! by at most an ulp, and the hashes were pinned again: at 20 s the runs moved by 1e-14 to 9e-9
-//! rad, except scenarios 5 and 9, whose chaos amplifies it to order one after 11 s and 8 s (the
-//! report page's checks and equilibria unchanged). The generalized forces written with two
-//! multiplications fewer (`model/dynamics.rs`, `force_formula_in`) moved them again: by at most
-//! 8.5e-9 rad over the 20 s, except scenario 5 (6e-4 rad) and scenario 9 (order one after
-//! 12.8 s), with the same checks and equilibria. Fused multiply–adds in the right-hand side and
-//! the stage sums (`model::Arithmetic::mul_add`, `ode/fused.rs`) moved them once more: by at
-//! most 6.8e-9 rad (scenario 6; the others 1e-15 to 9e-10), except scenario 5 (3.8e-3 rad,
-//! beyond 1e-3 from 17.4 s) and scenario 9 (order one after 13.5 s).
+//! real rig's columns come after) are hashed and compared with the hashes pinned here, one set
+//! for each rounding of the solver (`rotpend_core::arith`): fused multiply–adds where the CPU
+//! has FMA, plain ones where it has not (or with `ROTPEND_NO_FMA` set). A change that moves
+//! them on purpose pins them again and says in CHANGELOG.md how far the runs moved; the report
+//! page (`out/index.html`) checks the report's claims against the runs themselves.
 
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
@@ -21,18 +12,33 @@ use rotpend_app::output::trajectory::TrajectoryWriter;
 use rotpend_core::simulate::simulate;
 use rotpend_scenario::{PRESETS, Source, load};
 
-/// FNV-1a (64 bit) of the CSV text with every row cut to its first 15 columns.
-const PINNED: [u64; 10] = [
-    0xc1647c5a0a7c81ab,
-    0x7b88bfa0daa8d0b1,
-    0x07a35600a0e3ab7c,
-    0x59d7be98542e66fd,
-    0x54349edb35d2e278,
-    0x27e190b70bf83053,
-    0xd93bc1f1308cbc07,
-    0xa25ed9cd60b689ec,
-    0x387652f91f39dfd9,
-    0x66181b4662d843c6,
+/// FNV-1a (64 bit) of the CSV text with every row cut to its first 15 columns, with fused
+/// multiply–adds.
+const PINNED_FUSED: [u64; 10] = [
+    0xea2f6125c14062bd,
+    0x41124e71f5a9a30d,
+    0xc8c80fd39d0889a8,
+    0xbaeef5f89fa567a9,
+    0xcd58368fc9c659dd,
+    0xbee90736a6affdd4,
+    0x2971ba1f13400db8,
+    0xe5d89f216a92073c,
+    0x24e2c610625ab531,
+    0x6184960c436bdfa4,
+];
+
+/// The same hashes with the products added unfused (a CPU without FMA).
+const PINNED_UNFUSED: [u64; 10] = [
+    0x0df89a8a497f7aac,
+    0x5d7c07f57037cf6f,
+    0x55a9c6d4bef353e7,
+    0xc5b3a85227889f57,
+    0xf4521437691bd771,
+    0xa3cdf7f2bfc457c4,
+    0x907df59e0775a72b,
+    0x6d9163999980080c,
+    0x4f12ee46f55f6a00,
+    0x9746f55777e31ed9,
 ];
 
 fn fnv1a(bytes: &[u8]) -> u64 {
@@ -43,7 +49,8 @@ fn fnv1a(bytes: &[u8]) -> u64 {
 fn the_report_presets_give_the_pinned_csv() {
     let dir = std::env::temp_dir().join(format!("rotpend-presets-unchanged-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    for (p, expected) in PRESETS.iter().zip(PINNED) {
+    let pinned = if rotpend_core::arith::fuses() { PINNED_FUSED } else { PINNED_UNFUSED };
+    for (p, expected) in PRESETS.iter().zip(pinned) {
         let s = load(&Source::Preset(p), &[]).unwrap();
         let model = s.params.validate().unwrap();
         let path = dir.join(format!("{}.csv", s.name));

@@ -21,6 +21,7 @@
 #![warn(missing_docs)]
 
 pub mod analysis;
+pub mod arith;
 pub mod model;
 pub mod ode;
 pub mod simulate;

@@ -3,14 +3,15 @@
 
 use thiserror::Error;
 
-use crate::model::{
-    Contact, Energies, ExtendedState, Model, PoleDrive, State, StickSlip, Switch, WithPoleAndWork, WithWork,
-};
-use crate::ode::{SolveError, Solver, SolverOptions, SolverStats};
+use crate::model::{Model, PoleDrive, State, Switch};
+use crate::ode::{SolveError, SolverOptions, SolverStats};
 
-use self::pole_angle::AngleIntegral;
+pub use self::integration::{Integration, Start};
+pub use self::sample::Sample;
 
+mod integration;
 mod pole_angle;
+mod sample;
 
 /// Most output rows one run may produce (so a typo in `dt_out` cannot fill a disk).
 pub const MAX_SAMPLES: u64 = 100_000_000;
@@ -97,77 +98,7 @@ pub struct SpecError {
     pub reason: String,
 }
 
-/// Everything known at one output time.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Sample {
-    /// Time, s.
-    pub t: f64,
-    /// The state.
-    pub state: State,
-    /// `[θ̈1, θ̈2]`, rad/s².
-    pub accelerations: [f64; 2],
-    /// Energies, J (with a free pole's ½ Ip Ω²).
-    pub energies: Energies,
-    /// Pole angle φ(t) = ∫₀ᵗ Ω dt, rad.
-    pub pole_angle: f64,
-    /// Pole rate Ω(t), rad/s.
-    pub pole_rate: f64,
-    /// Angular momentum about the pole axis, `L_z = (Ip + Izz) Ω`, kg·m²/s.
-    pub angular_momentum: f64,
-    /// The drive's torque on the pole, N·m: what a prescribed drive needs, or a free pole's
-    /// torque law.
-    pub motor_torque: f64,
-    /// Motor power `τ Ω`, W.
-    pub motor_power: f64,
-    /// Motor work since t = 0, J.
-    pub motor_work: f64,
-    /// Dissipated work since t = 0 (viscous and dry friction), J.
-    pub dissipated_work: f64,
-    /// Whether each hinge sticks (dry friction, PHYSICS §11).
-    pub stuck: [bool; 2],
-}
-
-impl Sample {
-    /// The sample at time `t` with the pole at angle `pole_angle` turning at `pole_rate`.
-    fn at(model: &Model, t: f64, x: &ExtendedState, pole_angle: f64, pole_rate: f64) -> Self {
-        let s = &x.state;
-        let stuck = [model.contact().is_stuck(0), model.contact().is_stuck(1)];
-        if model.has_constant_rate() && !model.has_dry_friction() {
-            // The report's rig, computed exactly as it always was.
-            return Self {
-                t,
-                state: *s,
-                accelerations: model.accelerations(s),
-                energies: model.energies(s),
-                pole_angle,
-                pole_rate,
-                angular_momentum: model.axial_angular_momentum(s),
-                motor_torque: model.motor_torque(s),
-                motor_power: model.motor_power(s),
-                motor_work: x.motor_work,
-                dissipated_work: x.dissipated_work,
-                stuck,
-            };
-        }
-        let motor_torque = model.drive_torque(t, s, pole_rate);
-        Self {
-            t,
-            state: *s,
-            accelerations: model.accelerations_at(s, pole_rate),
-            energies: model.energies_at(s, pole_rate),
-            pole_angle,
-            pole_rate,
-            angular_momentum: model.angular_momentum(s, pole_rate),
-            motor_torque,
-            motor_power: motor_torque * pole_rate,
-            motor_work: x.motor_work,
-            dissipated_work: x.dissipated_work,
-            stuck,
-        }
-    }
-}
-
-/// Which quantities a run should conserve, by its drive and friction (PHYSICS §6, §10).
+/// Which quantities a run should conserve, by its drive and friction (docs/physics.md §6, §10).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Conserved {
     /// The Jacobi integral h: constant Ω and no friction.
@@ -241,82 +172,6 @@ pub enum RunError<E> {
     Sink(E),
 }
 
-/// The integration behind a run: the four-state system with its work integrals for a prescribed
-/// drive, the six-state one (with φ and Ω) for a free pole.
-enum Integration<'m> {
-    /// The solver (bounded by the next corner), φ(t), the profile's corners still ahead (in
-    /// order) and the run's end.
-    Prescribed(Box<Solver<WithWork, 6>>, AngleIntegral<'m>, Vec<f64>, f64),
-    Free(Box<Solver<WithPoleAndWork, 8>>),
-    /// With dry friction: the event-driven stick–slip integration (which restarts at the
-    /// profile's corners itself).
-    PrescribedStickSlip(Box<StickSlip<WithWork, 6>>, AngleIntegral<'m>),
-    FreeStickSlip(Box<StickSlip<WithPoleAndWork, 8>>),
-}
-
-impl Integration<'_> {
-    /// `(state with works, φ, Ω)` at `t` (≥ the previous call's).
-    fn advance_to(&mut self, model: &Model, t: f64) -> Result<(ExtendedState, f64, f64), SolveError> {
-        match self {
-            Integration::Prescribed(solver, angle, corners, t_end) => {
-                // Stop exactly at each corner of the profile and restart there: stepping across a
-                // jump in Ω̇ would spoil the motor power's integral unseen by the error estimate.
-                // The solver's bound is the next corner, so no step ever crosses one.
-                while let Some(&corner) = corners.first()
-                    && corner <= t
-                {
-                    let y = solver.advance_to(corner)?;
-                    corners.remove(0);
-                    solver.restart(corner, y);
-                    solver.set_t_bound(corners.first().copied().unwrap_or(*t_end));
-                }
-                let x = ExtendedState::from_array(&solver.advance_to(t)?);
-                Ok((x, angle.at(t), model.prescribed_rate(t).0))
-            }
-            Integration::Free(solver) => {
-                let y = solver.advance_to(t)?;
-                let x = ExtendedState::from_array(&[y[0], y[1], y[2], y[3], y[6], y[7]]);
-                Ok((x, y[4], y[5]))
-            }
-            Integration::PrescribedStickSlip(driver, angle) => {
-                let x = ExtendedState::from_array(&driver.advance_to(t)?);
-                Ok((x, angle.at(t), model.prescribed_rate(t).0))
-            }
-            Integration::FreeStickSlip(driver) => {
-                let y = driver.advance_to(t)?;
-                let x = ExtendedState::from_array(&[y[0], y[1], y[2], y[3], y[6], y[7]]);
-                Ok((x, y[4], y[5]))
-            }
-        }
-    }
-
-    fn stats(&self) -> SolverStats {
-        match self {
-            Integration::Prescribed(solver, ..) => solver.stats(),
-            Integration::Free(solver) => solver.stats(),
-            Integration::PrescribedStickSlip(driver, _) => driver.stats(),
-            Integration::FreeStickSlip(driver) => driver.stats(),
-        }
-    }
-
-    /// The hinges' contact mode now (both slipping without dry friction).
-    fn contact(&self) -> Contact {
-        match self {
-            Integration::PrescribedStickSlip(driver, _) => driver.contact(),
-            Integration::FreeStickSlip(driver) => driver.contact(),
-            Integration::Prescribed(..) | Integration::Free(_) => Contact::default(),
-        }
-    }
-
-    fn switches(&self) -> Vec<Switch> {
-        match self {
-            Integration::PrescribedStickSlip(driver, _) => driver.switches().to_vec(),
-            Integration::FreeStickSlip(driver) => driver.switches().to_vec(),
-            Integration::Prescribed(..) | Integration::Free(_) => Vec::new(),
-        }
-    }
-}
-
 /// Runs `model` from `start` at t = 0 to `spec.t_end`, handing every sample to `on_sample` as it
 /// is produced (so memory does not grow with the run's length).
 pub fn simulate<E>(
@@ -326,96 +181,77 @@ pub fn simulate<E>(
     mut on_sample: impl FnMut(&Sample) -> Result<(), E>,
 ) -> Result<RunReport, RunError<E>> {
     spec.validate()?;
-    let y0 = ExtendedState { state: start, motor_work: 0.0, dissipated_work: 0.0 };
-    let omega0 = model.prescribed_rate(0.0).0;
-    let dry = model.has_dry_friction();
-    let mut run = match model.drive() {
-        PoleDrive::Free { .. } => {
-            let [a, b, c, d] = start.to_array();
-            let y = [a, b, c, d, 0.0, omega0, 0.0, 0.0];
-            let system = WithPoleAndWork(model.clone());
-            if dry {
-                Integration::FreeStickSlip(Box::new(StickSlip::new(system, 0.0, y, spec.t_end, spec.solver, &[])?))
-            } else {
-                Integration::Free(Box::new(Solver::new(system, 0.0, y, spec.t_end, spec.solver)?))
-            }
-        }
-        drive => {
-            let profile = match drive {
-                PoleDrive::Profile(p) => Some(p),
-                _ => None,
-            };
-            let mut corners: Vec<f64> = profile.map_or_else(Vec::new, |p| p.corners());
-            corners.retain(|&c| c > 0.0 && c < spec.t_end);
-            corners.sort_by(f64::total_cmp);
-            let angle = AngleIntegral::new(model.pole_rate(), profile);
-            let system = WithWork(model.clone());
-            if dry {
-                let driver = StickSlip::new(system, 0.0, y0.to_array(), spec.t_end, spec.solver, &corners)?;
-                Integration::PrescribedStickSlip(Box::new(driver), angle)
-            } else {
-                let bound = corners.first().copied().unwrap_or(spec.t_end);
-                let solver = Solver::new(system, 0.0, y0.to_array(), bound, spec.solver)?;
-                Integration::Prescribed(Box::new(solver), angle, corners, spec.t_end)
-            }
-        }
-    };
-    // The sample's contact flags come from the integration's current mode.
-    let mut in_mode = model.clone();
-    in_mode.set_contact(run.contact());
-    let y0 = if dry {
-        // The start as the integration took it (a stuck hinge's relative rate exactly 0).
-        let (x, _, _) = run.advance_to(model, 0.0)?;
-        x
-    } else {
-        y0
-    };
-    let initial = Sample::at(&in_mode, 0.0, &y0, 0.0, omega0);
-    let (mut drift, mut increase, mut residual) = (0.0f64, 0.0f64, 0.0f64);
-    let (mut energy_drift, mut momentum_drift) = (0.0f64, 0.0f64);
-    let mut energy_range = [f64::INFINITY, f64::NEG_INFINITY];
-    let mut jacobi_range = [f64::INFINITY, f64::NEG_INFINITY];
-    let mut previous = initial;
+    let mut run = Integration::new(model, &Start::at_zero(model, start), spec.t_end, spec.solver)?;
+    let mut diagnostics = Diagnostics::new(run.sample_at(0.0)?);
     let count = spec.sample_count();
     for i in 0..count {
-        let t = spec.sample_time(i);
-        let sample = if i == 0 {
-            initial
-        } else {
-            let (x, angle, rate) = run.advance_to(model, t)?;
-            in_mode.set_contact(run.contact());
-            Sample::at(&in_mode, t, &x, angle, rate)
-        };
-        let e = &sample.energies;
-        drift = drift.max((e.jacobi - initial.energies.jacobi).abs());
-        increase = increase.max(e.jacobi - previous.energies.jacobi);
-        residual =
-            residual.max((e.energy - initial.energies.energy - sample.motor_work + sample.dissipated_work).abs());
-        energy_drift = energy_drift.max((e.energy - initial.energies.energy).abs());
-        momentum_drift = momentum_drift.max((sample.angular_momentum - initial.angular_momentum).abs());
-        energy_range = [energy_range[0].min(e.energy), energy_range[1].max(e.energy)];
-        jacobi_range = [jacobi_range[0].min(e.jacobi), jacobi_range[1].max(e.jacobi)];
+        let sample = if i == 0 { diagnostics.initial } else { run.sample_at(spec.sample_time(i))? };
+        diagnostics.add(&sample);
         on_sample(&sample).map_err(RunError::Sink)?;
-        previous = sample;
     }
-    let switches = run.switches();
-    let at_rest_from = switches.last().filter(|s| s.contact.all_stuck()).map(|s| s.t);
-    Ok(RunReport {
-        stats: run.stats(),
-        samples: count,
-        initial,
-        last: previous,
-        max_jacobi_drift: drift,
-        max_jacobi_increase: increase,
-        energy_balance_residual: residual,
-        energy_range,
-        jacobi_range,
-        conserved: Conserved::of(model),
-        max_energy_drift: energy_drift,
-        max_angular_momentum_drift: momentum_drift,
-        switches,
-        at_rest_from,
-    })
+    Ok(diagnostics.report(&run, model, count))
+}
+
+/// What a run keeps of its samples to tell whether it can be trusted.
+struct Diagnostics {
+    initial: Sample,
+    previous: Sample,
+    drift: f64,
+    increase: f64,
+    residual: f64,
+    energy_drift: f64,
+    momentum_drift: f64,
+    energy_range: [f64; 2],
+    jacobi_range: [f64; 2],
+}
+
+impl Diagnostics {
+    fn new(initial: Sample) -> Self {
+        Self {
+            initial,
+            previous: initial,
+            drift: 0.0,
+            increase: 0.0,
+            residual: 0.0,
+            energy_drift: 0.0,
+            momentum_drift: 0.0,
+            energy_range: [f64::INFINITY, f64::NEG_INFINITY],
+            jacobi_range: [f64::INFINITY, f64::NEG_INFINITY],
+        }
+    }
+
+    fn add(&mut self, sample: &Sample) {
+        let (e, e0) = (&sample.energies, &self.initial.energies);
+        self.drift = self.drift.max((e.jacobi - e0.jacobi).abs());
+        self.increase = self.increase.max(e.jacobi - self.previous.energies.jacobi);
+        self.residual = self.residual.max((e.energy - e0.energy - sample.motor_work + sample.dissipated_work).abs());
+        self.energy_drift = self.energy_drift.max((e.energy - e0.energy).abs());
+        self.momentum_drift = self.momentum_drift.max((sample.angular_momentum - self.initial.angular_momentum).abs());
+        self.energy_range = [self.energy_range[0].min(e.energy), self.energy_range[1].max(e.energy)];
+        self.jacobi_range = [self.jacobi_range[0].min(e.jacobi), self.jacobi_range[1].max(e.jacobi)];
+        self.previous = *sample;
+    }
+
+    fn report(self, run: &Integration, model: &Model, samples: u64) -> RunReport {
+        let switches = run.switches().to_vec();
+        let at_rest_from = switches.last().filter(|s| s.contact.all_stuck()).map(|s| s.t);
+        RunReport {
+            stats: run.stats(),
+            samples,
+            initial: self.initial,
+            last: self.previous,
+            max_jacobi_drift: self.drift,
+            max_jacobi_increase: self.increase,
+            energy_balance_residual: self.residual,
+            energy_range: self.energy_range,
+            jacobi_range: self.jacobi_range,
+            conserved: Conserved::of(model),
+            max_energy_drift: self.energy_drift,
+            max_angular_momentum_drift: self.momentum_drift,
+            switches,
+            at_rest_from,
+        }
+    }
 }
 
 #[cfg(test)]

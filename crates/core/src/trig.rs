@@ -1,19 +1,19 @@
 //! A fast `sin_cos` for the right-hand side, the one hot spot of the integrator.
 //!
-//! The pendulum's right-hand side needs sin and cos of both angles; glibc's `sincos` costs about
-//! 8 ns a call, which is most of the evaluation. This version inlines: Cody–Waite reduction by π/2
+//! The pendulum's right-hand side needs sin and cos of both angles; a call of glibc's `sincos` is
+//! most of the evaluation's cost. This version inlines: Cody–Waite reduction by π/2
 //! with π/2 in three parts (two of 33 bits, so that their multiples are exact for |x| < 2²⁰·π/2,
 //! and the tail), then the minimax polynomials of fdlibm's `__kernel_sin` / `__kernel_cos` on
 //! [−π/4, π/4] (Sun Microsystems' fdlibm, as in FreeBSD's msun and musl). Unlike fdlibm's
 //! `__rem_pio2`, the reduced argument is one double, rounded once, with no tail carried into the
 //! polynomials: that tail is at most half an ulp of the argument, so the results stay within
 //! 1.05 ulp of the standard library's (fdlibm's with the tail: 1.0) and are as exact as its at the
-//! multiples of π/2, both checked in the tests. Without the tail the ensemble executes 8 % fewer
-//! instructions and runs 1.11× as fast (the median of thirty alternating runs). Arguments beyond
+//! multiples of π/2, both checked in the tests. Without the tail the ensemble executes fewer
+//! instructions and runs faster (see docs/performance.md, Measurement notes). Arguments beyond
 //! the inline range, and non-finite ones, go to the standard library.
 #![allow(clippy::excessive_precision)]
 
-use crate::model::{Arithmetic, Constants};
+use crate::arith::{Arithmetic, Constants, Fused, InRounding, Rounding, Wrap};
 use crate::ode::ensemble::{Lanes, REGISTERS, Splat};
 
 /// Largest |x| handled inline (2²⁰·π/2); beyond, `f64::sin_cos`.
@@ -40,42 +40,48 @@ const C4: f64 = -2.75573143513906633035e-07;
 const C5: f64 = 2.08757232129817482790e-09;
 const C6: f64 = -1.13596475577881948265e-11;
 
-/// `(sin x, cos x)`.
+/// `(sin x, cos x)` (fused rounding, in the caller's instruction set).
 #[inline(always)]
 pub fn sin_cos(x: f64) -> (f64, f64) {
     let ((s, c), _) = sin_cos2(x, x);
     (s, c)
 }
 
-/// `(sin x, cos x)` of two angles at once: the same arithmetic in the two lanes of one SSE2
-/// register (`wide::f64x2`; written out rather than left to the compiler's vectorizer, which
-/// dropped the kernel back to scalar code after an unrelated edit: 1.26× the instructions of a
-/// DOP853 solve).
+/// `(sin x, cos x)` of two angles at once, with fused multiply–adds, in the caller's
+/// instruction set (where that lacks FMA, each is a call into the runtime's software `fma`:
+/// [`sin_cos2_dispatched`] is the fast form for callers outside the solver).
 #[inline(always)]
 pub fn sin_cos2(a: f64, b: f64) -> ((f64, f64), (f64, f64)) {
+    sin_cos2_in::<Fused>(a, b)
+}
+
+/// [`sin_cos2`] in the rounding `R`: the same arithmetic in the two lanes of one SSE2 register
+/// (`wide::f64x2`; written out rather than left to the compiler's vectorizer, which once dropped
+/// the kernel back to scalar code after an unrelated edit).
+#[inline(always)]
+pub(crate) fn sin_cos2_in<R: Rounding>(a: f64, b: f64) -> ((f64, f64), (f64, f64)) {
     if !(a.abs() < INLINE_LIMIT && b.abs() < INLINE_LIMIT) {
         return (a.sin_cos(), b.sin_cos());
     }
-    let ([sa, sb], [ca, cb]) = kernel_pair([a, b]);
+    let ([sa, sb], [ca, cb]) = kernel_pair::<R>([a, b]);
     ((sa, ca), (sb, cb))
 }
 
-/// [`sin_cos2`] for callers outside the solver: compiled with FMA where the CPU has it
-/// (`ode::fused`), where [`sin_cos2`] inlined into code without it calls the runtime's `fma`
-/// for each of its fused multiply–adds (the same bits, more slowly).
+/// [`sin_cos2`] for callers outside the solver: in this process's rounding, compiled for the
+/// CPU (`crate::arith::run`), as the solver's right-hand sides compute it.
 #[inline]
-pub fn sin_cos2_fused(a: f64, b: f64) -> ((f64, f64), (f64, f64)) {
-    crate::ode::fused::run(SinCos2(a, b))
+pub fn sin_cos2_dispatched(a: f64, b: f64) -> ((f64, f64), (f64, f64)) {
+    crate::arith::run(SinCos2(a, b))
 }
 
-/// [`sin_cos2`] as a pulp operation.
+/// [`sin_cos2_in`] as a computation of `arith::run`.
 struct SinCos2(f64, f64);
 
-impl pulp::WithSimd for SinCos2 {
+impl InRounding for SinCos2 {
     type Output = ((f64, f64), (f64, f64));
     #[inline(always)]
-    fn with_simd<S: pulp::Simd>(self, _simd: S) -> Self::Output {
-        sin_cos2(self.0, self.1)
+    fn run<R: Rounding>(self) -> Self::Output {
+        sin_cos2_in::<R>(self.0, self.1)
     }
 }
 
@@ -202,7 +208,7 @@ fn reduce_and_expand<T: Arithmetic>(k: impl Constants<T>, x: T) -> (T, T, T) {
 
 /// The scalar pair's fused multiply–add, lane by lane `f64::mul_add` (`wide`'s own rounds twice
 /// where it was not compiled with FMA).
-impl crate::model::Arithmetic for wide::f64x2 {
+impl Arithmetic for wide::f64x2 {
     #[inline(always)]
     fn mul_add(self, a: Self, b: Self) -> Self {
         let (x, a, b) = (self.to_array(), a.to_array(), b.to_array());
@@ -210,22 +216,30 @@ impl crate::model::Arithmetic for wide::f64x2 {
     }
 }
 
-/// Constants of the scalar pair: both lanes `x`.
-#[derive(Clone, Copy)]
-struct Pair;
+/// Constants of the scalar pair in the rounding `R`: both lanes `x`.
+struct Pair<R>(std::marker::PhantomData<R>);
 
-impl Constants<wide::f64x2> for Pair {
+impl<R> Clone for Pair<R> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+impl<R> Copy for Pair<R> {}
+
+impl<R: Rounding> Constants<R::Pair> for Pair<R> {
     #[inline(always)]
-    fn of(self, x: f64) -> wide::f64x2 {
-        wide::f64x2::splat(x)
+    fn of(self, x: f64) -> R::Pair {
+        R::Pair::wrap(wide::f64x2::splat(x))
     }
 }
 
-/// The inline kernel on two lanes, with no range check: valid for |x| < [`INLINE_LIMIT`].
+/// The inline kernel on two lanes in the rounding `R`, with no range check: valid for
+/// |x| < [`INLINE_LIMIT`].
 #[inline(always)]
-fn kernel_pair(x: [f64; 2]) -> ([f64; 2], [f64; 2]) {
-    let (shifted, sin, cos) = reduce_and_expand(Pair, wide::f64x2::from(x));
-    let (shifted, sin, cos) = (shifted.to_array(), sin.to_array(), cos.to_array());
+fn kernel_pair<R: Rounding>(x: [f64; 2]) -> ([f64; 2], [f64; 2]) {
+    let (shifted, sin, cos) =
+        reduce_and_expand(Pair::<R>(std::marker::PhantomData), R::Pair::wrap(wide::f64x2::from(x)));
+    let (shifted, sin, cos) = (shifted.unwrap().to_array(), sin.unwrap().to_array(), cos.unwrap().to_array());
     let mut s = [0.0; 2];
     let mut c = [0.0; 2];
     for i in 0..2 {
@@ -304,7 +318,7 @@ mod tests {
     /// fused and 0 when the product is rounded first.
     #[test]
     fn the_formulas_multiply_adds_round_once() {
-        use crate::model::Arithmetic;
+        use crate::arith::Arithmetic;
         let (a, b, c) = (1.0 + 2f64.powi(-30), 1.0 - 2f64.powi(-30), -1.0);
         let fused = -(2f64.powi(-60));
         assert_eq!(std::hint::black_box(a) * b + c, 0.0);

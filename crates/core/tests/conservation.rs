@@ -1,4 +1,4 @@
-//! What is conserved and where the energy goes (PHYSICS §6), over the report's scenarios.
+//! What is conserved and where the energy goes (docs/physics.md §6), over the report's scenarios.
 
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 

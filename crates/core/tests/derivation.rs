@@ -1,4 +1,4 @@
-//! Independent derivation: the closed-form accelerations of PHYSICS §4 and §10 against the
+//! Independent derivation: the closed-form accelerations of docs/physics.md §4 and §10 against the
 //! Euler–Lagrange equations of a Lagrangian built here from full 3-D rigid-body kinematics in the
 //! inertial frame, with the pole angle φ as a third coordinate, differentiated exactly with
 //! hyper-dual numbers.
@@ -280,7 +280,7 @@ fn closed_form_accelerations_match_the_lagrangian() {
         let diff = relative(&closed, &lagrange);
         worst = worst.max(diff);
         assert!(diff < DERIVATION_AGREEMENT, "case {case}: {closed:?} vs {lagrange:?} ({params:?}, {s:?})");
-        // The torque that holds Ω constant, PHYSICS §6 with §10's Izz.
+        // The torque that holds Ω constant, docs/physics.md §6 with §10's Izz.
         let motor = model.motor_torque(&s);
         assert!(relative(&[motor], &[torque]) < DERIVATION_AGREEMENT, "case {case}: τ {motor} vs {torque}");
     }
@@ -378,7 +378,7 @@ fn free_pole_matches_the_lagrangian() {
 
 #[test]
 fn mass_matrix_matches_the_lagrangian_and_has_no_pole_coupling() {
-    // PHYSICS §10: the swing plane is a principal plane and the offset lies in it, so
+    // docs/physics.md §10: the swing plane is a principal plane and the offset lies in it, so
     // ∂²L/∂θ̇∂φ̇ = 0 (φ̈ does not enter the θ equations) and ∂²L/∂φ̇² = Ip + Izz.
     let mut rng = Rng::new(7);
     for case in 0..CASES {

@@ -1,4 +1,4 @@
-//! The generalised rig through `simulate` (PHYSICS §10): the energy balance for every drive, what
+//! The generalised rig through `simulate` (docs/physics.md §10): the energy balance for every drive, what
 //! a free pole conserves, limits that must reproduce the constant-rate rig, the pole angle of the
 //! ramps, and the exact Jacobian of the six-state system.
 
@@ -17,7 +17,7 @@ use rotpend_core::ode::{Jacobian, OdeSystem, Solver, SolverOptions};
 use rotpend_core::simulate::{RunReport, RunSpec, Sample, simulate};
 
 /// Energy-balance residual allowed at the default tolerances (rtol = atol = 1e-10), J: the
-/// brief's bound; the runs below stay one to three orders under it.
+/// required bound (issue 9); the runs below stay one to three orders under it.
 const ENERGY_BALANCE: f64 = 1e-7;
 /// Relative drift of E and L_z allowed for a torque-free, frictionless free pole at
 /// rtol = atol = 1e-12 over 20 s.

@@ -1,4 +1,4 @@
-//! Dry friction with true stick and slip (PHYSICS §11): exact rest, finite-time stopping, the
+//! Dry friction with true stick and slip (docs/physics.md §11): exact rest, finite-time stopping, the
 //! rigid swing's energy law, the stick band on a spinning pole, the energy balance, chattering.
 
 #![allow(clippy::unwrap_used, clippy::expect_used)]
@@ -90,8 +90,8 @@ fn with_hinge_two_held_the_rods_swing_as_one_body_by_the_energy_law() {
     for s in driver.switches() {
         assert!(s.contact.is_stuck(1) && s.state.theta2 == s.state.theta1, "hinge 2 held: {s:?}");
     }
-    // Signed: from θa to θb the body turns through |θa − θb| (= θa + θb of the issue when they
-    // lie on opposite sides, as all but the last do).
+    // Signed: from θa to θb the body turns through |θa − θb| (= |θa| + |θb| when they lie on
+    // opposite sides, as all but the last do).
     let opposite = turns.windows(2).filter(|p| p[0].signum() != p[1].signum()).count();
     assert!(opposite + 1 >= turns.len() - 1, "turns alternate sides: {turns:?}");
     for pair in turns.windows(2) {

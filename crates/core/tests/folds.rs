@@ -1,4 +1,4 @@
-//! Critical points of the equilibria as Ω varies (PHYSICS §7, §10): the report rig's pitchforks,
+//! Critical points of the equilibria as Ω varies (docs/physics.md §7, §10): the report rig's pitchforks,
 //! and the saddle-node folds that replace them once a hub offset breaks the θ → −θ symmetry;
 //! `find_all` against a dense grid search, with and without an offset.
 
@@ -13,7 +13,7 @@ use rotpend_core::analysis::continuation::{Bifurcation, CriticalKind, continue_b
 use rotpend_core::analysis::equilibria::{Equilibrium, find_all, refine, torus_distance};
 use rotpend_core::model::{Model, ModelParams};
 
-/// The report rig's critical spins (PHYSICS §7's closed forms to ten digits), rad/s.
+/// The report rig's critical spins (docs/physics.md §7's closed forms to ten digits), rad/s.
 const PITCHFORKS: [f64; 4] = [2.680114012, 3.938979850, 4.891230284, 7.188670870];
 /// Their agreement: the closed forms are given to 1e-9 rad/s.
 const PITCHFORK_AGREEMENT: f64 = 1e-9;

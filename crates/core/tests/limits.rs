@@ -1,4 +1,4 @@
-//! Limits, symmetries and known solutions (PHYSICS §7, STYLE habit 5).
+//! Limits, symmetries and known solutions (docs/physics.md §7, STYLE habit 5).
 
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
@@ -85,7 +85,7 @@ fn damped_preset_4_settles_on_the_tilted_equilibrium() {
 
 #[test]
 fn hanging_state_loses_stability_at_the_first_natural_frequency() {
-    // PHYSICS §7: Ω² = (3 − 6/√7) g/l.
+    // docs/physics.md §7: Ω² = (3 − 6/√7) g/l.
     let critical = ((3.0 - 6.0 / 7f64.sqrt()) * G).sqrt();
     let growth = |omega: f64| Linearization::at(&report_model(omega, 0.0), 0.0, 0.0).eigenvalues(false)[0].re;
     assert!(growth(critical * (1.0 - 1e-6)) < 1e-9, "stable just below");
@@ -133,7 +133,7 @@ fn starts_on_equilibria_are_recognized() {
 
 #[test]
 fn inverted_start_keeps_the_jacobi_integral_at_two_mgl() {
-    // PHYSICS §9: h = U(π, π) = 2 m g l = 19.62 J, and stays there without friction.
+    // docs/physics.md §9: h = U(π, π) = 2 m g l = 19.62 J, and stays there without friction.
     let model = report_model(PI, 0.0);
     let inverted = State { theta1: PI, theta2: PI, ..State::default() };
     let solver = SolverOptions { rtol: 1e-12, atol: 1e-12, ..Default::default() };

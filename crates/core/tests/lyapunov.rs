@@ -1,4 +1,4 @@
-//! Lyapunov sum rules on the pendulum (PHYSICS §6: Hamiltonian without friction).
+//! Lyapunov sum rules on the pendulum (docs/physics.md §6: Hamiltonian without friction).
 
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 

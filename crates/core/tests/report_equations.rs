@@ -1,5 +1,5 @@
 //! The report's solved equations (6.1.7/6.1.8, 6.2.7/6.2.8), transcribed as printed, are the
-//! correct equations with the rods' inertia doubled (J = m l²/6): PHYSICS §8, erratum 1.
+//! correct equations with the rods' inertia doubled (J = m l²/6): docs/physics.md §8, erratum 1.
 
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 

@@ -6,8 +6,8 @@
 //! the codes for runs of that index, which the table can only reach from one another, are kept
 //! in a short list by run length, so a run of n pixels costs about n / (longest run in the
 //! table) steps. Every other (code, byte) is looked up in a small open-addressing hash table.
-//! The codes follow weezl's (and every decoder's) rules, checked by decoding with weezl and the `gif` crate in the tests;
-//! `cargo bench --bench animation` measures the gain.
+//! The codes follow weezl's (and every decoder's) rules, checked by decoding with weezl and the
+//! `gif` crate in the tests; `cargo bench --bench animation` measures the gain.
 
 use crate::palette::TRANSPARENT;
 
@@ -19,7 +19,7 @@ const CLEAR: u32 = 1 << MIN_CODE_SIZE;
 const END: u32 = CLEAR + 1;
 /// Slots of the table of (code, byte) pairs: four times the most codes it holds, so that it is at
 /// most a quarter full (about 1.2 probes a lookup) and, at 64 KiB, stays in the L2 cache. (A
-/// dense table of every (code, byte), 2 MiB, did not: its loads were half the encoder's time.)
+/// dense table of every (code, byte), 2 MiB, did not, and its loads slowed the encoder.)
 const SLOTS: usize = 1 << (MAX_CODE_SIZE + 2);
 /// The byte whose runs are taken whole.
 const RUN: u8 = TRANSPARENT;

@@ -17,9 +17,9 @@ pub struct Quantizer {
     lut: Box<[u8; LUT_SIZE]>,
 }
 
-/// The table cell of a colour: 5 bits red, 6 green, 5 blue,
-/// `(r >> 3) << 11 | (g >> 2) << 5 | b >> 3`, of a pixel's four bytes read as one little-endian word (no bounds check on the table:
-/// the key is below [`LUT_SIZE`] by construction).
+/// The table cell of a colour: 5 bits red, 6 green, 5 blue, `(r >> 3) << 11 | (g >> 2) << 5 | b >> 3`,
+/// of a pixel's four bytes read as one little-endian word (no bounds check on the table: the key is
+/// below [`LUT_SIZE`] by construction).
 #[inline(always)]
 fn key_of(p: &[u8]) -> usize {
     let v = match p {
@@ -48,7 +48,8 @@ impl Quantizer {
         }
         // 255 colours: index 255 is kept for "unchanged" (transparent) pixels. Sample factor 30
         // (NeuQuant's fastest) learns from every 30th of these: the frames differed from those
-        // of factor 10 by nothing visible, and the palette took 8 % of `run --all`'s CPU at 10.
+        // of factor 10 by nothing visible, and factor 10 made the palette a noticeable part of
+        // `run --all`'s CPU time.
         let quant = color_quant::NeuQuant::new(30, 255, &pixels);
         let mut palette = quant.color_map_rgb();
         palette.resize(3 * 256, 0);

@@ -7,8 +7,8 @@
 //! whatever the span's length, so a rod 20 px wide cost it a few 16-pixel gradient passes per
 //! row. Here each row is cut, from the edges' distances, into the pixels an edge crosses and the
 //! run between them that the shape covers wholly, whose colours are looked up along the row:
-//! several times faster on the pole (`cargo bench --bench animation`, `shade_pole_over_tiny_skia`:
-//! 6.9× in one run).
+//! several times faster on the pole (`cargo bench --bench animation`, `shade_pole_over_tiny_skia`;
+//! docs/performance.md).
 
 use tiny_skia::Pixmap;
 

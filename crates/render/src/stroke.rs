@@ -4,10 +4,10 @@
 //!
 //! The animation's trail, shadows and ghost are strokes two to ten pixels wide. tiny-skia fills a
 //! stroke's outline with a supersampling scan converter whose spans, on so thin a shape, are a
-//! pixel or two each, and it blends each span through its pipeline: the trail alone took half
-//! of a frame's painting. Here every segment writes its coverage into a mask (the largest where
-//! segments meet or the line crosses itself, so that a translucent stroke is blended once per
-//! pixel, as a filled outline is), and the mask is then blended and cleared segment by segment.
+//! pixel or two each, and it blends each span through its pipeline: the trail alone was a large
+//! part of a frame's painting. Here every segment writes its coverage into a mask (the largest
+//! where segments meet or the line crosses itself, so that a translucent stroke is blended once
+//! per pixel, as a filled outline is), and the mask is then blended and cleared segment by segment.
 
 use tiny_skia::Pixmap;
 

@@ -8,8 +8,8 @@ use std::path::Path;
 use std::process::{Child, Command, Stdio};
 
 use anyhow::{Context, Result, anyhow, bail};
-use rotpend_core::model::{Model, Point3, PoleDrive, State, StickSlip, WithPole};
-use rotpend_core::ode::Solver;
+use rotpend_core::model::{Model, Point3, State};
+use rotpend_core::simulate::{Integration, Sample, Start};
 use serde::{Deserialize, Serialize};
 
 use rotpend_scenario::Scenario;
@@ -169,77 +169,10 @@ pub struct AnimationInfo {
     pub height: u32,
 }
 
-/// One instant of an animation: the time, the links' state and the pole's angle and rate.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Pose {
-    /// s.
-    pub t: f64,
-    /// The links.
-    pub state: State,
-    /// φ, rad.
-    pub pole_angle: f64,
-    /// Ω, rad/s.
-    pub pole_rate: f64,
-}
-
-impl Pose {
-    /// The pose at time `t` of a model turning at its constant rate.
-    pub fn constant_rate(model: &Model, t: f64, state: State) -> Self {
-        Self { t, state, pole_angle: model.pole_rate() * t, pole_rate: model.pole_rate() }
-    }
-}
-
-/// The poses an animation needs: every trail sample, with frames every `substeps` samples.
+/// The samples an animation needs: every trail sample, with frames every `substeps` samples.
 struct Samples {
-    poses: Vec<Pose>,
+    poses: Vec<Sample>,
     substeps: usize,
-}
-
-/// The solver behind an animation: the links alone at a constant rate (as the report's rig has
-/// always been drawn), the links with the pole's angle and rate for any other drive.
-enum PoseSolver<'m> {
-    Constant(&'m Model, Box<Solver<&'m Model, 4>>),
-    Driven(Box<Solver<WithPole, 6>>),
-    /// Dry friction: the event-driven stick–slip integration.
-    StickSlip(Box<StickSlip<WithPole, 6>>),
-}
-
-impl<'m> PoseSolver<'m> {
-    fn new(model: &'m Model, scenario: &Scenario) -> Result<Self> {
-        let (start, t_end, options) = (&scenario.initial, scenario.spec.t_end, scenario.spec.solver);
-        if model.has_dry_friction() {
-            let system = WithPole(model.clone());
-            let y0 = system.initial(start);
-            let corners = match model.drive() {
-                PoleDrive::Profile(p) => p.corners(),
-                _ => Vec::new(),
-            };
-            return Ok(PoseSolver::StickSlip(Box::new(StickSlip::new(system, 0.0, y0, t_end, options, &corners)?)));
-        }
-        Ok(if model.has_constant_rate() {
-            PoseSolver::Constant(model, Box::new(Solver::new(model, 0.0, start.to_array(), t_end, options)?))
-        } else {
-            let system = WithPole(model.clone());
-            let y0 = system.initial(start);
-            PoseSolver::Driven(Box::new(Solver::new(system, 0.0, y0, t_end, options)?))
-        })
-    }
-
-    fn pose_at(&mut self, t: f64) -> Result<Pose> {
-        Ok(match self {
-            PoseSolver::Constant(model, solver) => {
-                Pose::constant_rate(model, t, State::from_array(&solver.advance_to(t)?))
-            }
-            PoseSolver::Driven(solver) => {
-                let y = solver.advance_to(t)?;
-                Pose { t, state: WithPole::state(&y), pole_angle: y[4], pole_rate: y[5] }
-            }
-            PoseSolver::StickSlip(run) => {
-                let y = run.advance_to(t)?;
-                Pose { t, state: WithPole::state(&y), pole_angle: y[4], pole_rate: y[5] }
-            }
-        })
-    }
 }
 
 fn sample(model: &Model, scenario: &Scenario, opts: &VideoOptions) -> Result<Samples> {
@@ -249,12 +182,14 @@ fn sample(model: &Model, scenario: &Scenario, opts: &VideoOptions) -> Result<Sam
     let substeps = (dt_frame / TRAIL_SPACING).ceil().max(1.0) as usize;
     let dt = dt_frame / substeps as f64;
     let count = (frames as usize - 1) * substeps + 1;
-    let mut solver = PoseSolver::new(model, scenario)?;
+    // The run's own integration, so that the animation shows the trajectory of trajectory.csv.
+    let start = Start::at_zero(model, scenario.initial);
+    let mut run = Integration::new(model, &start, scenario.spec.t_end, scenario.spec.solver)?;
     let mut poses = Vec::with_capacity(count);
     for j in 0..count {
         // Frame k sits exactly at k · speed / fps.
         let t = if j % substeps == 0 { (j / substeps) as f64 * dt_frame } else { j as f64 * dt };
-        poses.push(solver.pose_at(t.min(scenario.spec.t_end))?);
+        poses.push(run.sample_at(t.min(scenario.spec.t_end))?);
     }
     Ok(Samples { poses, substeps })
 }
@@ -274,11 +209,11 @@ pub fn render(
     encode(model, &scenario.name, &samples, opts, gif.as_deref(), mp4.as_deref(), progress)
 }
 
-/// Writes a GIF of given frames (poses at `opts.fps`, e.g. recorded by the viewer).
+/// Writes a GIF of given frames (samples at `opts.fps`, e.g. recorded by the viewer).
 pub fn write_gif(
     model: &Model,
     title: &str,
-    frames: &[Pose],
+    frames: &[Sample],
     opts: &VideoOptions,
     path: &Path,
 ) -> Result<AnimationInfo> {
@@ -648,13 +583,8 @@ mod tests {
     fn recorded_frames_become_a_gif_with_one_frame_each() {
         let s = load(&Source::Preset(Preset::get(4).unwrap()), &[]).unwrap();
         let model = s.params.validate().unwrap();
-        let mut solver = Solver::new(&model, 0.0, s.initial.to_array(), 10.0, s.spec.solver).unwrap();
-        let frames: Vec<Pose> = (0..12)
-            .map(|k| {
-                let t = k as f64 / 30.0;
-                Pose::constant_rate(&model, t, State::from_array(&solver.advance_to(t).unwrap()))
-            })
-            .collect();
+        let mut run = Integration::new(&model, &Start::at_zero(&model, s.initial), 10.0, s.spec.solver).unwrap();
+        let frames: Vec<Sample> = (0..12).map(|k| run.sample_at(k as f64 / 30.0).unwrap()).collect();
         let dir = std::env::temp_dir().join(format!("rotpend-write-gif-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         let path = dir.join("rec.gif");

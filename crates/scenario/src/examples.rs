@@ -1,4 +1,4 @@
-//! Named example rigs beyond the report's ten (PHYSICS §10, §11): a spin-up, a motor, a free
+//! Named example rigs beyond the report's ten (docs/physics.md §10, §11): a spin-up, a motor, a free
 //! pole, a hub offset and dry friction, each runnable with `--preset NAME` and printable with
 //! `presets --toml NAME`.
 

@@ -83,7 +83,7 @@ pub struct ModelSection {
     /// m: hinge 1's distance from the pole axis.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub hub_offset: Option<Num>,
-    /// How the pole turns (PHYSICS §10).
+    /// How the pole turns (docs/physics.md §10).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub pole: Option<PoleSection>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -92,7 +92,7 @@ pub struct ModelSection {
     pub link2: Option<LinkSection>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub damping: Option<DampingSection>,
-    /// Coulomb friction in the hinges (PHYSICS §11).
+    /// Coulomb friction in the hinges (docs/physics.md §11).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub dry_friction: Option<DryFrictionSection>,
 }
@@ -387,7 +387,7 @@ pub struct TorqueSection {
     pub free_speed: Option<Num>,
 }
 
-/// The form of the viscous damping (PHYSICS §5), as `model.damping.kind` names it.
+/// The form of the viscous damping (docs/physics.md §5), as `model.damping.kind` names it.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum DampingKind {

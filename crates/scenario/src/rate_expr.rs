@@ -1,7 +1,7 @@
 //! Pole rates written as expressions in time: `model.pole.rate = "pi*min(t/5, 1)"`.
 //!
 //! The text is compiled once into a tree and evaluated on dual numbers `(v, dv/dt)`, so Ω̇ is
-//! exact (PHYSICS §10 needs it for the drive's torque), never a finite difference.
+//! exact (docs/physics.md §10 needs it for the drive's torque), never a finite difference.
 //!
 //! Grammar: `expr = term (("+" | "-") term)*`, `term = unary (("*" | "/") unary)*`,
 //! `unary = ("-" | "+") unary | power`, `power = primary ["^" unary]` (so `-t^2 = −(t²)`),

@@ -1,4 +1,4 @@
-//! The pole's drive and the hub offset in scenario files, `--set` and typed keys (PHYSICS §10).
+//! The pole's drive and the hub offset in scenario files, `--set` and typed keys (docs/physics.md §10).
 
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 

@@ -3,8 +3,8 @@
 //! the status line and the recording; each panel owns only what it alone uses.
 
 use eframe::egui;
+use rotpend_core::simulate::{Sample, Start};
 use rotpend_render::scene::ViewFrame;
-use rotpend_render::video::Pose;
 use rotpend_scenario::{Scenario, Source};
 
 use crate::action::{Action, STEP_SECS, Session};
@@ -34,7 +34,7 @@ pub struct ViewerApp {
     /// A message for the status line.
     status: String,
     /// Frames recorded for a GIF, while recording.
-    recording: Option<Vec<Pose>>,
+    recording: Option<Vec<Sample>>,
     controls: Controls,
     view: View3d,
     plots: Plots,
@@ -102,10 +102,12 @@ impl ViewerApp {
             Action::SetGhost(Some(offset)) => self.sim.enable_ghost(offset),
             Action::SetGhost(None) => self.sim.disable_ghost(),
             Action::SetParams(p) => self.set_params(p),
-            Action::SetPole(change) => match drive::apply(&self.base, self.sim.params(), &self.sim.pose(), &change) {
-                Ok(p) => self.set_params(p),
-                Err(e) => self.status = format!("not applied: {e}"),
-            },
+            Action::SetPole(change) => {
+                match drive::apply(&self.base, self.sim.params(), &Start::of(&self.sim.pose()), &change) {
+                    Ok(p) => self.set_params(p),
+                    Err(e) => self.status = format!("not applied: {e}"),
+                }
+            }
             Action::SetNumber(key, value) => match drive::set_number(&self.base, self.sim.params(), key, value) {
                 Ok(p) => self.set_params(p),
                 Err(e) => self.status = format!("not applied: {e}"),

@@ -292,7 +292,7 @@ fn damping_ui(ui: &mut egui::Ui, mut damping: Damping) -> Damping {
     damping
 }
 
-/// The Coulomb friction torques of the hinges (PHYSICS §11), each a change of its scenario key.
+/// The Coulomb friction torques of the hinges (docs/physics.md §11), each a change of its scenario key.
 fn dry_friction_ui(ui: &mut egui::Ui, params: &ModelParams) -> Vec<Action> {
     let mut actions = Vec::new();
     let fields = [

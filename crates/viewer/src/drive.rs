@@ -5,11 +5,9 @@
 use std::f64::consts::TAU;
 
 use rotpend_core::model::{ModelParams, RampShape};
-use rotpend_render::video::Pose;
+use rotpend_core::simulate::Start;
 use rotpend_scenario::file::{Num, PoleKind, PoleSection, ScenarioFile, TorqueKind, TorqueSection};
 use rotpend_scenario::{KeyError, Scenario, resolve};
-
-use crate::simulation::Segment;
 
 /// Length of the ramp a switch to `ramp` sets up, s.
 pub const DEFAULT_RAMP_SECS: f64 = 5.0;
@@ -52,7 +50,7 @@ fn doubled(omega: f64) -> f64 {
 /// jumps. A ramp runs from Ω to 2Ω over [`DEFAULT_RAMP_SECS`]; a harmonic drive swings about Ω
 /// with its phase chosen so that sin = 0 now; an expression is Ω + 0.5 sin(t − now); a free pole
 /// gets [`DEFAULT_POLE_INERTIA`], Ω as its initial rate and no torque.
-fn kind_section(kind: PoleKind, now: &Pose) -> Option<PoleSection> {
+fn kind_section(kind: PoleKind, now: &Start) -> Option<PoleSection> {
     let (t, w) = (now.t, now.pole_rate);
     let n = |x: f64| Some(Num(x));
     let section = match kind {
@@ -115,7 +113,7 @@ fn file_of(base: &Scenario, params: &ModelParams) -> ScenarioFile {
 
 /// The parameters after `change`, made at `now` to a rig with `params` (the rest of the
 /// scenario, `base`, only has to resolve); errors name the key at fault.
-pub fn apply(base: &Scenario, params: &ModelParams, now: &Pose, change: &PoleChange) -> Result<ModelParams, KeyError> {
+pub fn apply(base: &Scenario, params: &ModelParams, now: &Start, change: &PoleChange) -> Result<ModelParams, KeyError> {
     let mut file = file_of(base, params);
     match change {
         PoleChange::Kind(kind) => {
@@ -189,11 +187,11 @@ fn shift_expression(text: &str, t0: f64) -> String {
 }
 
 /// `s` (the setup at a segment's start) with its drive moved in time so that, run from t = 0,
-/// it reproduces the segment begun at `segment.t0`: a ramp's start and end and a harmonic
+/// it reproduces the segment begun at `segment.t`: a ramp's start and end and a harmonic
 /// drive's phase shifted, an expression's `t` replaced by `t + t0`, a free pole started at the
 /// segment's Ω.
-pub fn from_segment_start(s: &Scenario, segment: Segment) -> Result<Scenario, KeyError> {
-    let t0 = segment.t0;
+pub fn from_segment_start(s: &Scenario, segment: Start) -> Result<Scenario, KeyError> {
+    let t0 = segment.t;
     let mut file = s.to_file();
     if let Some(p) = file.model.pole.as_mut() {
         let shift = |n: &mut Option<Num>| {
@@ -238,8 +236,8 @@ mod tests {
         load(&Source::Preset(Preset::get(n).unwrap()), &[]).unwrap()
     }
 
-    fn now(t: f64, pole_rate: f64) -> Pose {
-        Pose { t, state: State::default(), pole_angle: 0.0, pole_rate }
+    fn now(t: f64, pole_rate: f64) -> Start {
+        Start { t, state: State::default(), pole_angle: 0.0, pole_rate }
     }
 
     #[test]
@@ -278,7 +276,7 @@ mod tests {
             let p = apply(&base, &base.params, &now(1.0, 2.0), &PoleChange::Kind(kind)).unwrap();
             let mut s = base.clone();
             s.params = p;
-            let segment = Segment { t0, start: State::default(), pole_angle: 0.0, pole_rate: 0.0 };
+            let segment = Start { t: t0, state: State::default(), pole_angle: 0.0, pole_rate: 0.0 };
             let shifted = from_segment_start(&s, segment).unwrap();
             let (a, b) = (s.params.validate().unwrap(), shifted.params.validate().unwrap());
             for tau in [0.0, 0.4, 1.9, 4.0, 7.5] {
@@ -287,7 +285,7 @@ mod tests {
             }
         }
         assert!(matches!(
-            from_segment_start(&base, Segment { t0, start: State::default(), pole_angle: 0.0, pole_rate: 0.0 })
+            from_segment_start(&base, Start { t: t0, state: State::default(), pole_angle: 0.0, pole_rate: 0.0 })
                 .unwrap()
                 .params
                 .drive,

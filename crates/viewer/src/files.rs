@@ -4,7 +4,8 @@
 use std::path::Path;
 
 use rotpend_core::model::Model;
-use rotpend_render::video::{self, Pose, VideoFormat, VideoOptions};
+use rotpend_core::simulate::Sample;
+use rotpend_render::video::{self, VideoFormat, VideoOptions};
 use rotpend_scenario::Scenario;
 
 use crate::simulation::LiveSim;
@@ -49,15 +50,15 @@ pub struct Playback {
     pub view: rotpend_render::scene::ViewFrame,
 }
 
-/// Writes recorded frames (the pose at each) to `path` as a GIF at 30 fps, keeping the frames
+/// Writes recorded frames (the sample at each) to `path` as a GIF at 30 fps, keeping the frames
 /// nearest to each 1/30 s of wall time.
-pub fn write_recording(model: &Model, title: &str, frames: &[Pose], playback: Playback, path: &Path) -> String {
+pub fn write_recording(model: &Model, title: &str, frames: &[Sample], playback: Playback, path: &Path) -> String {
     if frames.len() < 2 {
         return "nothing recorded".into();
     }
     let span = frames[frames.len() - 1].t - frames[0].t;
     let wanted = ((span / playback.speed * RECORDING_FPS).floor() as usize).max(1) + 1;
-    let picked: Vec<Pose> = (0..wanted).map(|k| frames[(k * (frames.len() - 1)) / (wanted - 1).max(1)]).collect();
+    let picked: Vec<Sample> = (0..wanted).map(|k| frames[(k * (frames.len() - 1)) / (wanted - 1).max(1)]).collect();
     let opts = VideoOptions {
         format: VideoFormat::Gif,
         view: playback.view,

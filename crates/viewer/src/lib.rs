@@ -27,7 +27,6 @@ mod controls;
 pub mod drive;
 pub mod error;
 mod files;
-mod integrator;
 pub mod paint_egui;
 mod plots;
 mod pole_panel;

@@ -169,7 +169,7 @@ fn time_plots(ui: &mut egui::Ui, sim: &LiveSim, height: f32) {
     });
     time_plot("pole").y_axis_label("pole").show(ui, |p| {
         p.line(Line::new("Ω (rad/s)", series(&|s| s.pole_rate)).color(C1));
-        p.line(Line::new("τ (N·m)", series(&|s| s.torque)).color(C2));
+        p.line(Line::new("τ (N·m)", series(&|s| s.motor_torque)).color(C2));
         p.line(Line::new("L_z (kg·m²/s)", series(&|s| s.angular_momentum)).color(C3));
         marks(p);
     });

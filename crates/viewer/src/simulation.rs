@@ -3,10 +3,10 @@
 //!
 //! The integrator steps on its own schedule (never shortened for frames); the state shown at a
 //! frame is read from the dense output at the frame's time, so a slow frame never makes the
-//! physics coarser. A constant pole rate integrates the links alone; any other drive integrates
-//! the links with the pole's angle φ and rate Ω (`WithPole`, in `integrator.rs`). A model with
-//! dry friction in its hinges is integrated stick–slip (PHYSICS §11), and the contact mode of its
-//! hinges is part of what is shown and recorded.
+//! physics coarser. It integrates through the core's [`Integration`], as the batch runs and the
+//! animations do, so that the viewer shows the trajectory `rotpend run` writes. A model with dry
+//! friction in its hinges is integrated stick–slip (docs/physics.md §11), and the contact mode
+//! of its hinges is part of what is shown and recorded.
 
 use std::collections::VecDeque;
 
@@ -14,11 +14,10 @@ use rotpend_core::analysis::end_state::{EndState, Motion, classify_end_at};
 use rotpend_core::analysis::equilibria::{Equilibrium, find_all};
 use rotpend_core::model::{Contact, Energies, Model, ModelParams, State, describe_contact};
 use rotpend_core::ode::{SolveError, SolverOptions};
-use rotpend_render::video::Pose;
+use rotpend_core::simulate::{Integration, Sample, Start};
 use rotpend_scenario::{KeyError, Scenario};
 
 use crate::error::ViewerError;
-use crate::integrator::LiveSolver;
 
 /// Interval of the plotted history, s of simulated time.
 pub const HISTORY_DT: f64 = 1.0 / 120.0;
@@ -31,42 +30,28 @@ pub const GHOST_OFFSET: f64 = 1e-9;
 /// ramp does not search every frame.
 pub const EQUILIBRIA_RATE_STEP: f64 = 0.02;
 
-/// One plotted sample.
+/// One plotted sample: the run's sample and, if a ghost runs, its distance from the ghost.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct HistorySample {
-    /// s.
-    pub t: f64,
-    /// The state.
-    pub state: State,
-    /// J, with the pole turning at `pole_rate`.
-    pub energies: Energies,
-    /// φ, rad.
-    pub pole_angle: f64,
-    /// Ω, rad/s.
-    pub pole_rate: f64,
-    /// τ, the torque on the pole, N·m (PHYSICS §10: the motor's law on a free pole, what a
-    /// prescribed drive needs otherwise).
-    pub torque: f64,
-    /// L_z = (Ip + Izz) Ω, the angular momentum about the pole axis, kg·m²/s.
-    pub angular_momentum: f64,
+    /// The instant of the run.
+    pub sample: Sample,
     /// Distance of the ghost in state space, if a ghost runs.
     pub ghost_distance: Option<f64>,
-    /// Whether hinge 1 and hinge 2 stick (dry friction holds them); both `false` without dry
-    /// friction.
-    pub stuck: [bool; 2],
 }
 
-/// Where the current run started: what a saved scenario reproduces.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Segment {
-    /// Time the segment began, s.
-    pub t0: f64,
-    /// State at `t0`.
-    pub start: State,
-    /// φ at `t0`, rad (a saved segment starts again at φ = 0).
-    pub pole_angle: f64,
-    /// Ω at `t0`, rad/s (a free pole's initial rate when saved).
-    pub pole_rate: f64,
+impl std::ops::Deref for HistorySample {
+    type Target = Sample;
+    fn deref(&self) -> &Sample {
+        &self.sample
+    }
+}
+
+/// Where the current run started (what a saved scenario reproduces): the core's start of a run.
+pub type Segment = Start;
+
+/// An integration of `model` from `start` for as long as the viewer runs.
+fn live(model: &Model, start: &Start, options: SolverOptions) -> Result<Integration, SolveError> {
+    Integration::new(model, start, f64::INFINITY, options)
 }
 
 /// The simulation.
@@ -74,13 +59,13 @@ pub struct LiveSim {
     params: ModelParams,
     model: Model,
     options: SolverOptions,
-    solver: LiveSolver,
-    ghost: Option<LiveSolver>,
-    /// The time, state and pole shown now.
-    pose: Pose,
+    solver: Integration,
+    ghost: Option<Integration>,
+    /// The instant shown now.
+    pose: Sample,
     /// The state at t = 0 of this run: where a reset returns to.
     start: State,
-    ghost_pose: Option<Pose>,
+    ghost_pose: Option<Sample>,
     segment: Segment,
     history: VecDeque<HistorySample>,
     next_sample: u64,
@@ -99,8 +84,9 @@ impl LiveSim {
     pub fn new(scenario: &Scenario) -> Result<Self, ViewerError> {
         let model = scenario.params.validate()?;
         let options = scenario.spec.solver;
-        let pose = LiveSolver::start_pose(&model, scenario.initial);
-        let solver = LiveSolver::new(&model, &pose, options)?;
+        let start = Start::at_zero(&model, scenario.initial);
+        let mut solver = live(&model, &start, options)?;
+        let pose = solver.sample_at(0.0)?;
         let mut sim = Self {
             params: scenario.params.clone(),
             frozen: model.clone(),
@@ -113,7 +99,7 @@ impl LiveSim {
             pose,
             start: scenario.initial,
             ghost_pose: None,
-            segment: Segment { t0: 0.0, start: scenario.initial, pole_angle: 0.0, pole_rate: pose.pole_rate },
+            segment: start,
             history: VecDeque::new(),
             next_sample: 0,
             changes: Vec::new(),
@@ -136,8 +122,8 @@ impl LiveSim {
         self.pose.state
     }
 
-    /// The current time, state, pole angle φ and rate Ω.
-    pub fn pose(&self) -> Pose {
+    /// Everything at the instant shown now: time, state, pole angle φ and rate Ω, energies.
+    pub fn pose(&self) -> Sample {
         self.pose
     }
 
@@ -151,19 +137,19 @@ impl LiveSim {
         self.pose.pole_rate
     }
 
-    /// τ, N·m: the torque on the pole now (see [`HistorySample::torque`]).
+    /// τ, N·m: the torque on the pole now (see [`Sample::motor_torque`]).
     pub fn torque(&self) -> f64 {
-        self.model.drive_torque(self.pose.t, &self.pose.state, self.pose.pole_rate)
+        self.pose.motor_torque
     }
 
     /// L_z, kg·m²/s: the angular momentum about the pole axis now.
     pub fn angular_momentum(&self) -> f64 {
-        self.model.angular_momentum(&self.pose.state, self.pose.pole_rate)
+        self.pose.angular_momentum
     }
 
     /// The contact mode of the hinges now; `None` without dry friction.
     pub fn contact(&self) -> Option<Contact> {
-        self.solver.contact()
+        self.model.has_dry_friction().then(|| self.solver.contact())
     }
 
     /// With dry friction, since when both hinges have stuck (the pendulum at rest relative to
@@ -185,13 +171,15 @@ impl LiveSim {
 
     /// Updates [`LiveSim::at_rest_since`] from the solver's contact mode at the time just reached.
     fn note_contact(&mut self) {
-        self.rest_since = match self.solver.contact() {
-            Some(c) if c.all_stuck() => match self.solver.switched_at() {
+        // The first switch is the start itself: the mode began at the last later one.
+        let switched_at = self.solver.switches().get(1..).and_then(|s| s.last()).map(|s| s.t);
+        self.rest_since = match self.contact() {
+            Some(c) if c.all_stuck() => match switched_at {
                 // The current (all-stuck) mode began at that switch.
                 Some(t) => Some(t),
                 // Stuck since the solver was built (at the segment's start): since earlier, if
                 // it was at rest already before a parameter change.
-                None => self.rest_since.or(Some(self.segment.t0)),
+                None => self.rest_since.or(Some(self.segment.t)),
             },
             _ => None,
         };
@@ -248,7 +236,7 @@ impl LiveSim {
 
     /// Energies of the current state, with the pole turning at the current Ω.
     pub fn energies(&self) -> Energies {
-        self.model.energies_at(&self.pose.state, self.pose.pole_rate)
+        self.pose.energies
     }
 
     /// The Jacobi integral now, J; `None` when Ω varies (it means nothing then).
@@ -318,17 +306,17 @@ impl LiveSim {
                 // A sample time already passed (a solver restarted after it): skip it.
                 continue;
             }
-            let pose = self.solver.advance_to(ts)?;
+            let pose = self.solver.sample_at(ts)?;
             let ghost = match self.ghost.as_mut() {
-                Some(g) => Some(g.advance_to(ts)?),
+                Some(g) => Some(g.sample_at(ts)?),
                 None => None,
             };
             self.note_contact();
             self.record(&pose, ghost.as_ref());
         }
-        self.pose = self.solver.advance_to(target)?;
+        self.pose = self.solver.sample_at(target)?;
         if let Some(g) = self.ghost.as_mut() {
-            self.ghost_pose = Some(g.advance_to(target)?);
+            self.ghost_pose = Some(g.sample_at(target)?);
         }
         self.note_contact();
         self.refresh_equilibria(false);
@@ -336,25 +324,12 @@ impl LiveSim {
     }
 
     /// Records the sample at `p`, with the ghost at `ghost` (the same time) if one runs.
-    fn record(&mut self, p: &Pose, ghost: Option<&Pose>) {
+    fn record(&mut self, p: &Sample, ghost: Option<&Sample>) {
         let ghost_distance = ghost.map(|g| {
             let (gs, a) = (g.state.to_array(), p.state.to_array());
             (0..4).map(|k| (gs[k] - a[k]).powi(2)).sum::<f64>().sqrt()
         });
-        let contact = self.solver.contact();
-        let stuck = [0, 1].map(|k| contact.is_some_and(|c| c.is_stuck(k)));
-        let (s, omega) = (&p.state, p.pole_rate);
-        self.history.push_back(HistorySample {
-            t: p.t,
-            state: *s,
-            energies: self.model.energies_at(s, omega),
-            pole_angle: p.pole_angle,
-            pole_rate: omega,
-            torque: self.model.drive_torque(p.t, s, omega),
-            angular_momentum: self.model.angular_momentum(s, omega),
-            ghost_distance,
-            stuck,
-        });
+        self.history.push_back(HistorySample { sample: *p, ghost_distance });
         while self.history.len() > (HISTORY_SECS / HISTORY_DT) as usize {
             self.history.pop_front();
         }
@@ -366,11 +341,11 @@ impl LiveSim {
     /// parameters.
     pub fn set_params(&mut self, params: ModelParams) -> Result<(), ViewerError> {
         let model = params.validate()?;
-        let mut solver = LiveSolver::new(&model, &self.pose, self.options)?;
+        let mut solver = live(&model, &Start::of(&self.pose), self.options)?;
         let t = self.pose.t;
-        let pose = solver.advance_to(t)?;
+        let pose = solver.sample_at(t)?;
         let ghost = match self.ghost_pose {
-            Some(g) => Some(LiveSolver::new(&model, &g, self.options)?),
+            Some(g) => Some(live(&model, &Start::of(&g), self.options)?),
             None => None,
         };
         self.params = params;
@@ -379,7 +354,7 @@ impl LiveSim {
         self.pose = pose;
         self.ghost = ghost;
         self.refresh_equilibria(true);
-        self.segment = Segment { t0: t, start: pose.state, pole_angle: pose.pole_angle, pole_rate: pose.pole_rate };
+        self.segment = Start::of(&pose);
         self.changes.push(t);
         self.note_contact();
         Ok(())
@@ -392,16 +367,17 @@ impl LiveSim {
 
     /// Starts again from `start` at t = 0 (history cleared); `start` becomes this run's start.
     pub fn reset(&mut self, start: State) {
-        let pose = LiveSolver::start_pose(&self.model, start);
+        let segment = Start::at_zero(&self.model, start);
         // The model was valid when the simulation started with it, so only a non-finite start
         // can fail; keep the old run then.
-        let Ok(solver) = LiveSolver::new(&self.model, &pose, self.options) else { return };
+        let Ok(mut solver) = live(&self.model, &segment, self.options) else { return };
+        let Ok(pose) = solver.sample_at(0.0) else { return };
         self.solver = solver;
         self.pose = pose;
         self.start = start;
         self.history.clear();
         self.changes.clear();
-        self.segment = Segment { t0: 0.0, start, pole_angle: 0.0, pole_rate: pose.pole_rate };
+        self.segment = segment;
         if self.ghost.is_some() {
             self.enable_ghost(GHOST_OFFSET);
         }
@@ -415,10 +391,13 @@ impl LiveSim {
 
     /// Starts a ghost pendulum `offset` rad away (in θ₁) from the current state.
     pub fn enable_ghost(&mut self, offset: f64) {
-        let mut g = self.pose;
+        let mut g = Start::of(&self.pose);
         g.state.theta1 += offset;
-        self.ghost = LiveSolver::new(&self.model, &g, self.options).ok();
-        self.ghost_pose = self.ghost.is_some().then_some(g);
+        self.ghost = live(&self.model, &g, self.options).ok();
+        self.ghost_pose = self.ghost.as_mut().and_then(|run| run.sample_at(g.t).ok());
+        if self.ghost_pose.is_none() {
+            self.ghost = None;
+        }
     }
 
     /// Stops the ghost.
@@ -440,9 +419,9 @@ impl LiveSim {
         let mut s = base.clone();
         s.name = name.to_string();
         s.params = self.params.clone();
-        s.initial = self.segment.start;
+        s.initial = self.segment.state;
         s.spec.solver = self.options;
-        let run = self.pose.t - self.segment.t0;
+        let run = self.pose.t - self.segment.t;
         s.spec.t_end = if run > 0.0 { run } else { base.spec.t_end };
         s.spec.dt_out = s.spec.dt_out.min(s.spec.t_end);
         crate::drive::from_segment_start(&s, self.segment)
@@ -457,8 +436,9 @@ mod tests {
     use rotpend_core::ode::Solver;
     use rotpend_scenario::{Preset, Source, load};
 
-    /// Agreement of the live run with a direct run of the same solver: the same steps are taken,
-    /// so only the dense output's rounding differs.
+    /// Agreement of the live run with the batch run (`rotpend run`'s integration): the same
+    /// steps are taken but the last, which the batch clips to its end, so only the dense
+    /// output's rounding and that last step's error differ.
     const SAME_RUN: f64 = 1e-10;
     /// Agreement of a saved segment run again from its file with the live run: the file's
     /// numbers round-trip exactly, but the restarted solver chooses its own first step.
@@ -482,38 +462,48 @@ mod tests {
         }
     }
 
+    /// The last sample of `rotpend run`'s integration of `s` to `t_end`.
+    fn batch_end(s: &Scenario, model: &Model, t_end: f64) -> Sample {
+        let spec = rotpend_core::simulate::RunSpec { t_end, dt_out: t_end, solver: s.spec.solver };
+        rotpend_core::simulate::simulate(model, s.initial, &spec, |_| Ok::<(), ()>(())).unwrap().last
+    }
+
     #[test]
-    fn stepping_a_varying_drive_by_wall_time_equals_a_direct_run_with_the_pole() {
+    fn stepping_a_varying_drive_by_wall_time_equals_the_batch_run_with_the_pole() {
         // A free pole under a DC motor, and a smooth ramp of Ω.
         for name in ["motor", "spin-up"] {
             let s = named(name);
             let mut live = LiveSim::new(&s).unwrap();
             run_frames(&mut live, 6.0);
-            let system = WithPole(live.model().clone());
-            let y0 = system.initial(&s.initial);
-            let mut direct = Solver::new(system, 0.0, y0, f64::INFINITY, s.spec.solver).unwrap();
-            let mut y = direct.advance_to(live.t()).unwrap();
-            if !live.model().has_free_pole() {
-                // A prescribed Ω is shown exact; the state's copy of it only follows Ω̇.
-                y[5] = live.model().prescribed_rate(live.t()).0;
-            }
+            let end = batch_end(&s, live.model(), live.t());
             let p = live.pose();
             let got =
                 [p.state.theta1, p.state.theta2, p.state.theta1_dot, p.state.theta2_dot, p.pole_angle, p.pole_rate];
+            let want = [
+                end.state.theta1,
+                end.state.theta2,
+                end.state.theta1_dot,
+                end.state.theta2_dot,
+                end.pole_angle,
+                end.pole_rate,
+            ];
             for i in 0..6 {
-                assert!((got[i] - y[i]).abs() < SAME_RUN, "{name}, component {i}: {} vs {}", got[i], y[i]);
+                assert!((got[i] - want[i]).abs() < SAME_RUN, "{name}, component {i}: {} vs {}", got[i], want[i]);
             }
             // The pole really moved: the motor spins it up from rest, the ramp from 0.
             assert!(p.pole_rate > 1.0 && p.pole_angle > 1.0, "{name}: Ω = {}, φ = {}", p.pole_rate, p.pole_angle);
             let h = live.history().back().unwrap();
-            assert_eq!((h.pole_rate, h.torque), (p.pole_rate, live.model().drive_torque(h.t, &h.state, h.pole_rate)));
+            assert_eq!(
+                (h.pole_rate, h.motor_torque),
+                (p.pole_rate, live.model().drive_torque(h.t, &h.state, h.pole_rate))
+            );
             assert_eq!(live.jacobi(), None, "{name}: h means nothing when Ω varies");
         }
     }
 
     #[test]
     fn a_free_pole_without_torque_keeps_its_angular_momentum() {
-        // PHYSICS §10: dL_z/dt = τ = 0, with no friction in the free-pole example.
+        // docs/physics.md §10: dL_z/dt = τ = 0, with no friction in the free-pole example.
         /// Relative drift of L_z allowed over 5 s at the example's tolerances.
         const LZ_DRIFT: f64 = 1e-6;
         let mut live = LiveSim::new(&named("free-pole")).unwrap();
@@ -582,7 +572,7 @@ mod tests {
     }
 
     #[test]
-    fn stepping_by_wall_time_equals_a_direct_run() {
+    fn stepping_by_wall_time_equals_the_batch_run() {
         let s = preset(3);
         let mut live = LiveSim::new(&s).unwrap();
         // Uneven frame times, as a real window produces.
@@ -592,11 +582,9 @@ mod tests {
             live.advance_by(dt.min(5.0 - live.t())).unwrap();
             k += 1;
         }
-        let mut direct = Solver::new(live.model(), 0.0, s.initial.to_array(), f64::INFINITY, s.spec.solver).unwrap();
-        let y = direct.advance_to(live.t()).unwrap();
-        let a = live.state().to_array();
+        let (a, y) = (live.state().to_array(), batch_end(&s, live.model(), live.t()).state.to_array());
         for i in 0..4 {
-            assert!((a[i] - y[i]).abs() < 1e-12, "component {i}: {} vs {}", a[i], y[i]);
+            assert!((a[i] - y[i]).abs() < SAME_RUN, "component {i}: {} vs {}", a[i], y[i]);
         }
         assert!(live.history().len() > 500);
     }

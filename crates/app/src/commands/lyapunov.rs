@@ -4,8 +4,8 @@ use std::fmt::Write as _;
 use std::ops::ControlFlow;
 
 use anyhow::{Context, Result, anyhow};
-use rotpend_core::analysis::lyapunov::{LyapunovOptions, spectrum};
-use rotpend_core::model::{PoleDrive, State, WithPole};
+use rotpend_core::analysis::lyapunov::LyapunovOptions;
+use rotpend_core::analysis::rig_spectrum::{RigSpectrum, rig_spectrum};
 use rotpend_scenario::Scenario;
 use serde::Serialize;
 
@@ -45,41 +45,8 @@ pub fn compute(
     super::common::require_smooth_friction(s, "lyapunov")?;
     let model = s.params.validate().map_err(|e| anyhow!("model.{e}"))?;
     let opts = LyapunovOptions { t_end, renormalize_every: every, solver: s.spec.solver };
-    let (mut trace_sum, mut samples) = (0.0, 0usize);
-    let fail = |e| anyhow!("{}: {e}", s.name);
-    let (exponents, history) = if let PoleDrive::Free { inertia, torque } = &s.params.drive {
-        let system = WithPole(model.clone());
-        let y0 = system.initial(&s.initial);
-        let r = spectrum::<_, 6, 42>(
-            system,
-            y0,
-            &opts,
-            |_| on_interval(),
-            |_, y| {
-                let st = WithPole::state(y);
-                trace_sum += -model.damping_rate(st.theta1, st.theta2)
-                    + torque.slope() / (inertia + model.izz(st.theta1, st.theta2));
-                samples += 1;
-            },
-        )
-        .map_err(fail)?;
-        (r.exponents.to_vec(), r.history.into_iter().map(|(t, e)| (t, e.to_vec())).collect())
-    } else {
-        let r = spectrum::<_, 4, 20>(
-            &model,
-            s.initial.to_array(),
-            &opts,
-            |_| on_interval(),
-            |_, y| {
-                let st = State::from_array(y);
-                trace_sum -= model.damping_rate(st.theta1, st.theta2);
-                samples += 1;
-            },
-        )
-        .map_err(fail)?;
-        (r.exponents.to_vec(), r.history.into_iter().map(|(t, e)| (t, e.to_vec())).collect())
-    };
-    let mean_minus_trace = trace_sum / samples.max(1) as f64;
+    let RigSpectrum { exponents, history, mean_minus_trace } =
+        rig_spectrum(&model, s.initial, &opts, &mut on_interval).map_err(|e| anyhow!("{}: {e}", s.name))?;
     let sum: f64 = exponents.iter().sum();
     Ok((LyapunovJson { exponents, sum, mean_minus_trace, t_end }, LyapunovHistory { history }))
 }

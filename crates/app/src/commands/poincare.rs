@@ -70,7 +70,7 @@ pub fn poincare(args: &PoincareArgs) -> Result<()> {
     };
     for (k, start) in starts.iter().enumerate() {
         let mut pts = Vec::new();
-        let n = crossings(&model, *start, t_end, s.spec.solver, section, |t, c| {
+        let n = crossings(&model, *start, t_end, s.spec.solver, section, &mut |t, c| {
             let _ = writeln!(
                 csv,
                 "{k},{t},{},{},{},{},{}",

@@ -17,7 +17,7 @@ pub fn presets(args: &PresetsArgs) -> Result<()> {
             for p in &PRESETS {
                 crate::say!("{}", p.describe())?;
             }
-            crate::say!("\nExamples of a real rig (PHYSICS §10), by name:")?;
+            crate::say!("\nExamples of a real rig (docs/physics.md §10), by name:")?;
             for e in &EXAMPLES {
                 crate::say!("    {:<10}  {}", e.name, e.summary)?;
             }

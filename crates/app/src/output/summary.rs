@@ -56,7 +56,7 @@ pub struct Summary {
 /// Most stuck intervals listed per hinge in `summary.json` (the CSV has every row's flags).
 pub const MAX_INTERVALS: usize = 1000;
 
-/// Stick–slip in a run with dry friction (PHYSICS §11).
+/// Stick–slip in a run with dry friction (docs/physics.md §11).
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct DryFrictionSummary {
     /// Changes of contact mode after the start.
@@ -110,7 +110,7 @@ pub struct Quantity {
     pub max_drift: f64,
 }
 
-/// The conserved quantities of PHYSICS §6 and §10: the Jacobi integral h (constant Ω, no
+/// The conserved quantities of docs/physics.md §6 and §10: the Jacobi integral h (constant Ω, no
 /// friction), the energy E (no friction, no power into the pole) and L_z (a free pole without
 /// torque).
 #[derive(Debug, Clone, Copy, Serialize, Deserialize)]

@@ -1,7 +1,7 @@
 //! Equilibrium branches as the pole rate Ω varies: continuation with detection of the points
 //! where an equilibrium changes stability (det K = 0) and the branches born there: pitchforks
-//! (PHYSICS §7) and, once a hub offset breaks the θ → −θ symmetry, saddle-node folds where two
-//! equilibria are born or annihilate together (PHYSICS §10).
+//! (docs/physics.md §7) and, once a hub offset breaks the θ → −θ symmetry, saddle-node folds where two
+//! equilibria are born or annihilate together (docs/physics.md §10).
 
 use super::equilibria::{Equilibrium, EquilibriumKind, classify, find_all, refine, torus_distance, wrap_angle};
 use crate::model::{Model, ModelParams, ParamError};

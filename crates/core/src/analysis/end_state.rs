@@ -108,7 +108,7 @@ mod tests {
     use crate::analysis::equilibria::EquilibriumKind;
     use crate::model::ModelParams;
 
-    /// The stable tilted equilibrium at Ω = π (PHYSICS §7).
+    /// The stable tilted equilibrium at Ω = π (docs/physics.md §7).
     const TILTED: (f64, f64) = (0.6861586314, 0.8516059023);
 
     fn model_at_pi() -> Model {

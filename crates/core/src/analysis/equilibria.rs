@@ -1,4 +1,4 @@
-//! Relative equilibria: where `∂U/∂q = 0`, and what kind they are (PHYSICS §7).
+//! Relative equilibria: where `∂U/∂q = 0`, and what kind they are (docs/physics.md §7).
 
 use std::f64::consts::{PI, TAU};
 
@@ -70,7 +70,7 @@ pub fn classify(model: &Model, theta1: f64, theta2: f64) -> EquilibriumKind {
 /// The kind of a relative equilibrium `(theta1, theta2)` of `model`'s rate Ω when the pole turns
 /// freely without torque, with inertia `pole_inertia` (kg·m²): then L_z, not Ω, is fixed, and
 /// stability is that of `U_L = V + L_z²/(2 (Ip + Izz))`, whose Hessian at the equilibrium is
-/// `K + Ω²/(Ip + Izz) ∇Izz ∇Izzᵀ` (PHYSICS §10): a saddle of U may be stable here.
+/// `K + Ω²/(Ip + Izz) ∇Izz ∇Izzᵀ` (docs/physics.md §10): a saddle of U may be stable here.
 pub fn classify_at_fixed_momentum(model: &Model, theta1: f64, theta2: f64, pole_inertia: f64) -> EquilibriumKind {
     let mut k = model.effective_potential_hessian(theta1, theta2);
     let s = State { theta1, theta2, theta1_dot: 1.0, theta2_dot: 0.0 };
@@ -239,7 +239,7 @@ mod tests {
 
     #[test]
     fn equilibria_of_the_report_model() {
-        // Ω = 0 and π: PHYSICS §7.
+        // Ω = 0 and π: docs/physics.md §7.
         let at0 = find_all(&model(0.0));
         assert_eq!(at0.len(), 4);
         assert_eq!(at0.iter().filter(|e| e.kind == EquilibriumKind::Stable).count(), 1);
@@ -275,7 +275,7 @@ mod tests {
 
     #[test]
     fn the_tilted_pair_at_pi() {
-        // PHYSICS §7: ±(0.6861586314, 0.8516059023) at Ω = π, stable; (0, 0) a saddle there.
+        // docs/physics.md §7: ±(0.6861586314, 0.8516059023) at Ω = π, stable; (0, 0) a saddle there.
         let m = model(PI);
         let eq = refine(&m, 0.7, 0.8).unwrap_or_else(|| panic!("converges"));
         assert!((eq.theta1 - 0.6861586314).abs() < 1e-9 && (eq.theta2 - 0.8516059023).abs() < 1e-9);

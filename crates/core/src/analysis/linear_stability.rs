@@ -1,4 +1,4 @@
-//! Linearization about a relative equilibrium, `M ẍ + D ẋ + K x = 0` (PHYSICS §7).
+//! Linearization about a relative equilibrium, `M ẍ + D ẋ + K x = 0` (docs/physics.md §7).
 
 use nalgebra::Matrix4;
 
@@ -89,7 +89,7 @@ pub struct EquilibriumStart {
 }
 
 impl EquilibriumStart {
-    /// Whether some mode grows: the departure is then set by round-off (PHYSICS §9).
+    /// Whether some mode grows: the departure is then set by round-off (docs/physics.md §9).
     pub fn is_unstable(&self) -> bool {
         self.growth_rate > 0.0
     }

@@ -14,10 +14,15 @@ pub struct Variational<S, const N: usize, const M: usize>(pub S);
 impl<S: Jacobian<N>, const N: usize, const M: usize> OdeSystem<M> for Variational<S, N, M> {
     #[inline(always)]
     fn rhs(&self, t: f64, x: &[f64; M]) -> [f64; M] {
+        self.rhs_in::<crate::arith::Fused>(t, x)
+    }
+
+    #[inline(always)]
+    fn rhs_in<R: crate::arith::Rounding>(&self, t: f64, x: &[f64; M]) -> [f64; M] {
         let mut y = [0.0; N];
         y.copy_from_slice(&x[..N]);
-        let f = self.0.rhs(t, &y);
-        let jac = self.0.jacobian(t, &y);
+        let f = self.0.rhs_in::<R>(t, &y);
+        let jac = self.0.jacobian_in::<R>(t, &y);
         let mut out = [0.0; M];
         out[..N].copy_from_slice(&f);
         for i in 0..N {

@@ -7,3 +7,5 @@ pub mod equilibria;
 pub mod linear_stability;
 pub mod lyapunov;
 pub mod poincare;
+pub mod rig_spectrum;
+pub mod run_measures;

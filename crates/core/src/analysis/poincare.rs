@@ -43,14 +43,15 @@ impl Section {
 }
 
 /// Calls `on_crossing(t, state)` for every positive crossing of `section` from `start` up to
-/// `t_end`. Returns the number of crossings.
+/// `t_end`. Returns the number of crossings. (A `dyn` callback, so that this function and its
+/// solver are compiled here once, not again in every crate that calls it.)
 pub fn crossings(
     model: &Model,
     start: State,
     t_end: f64,
     solver: SolverOptions,
     section: Section,
-    mut on_crossing: impl FnMut(f64, &State),
+    on_crossing: &mut dyn FnMut(f64, &State),
 ) -> Result<usize, SolveError> {
     let mut s = Solver::new(model, 0.0, start.to_array(), t_end, solver)?;
     let mut count = 0;
@@ -135,7 +136,7 @@ mod tests {
         let mut total = 0;
         for s in starts {
             assert!((model.energies(&s).jacobi - h0).abs() < 1e-12);
-            total += crossings(&model, s, 60.0, opts, section, |_, c| {
+            total += crossings(&model, s, 60.0, opts, section, &mut |_, c| {
                 let off = (c.theta1 - 0.0).sin().abs();
                 assert!(off < 1e-10, "off the section by {off}");
                 assert!(c.theta1_dot > 0.0);

@@ -1,4 +1,4 @@
-//! Joint friction: the Rayleigh dissipation function `F = ½ θ̇ᵀ D θ̇` (PHYSICS §5).
+//! Joint friction: the Rayleigh dissipation function `F = ½ θ̇ᵀ D θ̇` (docs/physics.md §5).
 
 use super::error::{ParamError, finite};
 

@@ -1,4 +1,4 @@
-//! How the pole turns (PHYSICS §10): at a constant rate, along a prescribed profile Ω(t), or
+//! How the pole turns (docs/physics.md §10): at a constant rate, along a prescribed profile Ω(t), or
 //! freely under a motor's torque law.
 
 use std::fmt;
@@ -275,7 +275,7 @@ impl RateProfile {
 impl TorqueLaw {
     /// The torque at pole rate `omega`, N·m, in any number type (dual numbers for the Jacobian).
     #[inline(always)]
-    pub(crate) fn formula<T: super::dynamics::Scalar>(&self, omega: T) -> T {
+    pub(crate) fn formula<T: crate::arith::Scalar>(&self, omega: T) -> T {
         let k = T::constant;
         match *self {
             TorqueLaw::None => k(0.0),

@@ -1,4 +1,4 @@
-//! Dry (Coulomb) friction in the hinges (PHYSICS §11): each hinge slips against a torque of
+//! Dry (Coulomb) friction in the hinges (docs/physics.md §11): each hinge slips against a torque of
 //! magnitude μ opposing its relative rate, or sticks while the torque that holds it stays within
 //! ±μ. The equations of one contact mode are smooth; [`super::StickSlip`] switches between modes
 //! at events.
@@ -10,6 +10,7 @@
 use super::dynamics::Trig;
 use super::error::{ParamError, finite};
 use super::{Model, State};
+use crate::arith::{Rounding, Wrap, in_rounding};
 
 /// Coulomb friction torque magnitudes in the hinges, N·m (static = kinetic).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -104,11 +105,19 @@ impl Model {
     }
 
     /// `[θ̈1, θ̈2]` and the holding torques in contact mode `contact` with the pole at Ω²
-    /// (PHYSICS §11): `M θ̈ = R + Σ Aₖᵀ τₖ`, with `τₖ = −μₖ σₖ` for a slipping hinge and
+    /// (docs/physics.md §11): `M θ̈ = R + Σ Aₖᵀ τₖ`, with `τₖ = −μₖ σₖ` for a slipping hinge and
     /// `Aₖ θ̈ = 0` for a stuck one.
-    pub(crate) fn contact_solution(&self, trig: &Trig, s: &State, omega2: f64, contact: Contact) -> ContactSolution {
-        let Trig { s1, c1, s2, c2 } = *trig;
-        let (m12, [r1, r2]) = self.force_formula([s1, c1, s2, c2], s.theta1_dot, s.theta2_dot, omega2);
+    #[inline(always)]
+    pub(crate) fn contact_solution<R: Rounding>(
+        &self,
+        trig: &Trig,
+        s: &State,
+        omega2: f64,
+        contact: Contact,
+    ) -> ContactSolution {
+        let w = R::F64::wrap;
+        let (m12, [r1, r2]) = self.force_formula(trig.values::<R>(), w(s.theta1_dot), w(s.theta2_dot), w(omega2));
+        let (m12, r1, r2) = (m12.unwrap(), r1.unwrap(), r2.unwrap());
         let (m11, m22) = (self.i1, self.i2);
         let [mu1, mu2] = self.params().dry_friction.magnitudes();
         // The slipping hinges' friction, as generalized forces: A₁ᵀ(−μ1σ1) + A₂ᵀ(−μ2σ2).
@@ -145,7 +154,8 @@ impl Model {
 
     /// The contact solution at state `s` with the pole turning at `omega` (rad/s).
     pub fn contact_solution_at(&self, s: &State, omega: f64, contact: Contact) -> ContactSolution {
-        self.contact_solution(&Trig::of(s.theta1, s.theta2), s, omega * omega, contact)
+        let trig = Trig::of(s.theta1, s.theta2);
+        in_rounding!(R => self.contact_solution::<R>(&trig, s, omega * omega, contact))
     }
 
     /// The power dry friction takes out in contact mode `contact`, `Σ μₖ σₖ rateₖ` over the
@@ -189,7 +199,7 @@ mod tests {
         for h1 in modes {
             for h2 in modes {
                 let contact = Contact { hinges: [h1, h2] };
-                let sol = m.contact_solution(&trig, &s, 4.0, contact);
+                let sol = m.contact_solution::<crate::arith::Fused>(&trig, &s, 4.0, contact);
                 let a = sol.accelerations;
                 // The friction torque across each hinge: −μσ slipping, the holding torque stuck.
                 let torque = |k: usize, h: Hinge, mu: f64| match h {

@@ -1,71 +1,9 @@
-//! Mass matrix and equations of motion (PHYSICS §2, §4).
+//! Mass matrix and equations of motion (docs/physics.md §2, §4).
 
 use super::{ExtendedState, ModelParams, PoleDrive, State};
-use crate::ode::{OdeSystem, fused};
-use crate::trig::{sin_cos2, sin_cos2_fused};
-
-/// The arithmetic the equations of motion are written in: `f64`, the dual numbers of the exact
-/// Jacobian, SIMD lanes (`ode::ensemble::Lanes`) and the scalar sine pair's two lanes.
-pub(crate) trait Arithmetic:
-    Copy
-    + std::ops::Add<Output = Self>
-    + std::ops::Sub<Output = Self>
-    + std::ops::Mul<Output = Self>
-    + std::ops::Div<Output = Self>
-    + std::ops::Neg<Output = Self>
-{
-    /// `self · a + b`, rounded once (IEEE 754's fusedMultiplyAdd) in `f64` and on lanes, so
-    /// that the scalar solver and the lanes give the same bits; one instruction where the code
-    /// runs with FMA (`ode::fused`).
-    fn mul_add(self, a: Self, b: Self) -> Self;
-
-    /// `b − self · a`, rounded once as [`Arithmetic::mul_add`] (the negation is exact).
-    #[inline(always)]
-    fn neg_mul_add(self, a: Self, b: Self) -> Self {
-        (-self).mul_add(a, b)
-    }
-}
-
-impl Arithmetic for f64 {
-    #[inline(always)]
-    fn mul_add(self, a: f64, b: f64) -> f64 {
-        f64::mul_add(self, a, b)
-    }
-}
-
-/// A number type whose constants need nothing but their value (`f64`, dual numbers); lanes
-/// make theirs with the instruction set's token, through the formulas' `_in` forms.
-pub(crate) trait Scalar: Arithmetic {
-    /// A constant (a parameter of the model).
-    fn constant(x: f64) -> Self;
-}
-
-impl Scalar for f64 {
-    #[inline(always)]
-    fn constant(x: f64) -> Self {
-        x
-    }
-}
-
-/// Makes the formulas' constants (the model's parameters) in their number type: [`Plain`] for
-/// the types that need nothing but the value ([`Scalar`]), `ode::ensemble::Splat` for lanes,
-/// which need the instruction set's token. A trait's method where a closure would do: code on
-/// lanes does not rely on a closure being inlined (ARCHITECTURE.md, "Code on SIMD lanes").
-pub(crate) trait Constants<T>: Copy {
-    /// The constant `x`.
-    fn of(self, x: f64) -> T;
-}
-
-/// Constants of a [`Scalar`] type.
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct Plain;
-
-impl<T: Scalar> Constants<T> for Plain {
-    #[inline(always)]
-    fn of(self, x: f64) -> T {
-        T::constant(x)
-    }
-}
+use crate::arith::{self, Arithmetic, ByValue, Constants, InRounding, Rounding, Scalar, Wrap};
+use crate::ode::OdeSystem;
+use crate::trig::sin_cos2_in;
 
 /// Sines and cosines of both angles, computed once per evaluation.
 #[derive(Debug, Clone, Copy)]
@@ -77,36 +15,52 @@ pub(crate) struct Trig {
 }
 
 impl Trig {
-    /// For callers outside the solver: the kernel compiled with FMA where the CPU has it
-    /// (`ode::fused`), so that its fused multiply–adds are instructions, not calls.
+    /// For callers outside the solver: in this process's rounding, compiled for the CPU
+    /// ([`arith::run`]).
     #[inline]
     pub(crate) fn of(theta1: f64, theta2: f64) -> Self {
-        let ((s1, c1), (s2, c2)) = sin_cos2_fused(theta1, theta2);
+        arith::run(TrigOf(theta1, theta2))
+    }
+
+    /// [`Trig::of`] in the rounding `R`, in the caller's instruction set: for the right-hand
+    /// sides, which the solver compiles for its rounding.
+    #[inline(always)]
+    pub(crate) fn here<R: Rounding>(theta1: f64, theta2: f64) -> Self {
+        let ((s1, c1), (s2, c2)) = sin_cos2_in::<R>(theta1, theta2);
         Self { s1, c1, s2, c2 }
     }
 
-    /// [`Trig::of`] in the caller's instruction set: for the right-hand sides, which the solver
-    /// compiles with FMA.
+    /// `[sin θ1, cos θ1, sin θ2, cos θ2]` as numbers of the rounding `R`.
     #[inline(always)]
-    pub(crate) fn here(theta1: f64, theta2: f64) -> Self {
-        let ((s1, c1), (s2, c2)) = sin_cos2(theta1, theta2);
-        Self { s1, c1, s2, c2 }
+    pub(crate) fn values<R: Rounding>(&self) -> [R::F64; 4] {
+        [R::F64::wrap(self.s1), R::F64::wrap(self.c1), R::F64::wrap(self.s2), R::F64::wrap(self.c2)]
     }
 }
 
-/// [`Model::accelerations_with`] at `Ω²` as a pulp operation (see `ode::fused`).
+/// [`Trig::here`] as a computation of [`arith::run`].
+struct TrigOf(f64, f64);
+
+impl InRounding for TrigOf {
+    type Output = Trig;
+    #[inline(always)]
+    fn run<R: Rounding>(self) -> Trig {
+        Trig::here::<R>(self.0, self.1)
+    }
+}
+
+/// [`Model::accelerations_with`] at `Ω²` as a computation of [`arith::run`].
 struct AccelerationsAt<'a>(&'a Model, &'a State, f64);
 
-impl pulp::WithSimd for AccelerationsAt<'_> {
+impl InRounding for AccelerationsAt<'_> {
     type Output = [f64; 2];
     #[inline(always)]
-    fn with_simd<S: pulp::Simd>(self, _simd: S) -> [f64; 2] {
+    fn run<R: Rounding>(self) -> [f64; 2] {
         let AccelerationsAt(m, s, omega2) = self;
-        m.accelerations_with(&Trig::here(s.theta1, s.theta2), s, omega2)
+        m.accelerations_with::<R>(&Trig::here::<R>(s.theta1, s.theta2), s, omega2)
     }
 }
 
-/// A validated parameter set with its constants precomputed (PHYSICS §2, §10). Build one with
+/// A validated parameter set with its constants precomputed (docs/physics.md §2, §10). Build one with
 /// [`ModelParams::validate`]; it is then guaranteed to have a positive definite mass matrix.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Model {
@@ -140,12 +94,12 @@ pub struct Model {
     /// Whether the hub offset is non-zero (its terms are skipped otherwise, so a rig without
     /// one computes exactly what the report's does).
     pub(crate) has_offset: bool,
-    /// Whether either hinge has dry friction (PHYSICS §11).
+    /// Whether either hinge has dry friction (docs/physics.md §11).
     pub(crate) has_dry_friction: bool,
     /// Whether `D` has a non-zero entry. Without one the right-hand side skips the viscous
     /// forces, which are then zeros for finite rates: adding them could change only the sign of
-    /// a force that is exactly zero (`−0 + 0 = +0`). With the constants above, 2.4 % fewer
-    /// instructions for the lanes on an undamped rig.
+    /// a force that is exactly zero (`−0 + 0 = +0`). With the constants above, the lanes execute
+    /// fewer instructions on an undamped rig (see docs/performance.md, Measurement notes).
     pub(crate) has_viscous: bool,
     /// Which hinges stick and which way the others slip: the mode the equations are in. Only a
     /// [`super::StickSlip`] integration changes it, at the events where it switches.
@@ -252,7 +206,7 @@ impl Model {
         self.d
     }
 
-    /// The constants `(I1, I2, B, G1, G2)` of PHYSICS §2 (kg·m², kg·m², kg·m², N·m, N·m).
+    /// The constants `(I1, I2, B, G1, G2)` of docs/physics.md §2 (kg·m², kg·m², kg·m², N·m, N·m).
     pub fn constants(&self) -> (f64, f64, f64, f64, f64) {
         (self.i1, self.i2, self.b, self.g1, self.g2)
     }
@@ -266,13 +220,20 @@ impl Model {
     /// Generalized friction forces `Q = −D θ̇`, N·m.
     #[inline(always)]
     pub fn friction_forces(&self, theta1_dot: f64, theta2_dot: f64) -> [f64; 2] {
-        self.friction_formula(theta1_dot, theta2_dot)
+        self.friction_forces_in::<arith::Fused>(theta1_dot, theta2_dot)
+    }
+
+    /// [`Model::friction_forces`] in the rounding `R`.
+    #[inline(always)]
+    pub(crate) fn friction_forces_in<R: Rounding>(&self, theta1_dot: f64, theta2_dot: f64) -> [f64; 2] {
+        let [q1, q2] = self.friction_formula(R::F64::wrap(theta1_dot), R::F64::wrap(theta2_dot));
+        [q1.unwrap(), q2.unwrap()]
     }
 
     /// `Q = −D θ̇` in any number type (see [`Model::accelerations`]).
     #[inline(always)]
     pub(crate) fn friction_formula<T: Scalar>(&self, theta1_dot: T, theta2_dot: T) -> [T; 2] {
-        self.friction_formula_in(Plain, theta1_dot, theta2_dot)
+        self.friction_formula_in(ByValue, theta1_dot, theta2_dot)
     }
 
     /// [`Model::friction_formula`] with the constants made by `k`.
@@ -288,7 +249,7 @@ impl Model {
         [-d[0][0].mul_add(theta1_dot, d[0][1] * theta2_dot), -d[1][0].mul_add(theta1_dot, d[1][1] * theta2_dot)]
     }
 
-    /// Angular accelerations `[θ̈1, θ̈2]`, rad/s², from PHYSICS §4:
+    /// Angular accelerations `[θ̈1, θ̈2]`, rad/s², from docs/physics.md §4:
     ///
     /// ```text
     /// I1 θ̈1 + B cos δ θ̈2 = −B sin δ θ̇2² − G1 s1 + Ω² [(I1 − A1) s1 c1 + B c1 s2] + Q1
@@ -300,28 +261,29 @@ impl Model {
     /// This is at the model's constant rate; [`Model::accelerations_at`] takes any Ω.
     #[inline(always)]
     pub fn accelerations(&self, s: &State) -> [f64; 2] {
-        fused::run(AccelerationsAt(self, s, self.omega2))
+        arith::run(AccelerationsAt(self, s, self.omega2))
     }
 
     /// `[θ̈1, θ̈2]` with the pole turning at `omega` (rad/s) at this instant: Ω̇ does not enter
-    /// (PHYSICS §10).
+    /// (docs/physics.md §10).
     #[inline(always)]
     pub fn accelerations_at(&self, s: &State, omega: f64) -> [f64; 2] {
-        fused::run(AccelerationsAt(self, s, omega * omega))
+        arith::run(AccelerationsAt(self, s, omega * omega))
     }
 
     /// `[θ̈1, θ̈2]` at Ω², with the hinges' dry friction in the model's contact mode when it has
-    /// any (PHYSICS §11).
+    /// any (docs/physics.md §11).
     #[inline(always)]
-    pub(crate) fn accelerations_with(&self, trig: &Trig, s: &State, omega2: f64) -> [f64; 2] {
+    pub(crate) fn accelerations_with<R: Rounding>(&self, trig: &Trig, s: &State, omega2: f64) -> [f64; 2] {
         if self.has_dry_friction {
-            return self.contact_solution(trig, s, omega2, self.contact).accelerations;
+            return self.contact_solution::<R>(trig, s, omega2, self.contact).accelerations;
         }
-        let Trig { s1, c1, s2, c2 } = *trig;
-        self.acceleration_formula([s1, c1, s2, c2], s.theta1_dot, s.theta2_dot, omega2)
+        let w = R::F64::wrap;
+        let [a1, a2] = self.acceleration_formula(trig.values::<R>(), w(s.theta1_dot), w(s.theta2_dot), w(omega2));
+        [a1.unwrap(), a2.unwrap()]
     }
 
-    /// PHYSICS §4 (with §10's hub offset) solved for `[θ̈1, θ̈2]`, from
+    /// docs/physics.md §4 (with §10's hub offset) solved for `[θ̈1, θ̈2]`, from
     /// `[sin θ1, cos θ1, sin θ2, cos θ2]`, the rates and Ω², in any number type: `f64` for the
     /// right-hand side, dual numbers for the exact Jacobian (`model/jacobian.rs`). One formula
     /// for both.
@@ -333,7 +295,7 @@ impl Model {
         theta2_dot: T,
         omega2: T,
     ) -> [T; 2] {
-        self.acceleration_formula_in(Plain, trig, theta1_dot, theta2_dot, omega2)
+        self.acceleration_formula_in(ByValue, trig, theta1_dot, theta2_dot, omega2)
     }
 
     /// [`Model::acceleration_formula`] with the constants made by `k` (the same arithmetic).
@@ -352,7 +314,7 @@ impl Model {
         [m12.neg_mul_add(r2, i2 * r1) * inv_det, m12.neg_mul_add(r1, i1 * r2) * inv_det]
     }
 
-    /// The two sides of PHYSICS §4 before they are solved: the mass matrix's off-diagonal
+    /// The two sides of docs/physics.md §4 before they are solved: the mass matrix's off-diagonal
     /// `B cos δ` and the generalized forces `[R1, R2]` (everything but `M θ̈`, viscous friction
     /// included), so that `M θ̈ = R`.
     #[inline(always)]
@@ -363,7 +325,7 @@ impl Model {
         theta2_dot: T,
         omega2: T,
     ) -> (T, [T; 2]) {
-        self.force_formula_in(Plain, trig, theta1_dot, theta2_dot, omega2)
+        self.force_formula_in(ByValue, trig, theta1_dot, theta2_dot, omega2)
     }
 
     /// [`Model::force_formula`] with the constants made by `k`.
@@ -378,14 +340,14 @@ impl Model {
     ) -> (T, [T; 2]) {
         let (b, g1, g2) = (k.of(self.b), k.of(self.g1), k.of(self.g2));
         let (i1_minus_a1, i2_minus_a2) = (k.of(self.i1_minus_a1), k.of(self.i2_minus_a2));
-        // Each product and the sum it joins rounded once (`mul_add`), in the scalar solver and
-        // on the lanes alike, so that their bits agree (`ode::fused`).
+        // Each product and the sum it joins added by `mul_add`, in the run's rounding, in the
+        // scalar solver and on the lanes alike, so that their bits agree (`crate::arith`).
         let cos_d = c1.mul_add(c2, s1 * s2);
         let sin_d = c1.neg_mul_add(s2, s1 * c2);
         // Ω² [(I1 − A1) s1 c1 + B c1 s2] as c1 [Ω²(I1 − A1) s1 + Ω²B s2] (and its twin), and
         // B sin δ θ̇² as (B sin δ)(θ̇²), without the negated constant: two multiplications fewer
         // in the accelerations (28 of them), and fewer still where Ω² is constant and the
-        // compiler takes its products out of the stage loop: 2.7 % of an ensemble's instructions.
+        // compiler takes its products out of the stage loop.
         let (k1, kb, k2) = (omega2 * i1_minus_a1, omega2 * b, omega2 * i2_minus_a2);
         let [mut spin1, mut spin2] = [k1.mul_add(s1, kb * s2), k2.mul_add(s2, kb * s1)];
         if self.has_offset {
@@ -445,7 +407,7 @@ impl Model {
         izz
     }
 
-    /// The motor torque that holds Ω constant, `τ = Ω dIzz/dt`, N·m (PHYSICS §6), at the
+    /// The motor torque that holds Ω constant, `τ = Ω dIzz/dt`, N·m (docs/physics.md §6), at the
     /// model's constant rate.
     pub fn motor_torque(&self, s: &State) -> f64 {
         self.params.pole_rate * self.izz_rate(s)
@@ -457,7 +419,7 @@ impl Model {
     }
 
     /// The torque a prescribed drive needs to impose `(Ω, Ω̇)`, `τ = Izz Ω̇ + Ω dIzz/dt`, N·m
-    /// (PHYSICS §10).
+    /// (docs/physics.md §10).
     pub fn prescribed_torque(&self, s: &State, omega: f64, omega_dot: f64) -> f64 {
         let trig = Trig::of(s.theta1, s.theta2);
         let Trig { s1, c1, s2, c2 } = trig;
@@ -503,7 +465,13 @@ impl Model {
 
     /// The power dissipated by friction, `θ̇ᵀ D θ̇`, W (≥ 0).
     pub fn dissipated_power(&self, s: &State) -> f64 {
-        let [q1, q2] = self.friction_forces(s.theta1_dot, s.theta2_dot);
+        self.dissipated_power_in::<arith::Fused>(s)
+    }
+
+    /// [`Model::dissipated_power`] in the rounding `R`.
+    #[inline(always)]
+    pub(crate) fn dissipated_power_in<R: Rounding>(&self, s: &State) -> f64 {
+        let [q1, q2] = self.friction_forces_in::<R>(s.theta1_dot, s.theta2_dot);
         let viscous = -(q1 * s.theta1_dot + q2 * s.theta2_dot);
         if self.has_dry_friction { viscous + self.dry_friction_power(s, self.contact) } else { viscous }
     }
@@ -515,8 +483,14 @@ impl Model {
 impl OdeSystem<4> for Model {
     #[inline(always)]
     fn rhs(&self, t: f64, y: &[f64; 4]) -> [f64; 4] {
+        self.rhs_in::<arith::Fused>(t, y)
+    }
+
+    #[inline(always)]
+    fn rhs_in<R: Rounding>(&self, t: f64, y: &[f64; 4]) -> [f64; 4] {
         let s = State::from_array(y);
-        let [a1, a2] = self.accelerations_with(&Trig::here(s.theta1, s.theta2), &s, self.prescribed_omega2(t));
+        let trig = Trig::here::<R>(s.theta1, s.theta2);
+        let [a1, a2] = self.accelerations_with::<R>(&trig, &s, self.prescribed_omega2(t));
         [y[2], y[3], a1, a2]
     }
 }
@@ -529,22 +503,27 @@ pub struct WithWork(pub Model);
 impl OdeSystem<6> for WithWork {
     #[inline(always)]
     fn rhs(&self, t: f64, y: &[f64; 6]) -> [f64; 6] {
+        self.rhs_in::<arith::Fused>(t, y)
+    }
+
+    #[inline(always)]
+    fn rhs_in<R: Rounding>(&self, t: f64, y: &[f64; 6]) -> [f64; 6] {
         let x = ExtendedState::from_array(y);
         let s = &x.state;
         let m = &self.0;
-        let trig = Trig::here(s.theta1, s.theta2);
+        let trig = Trig::here::<R>(s.theta1, s.theta2);
         let (a, motor_power) = match &m.params.drive {
             PoleDrive::Profile(p) => {
                 let (omega, omega_dot) = p.rate(t);
                 let Trig { s1, c1, s2, c2 } = trig;
                 let izz = m.izz_formula([s1, c1, s2, c2]);
                 let torque = izz * omega_dot + omega * m.izz_rate_with(&trig, s);
-                (m.accelerations_with(&trig, s, omega * omega), torque * omega)
+                (m.accelerations_with::<R>(&trig, s, omega * omega), torque * omega)
             }
             PoleDrive::Constant | PoleDrive::Free { .. } => {
-                (m.accelerations_with(&trig, s, m.omega2), m.omega2 * m.izz_rate_with(&trig, s))
+                (m.accelerations_with::<R>(&trig, s, m.omega2), m.omega2 * m.izz_rate_with(&trig, s))
             }
         };
-        [s.theta1_dot, s.theta2_dot, a[0], a[1], motor_power, m.dissipated_power(s)]
+        [s.theta1_dot, s.theta2_dot, a[0], a[1], motor_power, m.dissipated_power_in::<R>(s)]
     }
 }

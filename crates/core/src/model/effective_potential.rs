@@ -1,5 +1,5 @@
 //! The effective potential `U = V − T0` of the rotating frame, its gradient and Hessian
-//! (PHYSICS §6, §7). Relative equilibria solve `∂U/∂q = 0`.
+//! (docs/physics.md §6, §7). Relative equilibria solve `∂U/∂q = 0`.
 
 use super::Model;
 use super::dynamics::Trig;

@@ -1,4 +1,4 @@
-//! Energies in the inertial and the rotating frame (PHYSICS §3, §6).
+//! Energies in the inertial and the rotating frame (docs/physics.md §3, §6).
 
 use super::dynamics::Trig;
 use super::{Model, PoleDrive, State};
@@ -28,7 +28,7 @@ pub struct Energies {
 impl Model {
     /// The links' moment of inertia about the pole axis,
     /// `Izz = I1 s1² + 2 B s1 s2 + I2 s2² + A1 c1² + A2 c2²` plus, with a hub offset r,
-    /// `2 r (G1 s1 + G2 s2)/g + (m1 + m2) r²` (PHYSICS §10), kg·m².
+    /// `2 r (G1 s1 + G2 s2)/g + (m1 + m2) r²` (docs/physics.md §10), kg·m².
     pub fn izz(&self, theta1: f64, theta2: f64) -> f64 {
         let Trig { s1, c1, s2, c2 } = Trig::of(theta1, theta2);
         self.izz_formula([s1, c1, s2, c2])
@@ -80,7 +80,7 @@ impl Model {
     }
 
     /// Angular momentum about the pole axis with the pole turning at `omega`:
-    /// `L_z = (Ip + Izz) Ω`, kg·m²/s, `Ip` counting only for a free pole (PHYSICS §10).
+    /// `L_z = (Ip + Izz) Ω`, kg·m²/s, `Ip` counting only for a free pole (docs/physics.md §10).
     pub fn angular_momentum(&self, s: &State, omega: f64) -> f64 {
         (self.pole_inertia() + self.izz(s.theta1, s.theta2)) * omega
     }

@@ -5,24 +5,41 @@
 
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
-use super::dynamics::{Arithmetic, Scalar, Trig};
+use std::marker::PhantomData;
+
+use super::dynamics::Trig;
 use super::{Model, PoleDrive, State, WithPole};
-use crate::ode::{Jacobian, fused};
+use crate::arith::{self, Arithmetic, InRounding, Rounding, Scalar};
+use crate::ode::Jacobian;
 
 /// `v + Σ d[k] ε_k` with `ε_j ε_k = 0`: a value and its derivatives along `K` state directions
-/// (θ1, θ2, θ̇1, θ̇2, and Ω for a free pole).
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct Dual<const K: usize> {
+/// (θ1, θ2, θ̇1, θ̇2, and Ω for a free pole); the value's multiply–adds in the rounding `R`, so
+/// that it stays the right-hand side's bits.
+#[derive(Debug)]
+struct Dual<R, const K: usize> {
     v: f64,
     d: [f64; K],
+    rounding: PhantomData<R>,
 }
 
-impl<const K: usize> Dual<K> {
+impl<R, const K: usize> Clone for Dual<R, K> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+impl<R, const K: usize> Copy for Dual<R, K> {}
+
+impl<R, const K: usize> Dual<R, K> {
+    #[inline(always)]
+    fn new(v: f64, d: [f64; K]) -> Self {
+        Self { v, d, rounding: PhantomData }
+    }
+
     /// A value whose derivative along direction `k` is `slope` (and 0 along the others).
     fn along(v: f64, k: usize, slope: f64) -> Self {
         let mut d = [0.0; K];
         d[k] = slope;
-        Self { v, d }
+        Self::new(v, d)
     }
 
     /// The state variable of direction `k`.
@@ -31,40 +48,40 @@ impl<const K: usize> Dual<K> {
     }
 }
 
-impl<const K: usize> Scalar for Dual<K> {
+impl<R: Rounding, const K: usize> Scalar for Dual<R, K> {
     #[inline(always)]
     fn constant(x: f64) -> Self {
-        Self { v: x, d: [0.0; K] }
+        Self::new(x, [0.0; K])
     }
 }
 
-impl<const K: usize> Add for Dual<K> {
+impl<R: Rounding, const K: usize> Add for Dual<R, K> {
     type Output = Self;
     #[inline(always)]
     fn add(self, o: Self) -> Self {
-        Self { v: self.v + o.v, d: std::array::from_fn(|k| self.d[k] + o.d[k]) }
+        Self::new(self.v + o.v, std::array::from_fn(|k| self.d[k] + o.d[k]))
     }
 }
 
-impl<const K: usize> Sub for Dual<K> {
+impl<R: Rounding, const K: usize> Sub for Dual<R, K> {
     type Output = Self;
     #[inline(always)]
     fn sub(self, o: Self) -> Self {
-        Self { v: self.v - o.v, d: std::array::from_fn(|k| self.d[k] - o.d[k]) }
+        Self::new(self.v - o.v, std::array::from_fn(|k| self.d[k] - o.d[k]))
     }
 }
 
-impl<const K: usize> Mul for Dual<K> {
+impl<R: Rounding, const K: usize> Mul for Dual<R, K> {
     type Output = Self;
     /// The product rule: `(u v)' = u' v + u v'`.
     #[allow(clippy::suspicious_arithmetic_impl)]
     #[inline(always)]
     fn mul(self, o: Self) -> Self {
-        Self { v: self.v * o.v, d: std::array::from_fn(|k| self.d[k] * o.v + self.v * o.d[k]) }
+        Self::new(self.v * o.v, std::array::from_fn(|k| self.d[k] * o.v + self.v * o.d[k]))
     }
 }
 
-impl<const K: usize> Div for Dual<K> {
+impl<R: Rounding, const K: usize> Div for Dual<R, K> {
     type Output = Self;
     /// The quotient rule: `(u / v)' = (u' − (u / v) v') / v`.
     #[allow(clippy::suspicious_arithmetic_impl)]
@@ -72,24 +89,24 @@ impl<const K: usize> Div for Dual<K> {
     fn div(self, o: Self) -> Self {
         let inv = 1.0 / o.v;
         let q = self.v * inv;
-        Self { v: q, d: std::array::from_fn(|k| (self.d[k] - q * o.d[k]) * inv) }
+        Self::new(q, std::array::from_fn(|k| (self.d[k] - q * o.d[k]) * inv))
     }
 }
 
-impl<const K: usize> Neg for Dual<K> {
+impl<R: Rounding, const K: usize> Neg for Dual<R, K> {
     type Output = Self;
     #[inline(always)]
     fn neg(self) -> Self {
-        Self { v: -self.v, d: self.d.map(|x| -x) }
+        Self::new(-self.v, self.d.map(|x| -x))
     }
 }
 
-impl<const K: usize> Arithmetic for Dual<K> {
-    /// The value rounded once, as `f64`'s (so that it stays the right-hand side's bits); the
+impl<R: Rounding, const K: usize> Arithmetic for Dual<R, K> {
+    /// The value in the rounding `R`, as the right-hand side's (so that it stays its bits); the
     /// derivatives by the product rule, `(u a + b)' = u' a + u a' + b'`.
     #[inline(always)]
     fn mul_add(self, a: Self, b: Self) -> Self {
-        Self { v: self.v.mul_add(a.v, b.v), d: std::array::from_fn(|k| self.d[k] * a.v + self.v * a.d[k] + b.d[k]) }
+        Self::new(R::mul_add(self.v, a.v, b.v), std::array::from_fn(|k| self.d[k] * a.v + self.v * a.d[k] + b.d[k]))
     }
 }
 
@@ -97,8 +114,8 @@ impl<const K: usize> Arithmetic for Dual<K> {
 /// θ1 (direction 0) and θ2 (direction 1). The values are the right-hand side's own ([`Trig`],
 /// the inline kernel), so the Jacobian's accelerations are its bits.
 #[inline(always)]
-fn dual_trig<const K: usize>(s: &State) -> [Dual<K>; 4] {
-    let Trig { s1, c1, s2, c2 } = Trig::here(s.theta1, s.theta2);
+fn dual_trig<R: Rounding, const K: usize>(s: &State) -> [Dual<R, K>; 4] {
+    let Trig { s1, c1, s2, c2 } = Trig::here::<R>(s.theta1, s.theta2);
     [Dual::along(s1, 0, c1), Dual::along(c1, 0, -s1), Dual::along(s2, 1, c2), Dual::along(c2, 1, -s2)]
 }
 
@@ -106,12 +123,12 @@ impl Model {
     /// `[θ̈1, θ̈2]` and their exact partial derivatives `∂θ̈ᵢ/∂(θ1, θ2, θ̇1, θ̇2)`, at the model's
     /// constant rate.
     pub fn acceleration_jacobian(&self, s: &State) -> ([f64; 2], [[f64; 4]; 2]) {
-        fused::run(AccelerationJacobian(self, s))
+        arith::run(AccelerationJacobian(self, s))
     }
 
     #[inline(always)]
-    fn acceleration_jacobian_at(&self, s: &State, omega2: f64) -> ([f64; 2], [[f64; 4]; 2]) {
-        let trig = dual_trig::<4>(s);
+    fn acceleration_jacobian_at<R: Rounding>(&self, s: &State, omega2: f64) -> ([f64; 2], [[f64; 4]; 2]) {
+        let trig = dual_trig::<R, 4>(s);
         let [a1, a2] = self.acceleration_formula(
             trig,
             Dual::var(s.theta1_dot, 2),
@@ -126,48 +143,52 @@ impl Jacobian<4> for Model {
     /// `∂f/∂y` for `y = [θ1, θ2, θ̇1, θ̇2]`, exact (forward-mode dual numbers), with Ω(t) of a
     /// prescribed drive.
     fn jacobian(&self, t: f64, y: &[f64; 4]) -> [[f64; 4]; 4] {
-        fused::run(Here(self, t, y))
+        arith::run(Here(self, t, y))
+    }
+
+    #[inline(always)]
+    fn jacobian_in<R: Rounding>(&self, t: f64, y: &[f64; 4]) -> [[f64; 4]; 4] {
+        self.jacobian_here::<R>(t, y)
     }
 }
 
-/// A Jacobian computed with FMA where the CPU has it (`ode::fused`): its values' fused
-/// multiply–adds are instructions, not calls.
+/// A Jacobian as a computation of [`arith::run`].
 struct Here<'a, S, const N: usize>(&'a S, f64, &'a [f64; N]);
 
-impl pulp::WithSimd for Here<'_, Model, 4> {
+impl InRounding for Here<'_, Model, 4> {
     type Output = [[f64; 4]; 4];
     #[inline(always)]
-    fn with_simd<Sd: pulp::Simd>(self, _simd: Sd) -> Self::Output {
-        self.0.jacobian_here(self.1, self.2)
+    fn run<R: Rounding>(self) -> Self::Output {
+        self.0.jacobian_here::<R>(self.1, self.2)
     }
 }
 
-impl pulp::WithSimd for Here<'_, WithPole, 6> {
+impl InRounding for Here<'_, WithPole, 6> {
     type Output = [[f64; 6]; 6];
     #[inline(always)]
-    fn with_simd<Sd: pulp::Simd>(self, _simd: Sd) -> Self::Output {
-        self.0.jacobian_here(self.1, self.2)
+    fn run<R: Rounding>(self) -> Self::Output {
+        self.0.jacobian_here::<R>(self.1, self.2)
     }
 }
 
-/// [`Model::acceleration_jacobian`] as a pulp operation.
+/// [`Model::acceleration_jacobian`] as a computation of [`arith::run`].
 struct AccelerationJacobian<'a>(&'a Model, &'a State);
 
-impl pulp::WithSimd for AccelerationJacobian<'_> {
+impl InRounding for AccelerationJacobian<'_> {
     type Output = ([f64; 2], [[f64; 4]; 2]);
     #[inline(always)]
-    fn with_simd<Sd: pulp::Simd>(self, _simd: Sd) -> Self::Output {
-        self.0.acceleration_jacobian_at(self.1, self.0.omega2)
+    fn run<R: Rounding>(self) -> Self::Output {
+        self.0.acceleration_jacobian_at::<R>(self.1, self.0.omega2)
     }
 }
 
 impl Model {
-    /// [`Jacobian::jacobian`] in the caller's instruction set.
+    /// [`Jacobian::jacobian`] in the rounding `R`, in the caller's instruction set.
     #[inline(always)]
-    fn jacobian_here(&self, t: f64, y: &[f64; 4]) -> [[f64; 4]; 4] {
+    fn jacobian_here<R: Rounding>(&self, t: f64, y: &[f64; 4]) -> [[f64; 4]; 4] {
         let (omega, _) = self.prescribed_rate(t);
         let omega2 = if self.has_constant_rate() { self.omega2 } else { omega * omega };
-        let (_, [row1, row2]) = self.acceleration_jacobian_at(&State::from_array(y), omega2);
+        let (_, [row1, row2]) = self.acceleration_jacobian_at::<R>(&State::from_array(y), omega2);
         [[0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 1.0], row1, row2]
     }
 }
@@ -176,17 +197,22 @@ impl Jacobian<6> for WithPole {
     /// `∂f/∂y` for `y = [θ1, θ2, θ̇1, θ̇2, φ, Ω]`, exact; nothing depends on φ, and with a
     /// prescribed drive nothing depends on Ω either (Ω(t) is imposed).
     fn jacobian(&self, t: f64, y: &[f64; 6]) -> [[f64; 6]; 6] {
-        fused::run(Here(self, t, y))
+        arith::run(Here(self, t, y))
+    }
+
+    #[inline(always)]
+    fn jacobian_in<R: Rounding>(&self, t: f64, y: &[f64; 6]) -> [[f64; 6]; 6] {
+        self.jacobian_here::<R>(t, y)
     }
 }
 
 impl WithPole {
-    /// [`Jacobian::jacobian`] in the caller's instruction set.
+    /// [`Jacobian::jacobian`] in the rounding `R`, in the caller's instruction set.
     #[inline(always)]
-    fn jacobian_here(&self, t: f64, y: &[f64; 6]) -> [[f64; 6]; 6] {
+    fn jacobian_here<R: Rounding>(&self, t: f64, y: &[f64; 6]) -> [[f64; 6]; 6] {
         let m = &self.0;
         let s = State::from_array(&[y[0], y[1], y[2], y[3]]);
-        let trig = dual_trig::<5>(&s);
+        let trig = dual_trig::<R, 5>(&s);
         let (w1, w2) = (Dual::var(s.theta1_dot, 2), Dual::var(s.theta2_dot, 3));
         let (accelerations, pole) = match &m.params().drive {
             PoleDrive::Free { inertia, torque } => {
@@ -202,7 +228,7 @@ impl WithPole {
             }
         };
         // Columns: θ1, θ2, θ̇1, θ̇2 (directions 0–3), φ (none), Ω (direction 4).
-        let row = |x: Dual<5>| [x.d[0], x.d[1], x.d[2], x.d[3], 0.0, x.d[4]];
+        let row = |x: Dual<R, 5>| [x.d[0], x.d[1], x.d[2], x.d[3], 0.0, x.d[4]];
         let phi_row = if m.has_free_pole() { [0.0, 0.0, 0.0, 0.0, 0.0, 1.0] } else { [0.0; 6] };
         [
             [0.0, 0.0, 1.0, 0.0, 0.0, 0.0],

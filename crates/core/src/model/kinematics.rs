@@ -1,10 +1,10 @@
-//! Where the pendulum is in the world (PHYSICS §1): the geometry the plots, the animation and the
+//! Where the pendulum is in the world (docs/physics.md §1): the geometry the plots, the animation and the
 //! viewer all draw from.
 //!
 //! Frames: `world` is inertial with z up and the pole on the z axis, the top hinge at the origin.
 //! `pole` turns with the pole by φ (φ = Ω t for a constant rate) about z; the swing plane is its
 //! y–z plane, so a point at distance ρ along link 1 at angle θ sits at
-//! `pole = (0, r + ρ sin θ, −ρ cos θ)`, r being the hub offset (PHYSICS §10), and
+//! `pole = (0, r + ρ sin θ, −ρ cos θ)`, r being the hub offset (docs/physics.md §10), and
 //! `world = Rz(φ) · pole`.
 
 use super::dynamics::Trig;

@@ -2,7 +2,7 @@
 //! [`Model::acceleration_formula`] as the scalar right-hand side, evaluated on [`Lanes`].
 
 use super::Model;
-use super::dynamics::{Arithmetic, Constants};
+use crate::arith::{Arithmetic, Constants};
 use crate::ode::ensemble::{LaneSystem, Lanes, Splat};
 use crate::trig::sin_cos2_simd;
 
@@ -24,8 +24,8 @@ impl LaneSystem<4> for Model {
     }
 }
 
-/// The formulas' fused multiply–adds on lanes: [`Lanes::mul_add`], each lane rounded once as
-/// `f64::mul_add`.
+/// The formulas' multiply–adds on lanes: [`Lanes::mul_add`], each lane rounded as the scalar
+/// solver's (`crate::arith`).
 impl<S: pulp::Simd, const R: usize> Arithmetic for Lanes<S, R> {
     #[inline(always)]
     fn mul_add(self, a: Self, b: Self) -> Self {
@@ -43,5 +43,18 @@ impl<S: pulp::Simd, const R: usize> Constants<Lanes<S, R>> for Splat<S> {
     #[inline(always)]
     fn of(self, x: f64) -> Lanes<S, R> {
         Lanes::splat(self.0, x)
+    }
+}
+
+impl Model {
+    /// [`crate::ode::ensemble::solve_ensemble`] of this model: each trajectory's end state,
+    /// bit for bit the scalar solver's, computed on the CPU's SIMD lanes. Compiled here once
+    /// (a generic call is compiled again in every crate that makes it).
+    pub fn solve_on_lanes(
+        &self,
+        trajectories: &[crate::ode::ensemble::Trajectory<4>],
+        options: crate::ode::SolverOptions,
+    ) -> Vec<Result<[f64; 4], crate::ode::SolveError>> {
+        crate::ode::ensemble::solve_ensemble(self, trajectories, options)
     }
 }

@@ -2,7 +2,7 @@
 
 use super::error::{ParamError, finite};
 
-/// A rigid link hinged at its proximal end (PHYSICS §1).
+/// A rigid link hinged at its proximal end (docs/physics.md §1).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Link {
     /// Mass `m`, kg (> 0).

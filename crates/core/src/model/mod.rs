@@ -1,7 +1,7 @@
 //! The rotating double pendulum: parameters, state, dynamics, energies and kinematics.
 //!
-//! Formulas follow `shared/PHYSICS.md` (the verified formulation); section numbers there are
-//! cited as "PHYSICS §n". SI units and radians throughout.
+//! Formulas follow the project's physics documentation, `docs/physics.md`, cited by section as
+//! "docs/physics.md §4". SI units and radians throughout.
 
 mod damping;
 mod drive;
@@ -22,7 +22,6 @@ mod with_pole;
 pub use damping::Damping;
 pub use drive::{PoleDrive, RampShape, RateCurve, RateFunction, RateProfile, TorqueLaw};
 pub use dry_friction::{Contact, ContactSolution, DryFriction, Hinge};
-pub(crate) use dynamics::{Arithmetic, Constants};
 pub use dynamics::{Model, WithWork};
 pub use energy::Energies;
 pub use error::ParamError;

@@ -7,7 +7,7 @@ use super::{Damping, DryFriction, Link, PoleDrive};
 /// Standard gravity used by the presets, m/s².
 pub const STANDARD_GRAVITY: f64 = 9.81;
 
-/// Everything that defines the system (PHYSICS §1, §5). Validate it into a [`Model`] to simulate.
+/// Everything that defines the system (docs/physics.md §1, §5). Validate it into a [`Model`] to simulate.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ModelParams {
     /// The link hanging from the pole.
@@ -20,14 +20,14 @@ pub struct ModelParams {
     /// [`PoleDrive::Free`] pole it is the rate at t = 0; a [`PoleDrive::Profile`] ignores it (its
     /// rate is the profile's).
     pub pole_rate: f64,
-    /// How the pole turns (PHYSICS §10); the report's constant rate by default.
+    /// How the pole turns (docs/physics.md §10); the report's constant rate by default.
     pub drive: PoleDrive,
     /// Distance of hinge 1 from the pole axis, m, in the swing plane on the side of positive θ
-    /// (PHYSICS §10; the report's rig has 0).
+    /// (docs/physics.md §10; the report's rig has 0).
     pub hub_offset: f64,
     /// Joint friction.
     pub damping: Damping,
-    /// Coulomb friction in the hinges (PHYSICS §11; none by default).
+    /// Coulomb friction in the hinges (docs/physics.md §11; none by default).
     pub dry_friction: DryFriction,
 }
 
@@ -71,7 +71,7 @@ impl ModelParams {
         self.dry_friction.validate()?;
         let Link { m: m1, a: a1, j: j1, .. } = self.link1;
         let Link { j: j2, .. } = self.link2;
-        // PHYSICS §4: det M ≥ (m1 a1² + J1)(m2 a2² + J2) + m2 l1² J2, zero only if both vanish.
+        // docs/physics.md §4: det M ≥ (m1 a1² + J1)(m2 a2² + J2) + m2 l1² J2, zero only if both vanish.
         if m1 * a1 * a1 + j1 == 0.0 && j2 == 0.0 {
             return Err(ParamError::new(
                 "link1.a",

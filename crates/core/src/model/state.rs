@@ -1,6 +1,6 @@
 //! The state of the pendulum, and the one place where it maps to a raw vector.
 
-/// Generalized coordinates and rates (PHYSICS §1): absolute link angles from straight down,
+/// Generalized coordinates and rates (docs/physics.md §1): absolute link angles from straight down,
 /// positive towards +y of the pole frame.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct State {
@@ -32,7 +32,7 @@ impl State {
 }
 
 /// The state plus the running work integrals, integrated together so that the energy balance
-/// `E(t) − E(0) = W_motor − W_diss` can be checked (PHYSICS §6).
+/// `E(t) − E(0) = W_motor − W_diss` can be checked (docs/physics.md §6).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct ExtendedState {
     /// The mechanical state.

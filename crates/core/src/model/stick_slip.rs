@@ -1,4 +1,4 @@
-//! Event-driven stick–slip (PHYSICS §11): the integration of a model with dry friction, one
+//! Event-driven stick–slip (docs/physics.md §11): the integration of a model with dry friction, one
 //! smooth contact mode at a time, switching at the events where a slipping hinge's relative rate
 //! reaches zero or a stuck hinge's holding torque reaches ±μ. Events are located on the dense
 //! output; no smoothing anywhere. A stuck hinge's relative rate is set to exactly 0 at the switch
@@ -6,6 +6,7 @@
 
 use super::dynamics::Trig;
 use super::{Contact, Hinge, Model, State, WithPole, WithPoleAndWork, WithWork};
+use crate::arith::in_rounding;
 use crate::ode::{OdeSystem, SolveError, Solver, SolverOptions, SolverStats};
 
 /// Points per step at which the switching functions are sampled on the dense output.
@@ -339,7 +340,8 @@ pub fn describe(contact: &Contact) -> String {
 fn holding<S: RigSystem<N>, const N: usize>(system: &S, t: f64, y: &[f64; N], contact: Contact) -> [f64; 2] {
     let s = state(y);
     let omega = system.pole_rate_at(t, y);
-    system.model().contact_solution(&Trig::of(s.theta1, s.theta2), &s, omega * omega, contact).holding
+    let trig = Trig::of(s.theta1, s.theta2);
+    in_rounding!(R => system.model().contact_solution::<R>(&trig, &s, omega * omega, contact).holding)
 }
 
 /// The contact mode consistent with `(t, y)`. A hinge that is not a candidate keeps slipping
@@ -375,7 +377,7 @@ fn choose_contact<S: RigSystem<N>, const N: usize>(
     // Most hinges stuck first: sticking is what a consistent mode prefers (static friction).
     modes.sort_by_key(|c| std::cmp::Reverse(u8::from(c.is_stuck(0)) + u8::from(c.is_stuck(1))));
     let consistent = |c: &Contact| {
-        let sol = system.model().contact_solution(&trig, &s, omega * omega, *c);
+        let sol = in_rounding!(R => system.model().contact_solution::<R>(&trig, &s, omega * omega, *c));
         let relative = [sol.accelerations[0], sol.accelerations[1] - sol.accelerations[0]];
         (0..2).all(|k| match c.hinges[k] {
             Hinge::Stuck => sol.holding[k].abs() <= mu[k] * (1.0 + STICK_SLACK),
@@ -388,7 +390,7 @@ fn choose_contact<S: RigSystem<N>, const N: usize>(
         // No mode is consistent (a degenerate instant): slip where the all-stuck holding torque
         // points against, the physical direction of breaking loose.
         let stuck = Contact { hinges: [Hinge::Stuck, Hinge::Stuck] };
-        let tau = system.model().contact_solution(&trig, &s, omega * omega, stuck).holding;
+        let tau = in_rounding!(R => system.model().contact_solution::<R>(&trig, &s, omega * omega, stuck)).holding;
         let pick = |k: usize| match forced[k] {
             Some(sigma) => Hinge::Slipping(sigma),
             None if candidates[k] => Hinge::Slipping(if tau[k] > 0.0 { -1 } else { 1 }),

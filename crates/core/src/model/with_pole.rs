@@ -1,8 +1,9 @@
-//! The model with the pole's angle φ and rate Ω as state variables (PHYSICS §10): the system a
+//! The model with the pole's angle φ and rate Ω as state variables (docs/physics.md §10): the system a
 //! free pole needs, and one that serves every drive (for a prescribed one, φ and Ω follow Ω(t)).
 
 use super::dynamics::Trig;
 use super::{Model, PoleDrive, State};
+use crate::arith::{Fused, Rounding};
 use crate::ode::OdeSystem;
 
 /// `[θ1, θ2, θ̇1, θ̇2, φ, Ω]`: for a free pole φ̈ = (τ − Ω dIzz/dt)/(Ip + Izz); for a prescribed
@@ -30,8 +31,8 @@ impl WithPole {
 
 /// `(θ̈, φ', Ω', τ)` at `(t, s, Ω)`: the derivatives every drive shares, and the torque on the pole.
 #[inline(always)]
-fn pole_derivatives(m: &Model, t: f64, s: &State, omega_state: f64) -> ([f64; 2], f64, f64, f64) {
-    let trig = Trig::here(s.theta1, s.theta2);
+fn pole_derivatives<R: Rounding>(m: &Model, t: f64, s: &State, omega_state: f64) -> ([f64; 2], f64, f64, f64) {
+    let trig = Trig::here::<R>(s.theta1, s.theta2);
     let Trig { s1, c1, s2, c2 } = trig;
     let sc = [s1, c1, s2, c2];
     match &m.params().drive {
@@ -40,12 +41,12 @@ fn pole_derivatives(m: &Model, t: f64, s: &State, omega_state: f64) -> ([f64; 2]
             let tau = torque.torque(omega);
             let izz_rate = m.izz_rate_formula(sc, s.theta1_dot, s.theta2_dot);
             let omega_dot = (tau - omega * izz_rate) / (inertia + m.izz_formula(sc));
-            (m.accelerations_with(&trig, s, omega * omega), omega, omega_dot, tau)
+            (m.accelerations_with::<R>(&trig, s, omega * omega), omega, omega_dot, tau)
         }
         PoleDrive::Constant | PoleDrive::Profile(_) => {
             let (omega, omega_dot) = m.prescribed_rate(t);
             let tau = m.izz_formula(sc) * omega_dot + omega * m.izz_rate_with(&trig, s);
-            (m.accelerations_with(&trig, s, omega * omega), omega, omega_dot, tau)
+            (m.accelerations_with::<R>(&trig, s, omega * omega), omega, omega_dot, tau)
         }
     }
 }
@@ -53,8 +54,13 @@ fn pole_derivatives(m: &Model, t: f64, s: &State, omega_state: f64) -> ([f64; 2]
 impl OdeSystem<6> for WithPole {
     #[inline(always)]
     fn rhs(&self, t: f64, y: &[f64; 6]) -> [f64; 6] {
+        self.rhs_in::<Fused>(t, y)
+    }
+
+    #[inline(always)]
+    fn rhs_in<R: Rounding>(&self, t: f64, y: &[f64; 6]) -> [f64; 6] {
         let s = Self::state(y);
-        let (a, phi_dot, omega_dot, _) = pole_derivatives(&self.0, t, &s, y[5]);
+        let (a, phi_dot, omega_dot, _) = pole_derivatives::<R>(&self.0, t, &s, y[5]);
         [y[2], y[3], a[0], a[1], phi_dot, omega_dot]
     }
 }
@@ -62,8 +68,13 @@ impl OdeSystem<6> for WithPole {
 impl OdeSystem<8> for WithPoleAndWork {
     #[inline(always)]
     fn rhs(&self, t: f64, y: &[f64; 8]) -> [f64; 8] {
+        self.rhs_in::<Fused>(t, y)
+    }
+
+    #[inline(always)]
+    fn rhs_in<R: Rounding>(&self, t: f64, y: &[f64; 8]) -> [f64; 8] {
         let s = State::from_array(&[y[0], y[1], y[2], y[3]]);
-        let (a, phi_dot, omega_dot, tau) = pole_derivatives(&self.0, t, &s, y[5]);
-        [y[2], y[3], a[0], a[1], phi_dot, omega_dot, tau * phi_dot, self.0.dissipated_power(&s)]
+        let (a, phi_dot, omega_dot, tau) = pole_derivatives::<R>(&self.0, t, &s, y[5]);
+        [y[2], y[3], a[0], a[1], phi_dot, omega_dot, tau * phi_dot, self.0.dissipated_power_in::<R>(&s)]
     }
 }

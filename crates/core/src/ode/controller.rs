@@ -38,7 +38,7 @@ pub enum Powers {
     /// report's presets among them) stay the bits they were.
     Libm,
     /// `exp2(−a log2 err + b log2 err_prev)` from the series of `ode/powers.rs` (Vern7, Vern9):
-    /// about a third of the time of libm's `pow`, and ratios within 2e-15 of libm's, from plain
+    /// faster than libm's `pow`, and ratios within 2e-15 of libm's, from plain
     /// additions, multiplications and bit operations, so that the ensemble's lanes repeat them
     /// exactly, all lanes in one register (`ode/ensemble/controller.rs`).
     Series,
@@ -48,9 +48,16 @@ impl StepController {
     /// `dopri5.f`: α = 1/5, β = 0.04, safety 0.9, ratio in [0.2, 10].
     pub const DOPRI5: Self =
         Self { alpha: 0.2, beta: 0.04, safety: 0.9, fac_min: 0.2, fac_max: 10.0, powers: Powers::Libm };
-    /// `dop853.f`: α = 1/8, β = 0, safety 0.9, ratio in [0.333, 6].
+    /// DOP853 with Gustafsson's PI gains, β = 0.4 α = 0.05 (see [`StepController::VERN9`]), and
+    /// otherwise `dop853.f`'s constants: α = 1/8, safety 0.9, ratio in [0.333, 6]. Hairer's code
+    /// has β = 0 (an I controller, [`StepController::DOP853_HAIRER`]); on the chaotic presets the
+    /// PI gains remove most of its rejected steps and take less time at equal error
+    /// (`cargo bench --bench integrators`, lines `controller_*`; docs/performance.md).
     pub const DOP853: Self =
-        Self { alpha: 0.125, beta: 0.0, safety: 0.9, fac_min: 0.333, fac_max: 6.0, powers: Powers::Libm };
+        Self { alpha: 0.125, beta: 0.05, safety: 0.9, fac_min: 0.333, fac_max: 6.0, powers: Powers::Libm };
+    /// `dop853.f` as Hairer wrote it: α = 1/8, β = 0 (I control), safety 0.9, ratio in
+    /// [0.333, 6].
+    pub const DOP853_HAIRER: Self = Self { beta: 0.0, ..Self::DOP853 };
     /// Vern7 (estimator of order 6): α = 1/7 and Gustafsson's PI gains β = 0.4 α (see below),
     /// safety 0.9, ratio in [0.2, 10] (SciML's bounds).
     pub const VERN7: Self =
@@ -61,10 +68,9 @@ impl StepController {
     /// Gustafsson's PI controller (`k_I = 0.3 α`, `k_P = 0.4 α`; Gustafsson 1991, ACM TOMS 17;
     /// Söderlind 2002, Numer. Algorithms 31) is β = 0.4 α. β must stay below α/1.75, or a run of
     /// tiny errors shrinks the step. On the chaotic presets 3 and 7 (at 1e-8 and 1e-10) it removes
-    /// nearly all rejections of the I controller (β = 0: 7–19 % of the steps rejected) and takes
-    /// 0.6–1.1× its time at equal error (`cargo bench --bench integrators`, lines
-    /// `controller_*`). DOP853 keeps Hairer's β = 0,
-    /// which its existing outputs depend on.
+    /// nearly all rejections of the I controller (β = 0) and takes less time at equal error
+    /// (`cargo bench --bench integrators`, lines `controller_*`; docs/performance.md). DOP853 uses
+    /// the same gains.
     pub const VERN9: Self =
         Self { alpha: 1.0 / 9.0, beta: 0.4 / 9.0, safety: 0.9, fac_min: 0.2, fac_max: 10.0, powers: Powers::Series };
 

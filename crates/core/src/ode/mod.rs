@@ -8,10 +8,10 @@
 
 pub mod controller;
 pub mod dense;
+mod dispatch;
 pub mod ensemble;
 mod error;
 pub mod events;
-pub mod fused;
 pub mod methods;
 mod options;
 pub(crate) mod powers;
@@ -21,9 +21,9 @@ mod system;
 pub mod tableau;
 
 pub use dense::{DenseForm, DenseSegment};
+pub use dispatch::DispatchedRhs;
 pub use error::SolveError;
 pub(crate) use error::got;
-pub use fused::FusedRhs;
 pub use options::{AUTO_VERN7_MAX_RTOL, AUTO_VERN9_MAX_RTOL, MIN_RTOL, Method, SolverOptions, SolverStats};
 pub use solver::Solver;
 pub use system::{Jacobian, OdeSystem};

@@ -23,8 +23,8 @@ pub enum Method {
     /// Verner's "most efficient" 9(8) pair with its ninth-order interpolant (SciML's `Vern9`).
     Vern9,
     /// The fastest adaptive method for the tolerance, by [`Method::resolve`]'s rule (Vern9 up to
-    /// rtol 1e-6, Vern7 up to 1e-4, DOP853 above; measured by `cargo bench --bench integrators`,
-    /// see the README).
+    /// rtol 1e-6, Vern7 up to 1e-4, DOP853 above; from `cargo bench --bench integrators`, see
+    /// docs/performance.md).
     Auto,
 }
 
@@ -52,9 +52,9 @@ impl Method {
     ///
     /// The rule is `cargo bench --bench integrators`'s measurement (lines `# grid`, the fastest
     /// method run at the requested tolerance whose final error is at most DOP853's there), on the
-    /// chaotic preset 3 over 20 s: from 1e-6 to 1e-13 Vern9, at 0.6–0.8× DOP853's time; from
-    /// 3.2e-6 to 1e-4 Vern7, Vern9 and DOP853 lie within 10 % of each other, Vern7 mostly first
-    /// and with a tenth of DOP853's error; above 1e-4 DOP853, by about 5 %. DOPRI5 never wins.
+    /// chaotic preset 3 over 20 s: Vern9 from 1e-6 down, Vern7 (mostly, and with the smaller
+    /// error) up to 1e-4, DOP853 above; DOPRI5 never wins (the margins: docs/performance.md,
+    /// Measurement notes).
     pub fn resolve(self, rtol: f64) -> Method {
         match self {
             Method::Auto if rtol <= AUTO_VERN9_MAX_RTOL => Method::Vern9,

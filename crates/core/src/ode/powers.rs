@@ -1,14 +1,14 @@
 //! `log2` and `exp2` for the step-size controller, from IEEE additions, multiplications, one
-//! division and bit operations: the same bits on every CPU, and about a third of the time of
-//! libm's `pow`.
+//! division and bit operations: the same bits on every CPU, and faster than libm's `pow`.
 //!
-//! The controller takes two powers per step (`err^−a · err_prev^b`); with libm's `pow` that was
-//! 16–18 % of a step of the ensemble's lanes and ~10 % of a scalar Vern7 step on the report's
-//! problem. Both kernels reduce the argument exactly and sum a short series; each agrees with
-//! libm to 3 units in the last place (tests below), far below what step control needs. Being
-//! plain arithmetic, they are also computed on the ensemble's lanes with the same bits
-//! (`ode/ensemble/controller.rs`, all lanes in one register). The only branches are on special arguments (NaN, 0, ∞, subnormals, the
-//! range of `exp2`), never on ordinary values.
+//! The controller takes two powers per step (`err^−a · err_prev^b`); with libm's `pow` they were
+//! a noticeable part of a step, of the ensemble's lanes and of a scalar Vern7 step alike (see
+//! docs/performance.md, Measurement notes). Both kernels reduce the argument exactly and sum a
+//! short series; each agrees with libm to 3 units in the last place (tests below), far below what
+//! step control needs. Being plain arithmetic, they are also computed on the ensemble's lanes
+//! with the same bits (`ode/ensemble/controller.rs`, all lanes in one register). The only
+//! branches are on special arguments (NaN, 0, ∞, subnormals, the range of `exp2`), never on
+//! ordinary values.
 
 use std::f64::consts::{FRAC_1_SQRT_2, LN_2, LOG2_E};
 

@@ -4,7 +4,8 @@ use super::controller::{Previous, StepController};
 use super::dense::DenseSegment;
 use super::methods::{Scheme, with_scheme};
 use super::stages::{MAX_STAGES, Stages};
-use super::{Method, OdeSystem, SolveError, SolverOptions, SolverStats, fused};
+use super::{Method, OdeSystem, SolveError, SolverOptions, SolverStats, dispatch};
+use crate::arith::{self, InRounding, Rounding};
 
 /// How the steps are sized.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -80,7 +81,7 @@ impl<S: OdeSystem<N>, const N: usize> Solver<S, N> {
                 });
             }
         };
-        let f = fused::rhs(&system, t0, &y0);
+        let f = dispatch::rhs(&system, t0, &y0);
         let mut solver = Self {
             system,
             options,
@@ -154,7 +155,7 @@ impl<S: OdeSystem<N>, const N: usize> Solver<S, N> {
         self.t = t;
         self.y = y;
         self.t_bound = self.t_bound.max(t);
-        self.f = fused::rhs(&self.system, t, &y);
+        self.f = dispatch::rhs(&self.system, t, &y);
         self.stats.rhs_evals += 1;
         self.t_prev = t;
         self.y_prev = y;
@@ -172,7 +173,7 @@ impl<S: OdeSystem<N>, const N: usize> Solver<S, N> {
         self.y_prev = y;
         self.t_prev = self.t;
         self.h_last = 0.0;
-        self.f = fused::rhs(&self.system, self.t, &y);
+        self.f = dispatch::rhs(&self.system, self.t, &y);
         self.stats.rhs_evals += 1;
         self.dense = None;
     }
@@ -198,24 +199,33 @@ impl<S: OdeSystem<N>, const N: usize> Solver<S, N> {
 
     /// Takes one accepted step, not past `t_bound`.
     pub fn step(&mut self) -> Result<(), SolveError> {
-        fused::run(Step(self))
+        arith::run(Step(self))
     }
 
-    /// [`Solver::step`] in the caller's instruction set.
+    /// [`Solver::step`] in the rounding `R`, in the caller's instruction set.
     #[inline(always)]
-    fn step_here(&mut self) -> Result<(), SolveError> {
+    fn step_here<R: Rounding>(&mut self) -> Result<(), SolveError> {
         let remaining = self.t_bound - self.t;
         if remaining <= 0.0 {
             return Err(SolveError::OutOfRange { t: self.t, t_min: self.t_prev, t_max: self.t_bound });
         }
-        with_scheme!(self.method, M => self.step_with::<M>())
+        with_scheme!(self.method, M => self.step_with::<R, M>())
     }
 
+    /// The step of method `M` by its rule. A method with a controller is adaptive and one
+    /// without has a fixed step ([`Solver::new`] chose the rule so), so each method's stages
+    /// are compiled into one of the two loops only: the other arm is a constant that is never
+    /// taken, removed before the stages are inlined.
     #[inline(always)]
-    fn step_with<M: Scheme>(&mut self) -> Result<(), SolveError> {
-        match self.rule {
-            StepRule::Fixed(dt) => self.step_fixed::<M>(dt),
-            StepRule::Adaptive(controller) => self.step_adaptive::<M>(controller),
+    fn step_with<R: Rounding, M: Scheme>(&mut self) -> Result<(), SolveError> {
+        match (M::CONTROLLER.is_some(), self.rule) {
+            (true, StepRule::Adaptive(controller)) => self.step_adaptive::<R, M>(controller),
+            (false, StepRule::Fixed(dt)) => self.step_fixed::<R, M>(dt),
+            (_, rule) => Err(SolveError::InvalidOptions {
+                field: "method",
+                value: None,
+                reason: format!("{} cannot run with the rule {rule:?}", M::NAME),
+            }),
         }
     }
 
@@ -249,20 +259,26 @@ impl<S: OdeSystem<N>, const N: usize> Solver<S, N> {
     /// extra evaluations on it, Vern7 five and Vern9 nine).
     pub fn dense_segment(&mut self) -> &DenseSegment<N> {
         if self.dense.is_none() {
-            fused::run(Dense(self));
+            arith::run(Dense(self));
         }
-        self.dense_segment_here()
+        self.dense_segment_computed()
     }
 
-    /// [`Solver::dense_segment`] in the caller's instruction set.
+    /// Computes the dense output of the last accepted step, if it is not yet, in the rounding
+    /// `R`, in the caller's instruction set.
     #[inline(always)]
-    fn dense_segment_here(&mut self) -> &DenseSegment<N> {
+    fn dense_segment_here<R: Rounding>(&mut self) {
         if self.dense.is_none() {
             let (t0, h, y0, y1) = (self.t_prev, self.h_last, self.y_prev, self.y);
-            let (seg, evals) = with_scheme!(self.method, M => M::dense(&self.system, t0, h, &y0, &y1, &mut self.k));
+            let (seg, evals) =
+                with_scheme!(self.method, M => M::dense::<R, S, N>(&self.system, t0, h, &y0, &y1, &mut self.k));
             self.stats.rhs_evals += evals;
             self.dense = Some(seg);
         }
+    }
+
+    /// The dense output [`Solver::dense_segment_here`] computed.
+    fn dense_segment_computed(&self) -> &DenseSegment<N> {
         match &self.dense {
             Some(seg) => seg,
             None => unreachable!("dense output was just computed"),
@@ -300,10 +316,10 @@ impl<S: OdeSystem<N>, const N: usize> Solver<S, N> {
     }
 
     #[inline(always)]
-    fn step_fixed<M: Scheme>(&mut self, dt: f64) -> Result<(), SolveError> {
+    fn step_fixed<R: Rounding, M: Scheme>(&mut self, dt: f64) -> Result<(), SolveError> {
         self.check_budget()?;
         let (h, ends_on_bound) = self.clip_to_bound(dt);
-        let y_new = self.trial_step::<M>(h, true);
+        let y_new = self.trial_step::<R, M>(h, true);
         let last = M::STAGES - 1;
         if !y_new.iter().chain(&self.k[last]).all(|v| v.is_finite()) {
             return Err(SolveError::NonFinite { t: self.t, h });
@@ -313,7 +329,7 @@ impl<S: OdeSystem<N>, const N: usize> Solver<S, N> {
     }
 
     #[inline(always)]
-    fn step_adaptive<M: Scheme>(&mut self, controller: StepController) -> Result<(), SolveError> {
+    fn step_adaptive<R: Rounding, M: Scheme>(&mut self, controller: StepController) -> Result<(), SolveError> {
         let (closing_in_error, last) = (M::CLOSING_IN_ERROR, M::STAGES - 1);
         let mut h = self.h_next;
         loop {
@@ -323,13 +339,13 @@ impl<S: OdeSystem<N>, const N: usize> Solver<S, N> {
             if 0.1 * h.abs() <= self.t.abs() * f64::EPSILON || h <= f64::MIN_POSITIVE {
                 return Err(SolveError::StepSizeUnderflow { t: self.t, h });
             }
-            let y_new = self.trial_step::<M>(h, closing_in_error);
-            let err = M::error(h, &self.y, &y_new, &self.k, self.options.rtol, self.options.atol);
+            let y_new = self.trial_step::<R, M>(h, closing_in_error);
+            let err = M::error::<R, N>(h, &self.y, &y_new, &self.k, self.options.rtol, self.options.atol);
             let closing_finite = !closing_in_error || self.k[last].iter().all(|v| v.is_finite());
             let finite = err.is_finite() && closing_finite && y_new.iter().all(|v| v.is_finite());
             if finite && err <= 1.0 {
                 if !closing_in_error {
-                    self.k[last] = self.system.rhs(self.t + h, &y_new);
+                    self.k[last] = self.system.rhs_in::<R>(self.t + h, &y_new);
                     self.stats.rhs_evals += 1;
                     if !self.k[last].iter().all(|v| v.is_finite()) {
                         return Err(SolveError::NonFinite { t: self.t + h, h });
@@ -360,9 +376,9 @@ impl<S: OdeSystem<N>, const N: usize> Solver<S, N> {
     /// Runs the stages of one step of size `h` from the current state and returns the propagated
     /// solution (stages left in `self.k`; the closing stage only if `closing`).
     #[inline(always)]
-    fn trial_step<M: Scheme>(&mut self, h: f64, closing: bool) -> [f64; N] {
+    fn trial_step<R: Rounding, M: Scheme>(&mut self, h: f64, closing: bool) -> [f64; N] {
         self.k[0] = self.f;
-        let y_new = M::stages(&self.system, self.t, &self.y, h, &mut self.k, closing);
+        let y_new = M::stages::<R, S, N>(&self.system, self.t, &self.y, h, &mut self.k, closing);
         self.stats.rhs_evals += (M::STAGES - 2 + usize::from(closing)) as u64;
         y_new
     }
@@ -370,17 +386,18 @@ impl<S: OdeSystem<N>, const N: usize> Solver<S, N> {
     /// Takes one step of exactly `h` (s) with no error control, whatever the method, and returns
     /// the method's scaled error estimate (0 for RK4). Meant for convergence studies and for
     /// callers that choose their own grid; `t + h` must not pass `t_bound`.
-    /// Not compiled for the CPU's instruction set, unlike [`Solver::step`] (`ode::fused`): the
-    /// same bits, more slowly where the CPU has FMA; meant for studies, not for speed.
+    /// In this process's rounding but not compiled for the CPU's instruction set, unlike
+    /// [`Solver::step`] (`crate::arith`): the same bits, more slowly where the CPU has FMA;
+    /// meant for studies, not for speed.
     pub fn step_exact(&mut self, h: f64) -> Result<f64, SolveError> {
         self.check_budget()?;
         if !(h > 0.0 && self.t + h <= self.t_bound) {
             return Err(SolveError::OutOfRange { t: self.t + h, t_min: self.t, t_max: self.t_bound });
         }
-        let (y_new, err, last) = with_scheme!(self.method, M => {
-            let y = self.trial_step::<M>(h, true);
-            (y, M::error(h, &self.y, &y, &self.k, self.options.rtol, self.options.atol), M::STAGES - 1)
-        });
+        let (y_new, err, last) = arith::in_rounding!(R => with_scheme!(self.method, M => {
+            let y = self.trial_step::<R, M>(h, true);
+            (y, M::error::<R, N>(h, &self.y, &y, &self.k, self.options.rtol, self.options.atol), M::STAGES - 1)
+        }));
         if !y_new.iter().chain(&self.k[last]).all(|v| v.is_finite()) {
             return Err(SolveError::NonFinite { t: self.t, h });
         }
@@ -412,7 +429,7 @@ impl<S: OdeSystem<N>, const N: usize> Solver<S, N> {
         for n in 0..N {
             y1[n] += h0 * self.f[n];
         }
-        let f1 = fused::rhs(&self.system, self.t + h0, &y1);
+        let f1 = dispatch::rhs(&self.system, self.t + h0, &y1);
         self.stats.rhs_evals += 1;
         let mut diff = [0.0; N];
         for n in 0..N {
@@ -428,25 +445,25 @@ impl<S: OdeSystem<N>, const N: usize> Solver<S, N> {
     }
 }
 
-/// The solver's step and dense output as pulp operations, run by [`fused::run`] in the CPU's instruction
-/// set: `with_simd` and everything it reaches are `#[inline(always)]` (not closures, which are not
-/// always inlined), so that they are compiled with its features.
+/// The solver's step and dense output as computations of [`arith::run`], which compiles them
+/// for the rounding it chooses at run time: `run` and everything it reaches are
+/// `#[inline(always)]` (not closures, which are not always inlined).
 struct Step<'a, S, const N: usize>(&'a mut Solver<S, N>);
 struct Dense<'a, S, const N: usize>(&'a mut Solver<S, N>);
 
-impl<S: OdeSystem<N>, const N: usize> pulp::WithSimd for Step<'_, S, N> {
+impl<S: OdeSystem<N>, const N: usize> InRounding for Step<'_, S, N> {
     type Output = Result<(), SolveError>;
     #[inline(always)]
-    fn with_simd<Sd: pulp::Simd>(self, _simd: Sd) -> Self::Output {
-        self.0.step_here()
+    fn run<R: Rounding>(self) -> Self::Output {
+        self.0.step_here::<R>()
     }
 }
 
-impl<S: OdeSystem<N>, const N: usize> pulp::WithSimd for Dense<'_, S, N> {
+impl<S: OdeSystem<N>, const N: usize> InRounding for Dense<'_, S, N> {
     type Output = ();
     #[inline(always)]
-    fn with_simd<Sd: pulp::Simd>(self, _simd: Sd) {
-        self.0.dense_segment_here();
+    fn run<R: Rounding>(self) {
+        self.0.dense_segment_here::<R>();
     }
 }
 
@@ -483,8 +500,8 @@ mod tests {
     fn a_controller_override_changes_the_steps_and_none_keeps_the_methods_own() {
         let own = run(Method::Dop853, 1e-10, None);
         let same = run(Method::Dop853, 1e-10, Some(StepController::DOP853));
-        let pi = run(Method::Dop853, 1e-10, Some(StepController { beta: 0.05, ..StepController::DOP853 }));
+        let hairer = run(Method::Dop853, 1e-10, Some(StepController::DOP853_HAIRER));
         assert_eq!((own.stats(), own.y()), (same.stats(), same.y()));
-        assert_ne!(own.stats(), pi.stats());
+        assert_ne!(own.stats(), hairer.stats());
     }
 }

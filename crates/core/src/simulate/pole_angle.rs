@@ -8,26 +8,39 @@ const QUADRATURE_TOLERANCE: f64 = 1e-13;
 /// Deepest bisection of one output interval (2⁻³⁰ of it: beyond any kink worth resolving).
 const MAX_DEPTH: u32 = 30;
 
-/// φ(t) along a run, sampled at increasing times.
+/// φ(t) along a run, sampled at increasing times: `φ0 + ∫ Ω` from the run's start `(t0, φ0)`.
 #[derive(Debug, Clone)]
-pub(crate) struct AngleIntegral<'a> {
+pub(crate) struct AngleIntegral {
     constant_rate: f64,
-    profile: Option<&'a RateProfile>,
+    profile: Option<RateProfile>,
+    /// A start other than `(0, 0)`: its time, φ there and the closed form's angle there.
+    offset: Option<(f64, f64, f64)>,
     /// The last time and angle reached by quadrature.
     last: (f64, f64),
 }
 
-impl<'a> AngleIntegral<'a> {
-    /// For a constant rate (`profile` `None`) or a profile.
-    pub(crate) fn new(constant_rate: f64, profile: Option<&'a RateProfile>) -> Self {
-        Self { constant_rate, profile, last: (0.0, 0.0) }
+impl AngleIntegral {
+    /// For a constant rate (`profile` `None`) or a profile, from φ = `phi0` at `t0`. From
+    /// `(0, 0)` the angles are exactly `Ω t` and the profile's closed form.
+    pub(crate) fn new(constant_rate: f64, profile: Option<RateProfile>, t0: f64, phi0: f64) -> Self {
+        let offset =
+            (t0 != 0.0 || phi0 != 0.0).then(|| (t0, phi0, profile.as_ref().and_then(|p| p.angle(t0)).unwrap_or(0.0)));
+        Self { constant_rate, profile, offset, last: (t0, phi0) }
     }
 
     /// φ(t), rad; `t` must not decrease between calls when the profile has no closed form.
     pub(crate) fn at(&mut self, t: f64) -> f64 {
-        let Some(profile) = self.profile else { return self.constant_rate * t };
+        let Some(profile) = &self.profile else {
+            return match self.offset {
+                Some((t0, phi0, _)) => phi0 + self.constant_rate * (t - t0),
+                None => self.constant_rate * t,
+            };
+        };
         if let Some(angle) = profile.angle(t) {
-            return angle;
+            return match self.offset {
+                Some((_, phi0, at_start)) => phi0 + (angle - at_start),
+                None => angle,
+            };
         }
         let (t0, phi0) = self.last;
         let rate = |tau: f64| profile.rate(tau).0;
@@ -88,7 +101,7 @@ mod tests {
         let pi = std::f64::consts::PI;
         let code = RateProfile::Function(RateFunction(Arc::new(KinkedRamp)));
         let ramp = RateProfile::Ramp { from: 0.0, to: pi, start: 0.0, end: 5.0, shape: RampShape::Linear };
-        let mut numeric = AngleIntegral::new(0.0, Some(&code));
+        let mut numeric = AngleIntegral::new(0.0, Some(code.clone()), 0.0, 0.0);
         for k in 1..=2000 {
             let t = 0.0137 * k as f64;
             let exact = ramp.angle(t).unwrap_or_default();
@@ -98,6 +111,7 @@ mod tests {
 
     #[test]
     fn a_constant_rate_turns_the_pole_uniformly() {
-        assert_eq!(AngleIntegral::new(2.0, None).at(3.5), 7.0);
+        assert_eq!(AngleIntegral::new(2.0, None, 0.0, 0.0).at(3.5), 7.0);
+        assert_eq!(AngleIntegral::new(2.0, None, 1.0, 0.5).at(3.5), 5.5);
     }
 }

@@ -77,7 +77,7 @@ pub fn random_state(rng: &mut Rng) -> State {
     }
 }
 
-/// [`random_params`] with a random hub offset r ∈ [−1, 1) m (PHYSICS §10).
+/// [`random_params`] with a random hub offset r ∈ [−1, 1) m (docs/physics.md §10).
 pub fn random_offset_params(rng: &mut Rng) -> ModelParams {
     let params = random_params(rng);
     ModelParams { hub_offset: rng.uniform(-1.0, 1.0), ..params }

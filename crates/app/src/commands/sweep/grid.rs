@@ -57,7 +57,8 @@ impl Axis {
 
 /// Axes of at most this many values have their values' text formatted once, in [`Grid::new`]
 /// (at most a few MB); longer ones format each point's value as it comes. Shortest round-trip
-/// formatting of the two values was a sixth of a sweep's instructions over runs of 1 µs.
+/// formatting of the two values is a large part of a short run's cost in a sweep (see
+/// docs/performance.md, Measurement notes).
 const LABELLED_VALUES: usize = 1 << 16;
 
 /// The axes of a sweep with their keys looked up once.

@@ -4,16 +4,14 @@ use std::ops::ControlFlow;
 
 use anyhow::{Result, anyhow};
 use rotpend_core::analysis::end_state::classify_end_at;
-use rotpend_core::analysis::lyapunov::{LyapunovOptions, spectrum};
-use rotpend_core::model::{Model, State, StickSlip, WithPole};
-use rotpend_core::ode::ensemble::{LaneSystem, Trajectory, lane_width, solve_ensemble};
-use rotpend_core::ode::events::{EventFn, first_crossing};
-use rotpend_core::ode::{Method, OdeSystem, SolveError, Solver};
+use rotpend_core::analysis::lyapunov::LyapunovOptions;
+use rotpend_core::analysis::rig_spectrum::rig_spectrum;
+use rotpend_core::analysis::run_measures::{end_of_run, first_flip, max_jacobi_drift};
+use rotpend_core::model::{Model, State};
+use rotpend_core::ode::Method;
+use rotpend_core::ode::ensemble::{LaneSystem, Trajectory, lane_width};
 use rotpend_scenario::Scenario;
 use serde::{Deserialize, Serialize};
-
-/// Time tolerance of a located flip, s.
-const FLIP_TIME_TOLERANCE: f64 = 1e-10;
 
 /// A sweep's metric.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum, Serialize, Deserialize)]
@@ -119,8 +117,8 @@ impl Metric {
     /// four-state model with a constant drive and no dry friction. The lanes give every run's end
     /// state bit for bit, so the columns are [`Metric::evaluate`]'s.
     pub fn lanes_model(self, s: &Scenario) -> Option<Model> {
-        // The metric first: validating the parameters is a tenth of a small run's cost, and
-        // the other metrics ask for every point.
+        // The metric first: validating the parameters is a noticeable part of a small run's
+        // cost, and the other metrics ask for every point.
         if self != Metric::FinalState {
             return None;
         }
@@ -178,7 +176,7 @@ impl Metric {
             .filter(|s| on_lanes(s))
             .map(|s| Trajectory { t0: 0.0, y0: s.initial.to_array(), t_end: s.spec.t_end })
             .collect();
-        let mut ends = solve_ensemble(&model, &trajectories, base.spec.solver).into_iter();
+        let mut ends = model.solve_on_lanes(&trajectories, base.spec.solver).into_iter();
         batch
             .iter()
             .map(|s| match on_lanes(s).then(|| ends.next()).flatten() {
@@ -191,74 +189,22 @@ impl Metric {
     /// Runs the scenario and formats its columns (comma-separated, empty where there is none).
     pub fn evaluate(self, s: &Scenario) -> Result<String> {
         let model = s.params.validate().map_err(|e| anyhow!("model.{e}"))?;
-        let t_end = s.spec.t_end;
-        let free = model.has_free_pole();
+        let (t_end, options) = (s.spec.t_end, s.spec.solver);
         Ok(match self {
-            Metric::FinalState if model.has_dry_friction() => {
-                self.check_applies(s)?;
-                let (end, omega, stuck) = if free {
-                    let system = WithPole(model.clone());
-                    let y0 = system.initial(&s.initial);
-                    let mut run = StickSlip::new(system, 0.0, y0, t_end, s.spec.solver, &[])?;
-                    let y = run.advance_to(t_end)?;
-                    (WithPole::state(&y), y[5], run.contact().all_stuck())
-                } else {
-                    let corners = match model.drive() {
-                        rotpend_core::model::PoleDrive::Profile(p) => p.corners(),
-                        _ => Vec::new(),
-                    };
-                    let mut run =
-                        StickSlip::new(model.clone(), 0.0, s.initial.to_array(), t_end, s.spec.solver, &corners)?;
-                    let y = run.advance_to(t_end)?;
-                    (State::from_array(&y), model.prescribed_rate(t_end).0, run.contact().all_stuck())
-                };
-                if stuck { stuck_state(&end) } else { final_state(&model, &end, omega) }
-            }
             Metric::FinalState => {
-                let (end, omega) = if free {
-                    let system = WithPole(model.clone());
-                    let y0 = system.initial(&s.initial);
-                    let y = Solver::new(system, 0.0, y0, t_end, s.spec.solver)?.advance_to(t_end)?;
-                    (WithPole::state(&y), y[5])
-                } else {
-                    let y = Solver::new(&model, 0.0, s.initial.to_array(), t_end, s.spec.solver)?.advance_to(t_end)?;
-                    (State::from_array(&y), model.prescribed_rate(t_end).0)
-                };
+                self.check_applies(s)?;
+                let end = end_of_run(&model, s.initial, t_end, options)?;
                 // The end is classified against the relative equilibria at the pole's final rate.
-                final_state(&model, &end, omega)
+                if end.all_stuck { stuck_state(&end.state) } else { final_state(&model, &end.state, end.pole_rate) }
             }
-            Metric::FlipTime => {
-                let found = if free {
-                    let system = WithPole(model.clone());
-                    let y0 = system.initial(&s.initial);
-                    flip_time(system, y0, s)?
-                } else {
-                    flip_time(&model, s.initial.to_array(), s)?
-                };
-                found.map_or(String::new(), |t| t.to_string())
-            }
+            Metric::FlipTime => first_flip(&model, s.initial, t_end, options)?.map_or(String::new(), |t| t.to_string()),
             Metric::Lyapunov => {
-                let opts = LyapunovOptions { t_end, renormalize_every: 0.5_f64.min(t_end), solver: s.spec.solver };
-                let largest = if free {
-                    let system = WithPole(model.clone());
-                    let y0 = system.initial(&s.initial);
-                    spectrum::<_, 6, 42>(system, y0, &opts, |_| ControlFlow::Continue(()), |_, _| {})?.exponents[0]
-                } else {
-                    spectrum::<_, 4, 20>(&model, s.initial.to_array(), &opts, |_| ControlFlow::Continue(()), |_, _| {})?
-                        .exponents[0]
-                };
-                largest.to_string()
+                let opts = LyapunovOptions { t_end, renormalize_every: 0.5_f64.min(t_end), solver: options };
+                rig_spectrum(&model, s.initial, &opts, &mut || ControlFlow::Continue(()))?.exponents[0].to_string()
             }
             Metric::JacobiDrift => {
                 self.check_applies(s)?;
-                let h0 = model.energies(&s.initial).jacobi;
-                let mut solver = Solver::new(&model, 0.0, s.initial.to_array(), t_end, s.spec.solver)?;
-                let mut drift: f64 = 0.0;
-                while solver.t() < t_end {
-                    solver.step()?;
-                    drift = drift.max((model.energies(&State::from_array(solver.y())).jacobi - h0).abs());
-                }
-                drift.to_string()
+                max_jacobi_drift(&model, s.initial, t_end, options)?.to_string()
             }
         })
     }
@@ -294,16 +240,4 @@ fn final_state(model: &Model, f: &State, final_rate: f64) -> String {
         }
         None => format!("{state},,,,,,{},moving", end.motion.name()),
     }
-}
-
-/// First time a link passes over the top (θᵢ crosses an odd multiple of π, where cos(θᵢ/2)
-/// changes sign), located by the core's event locator; `None` if neither does before `t_end`.
-fn flip_time<S: OdeSystem<N>, const N: usize>(
-    system: S,
-    y0: [f64; N],
-    s: &Scenario,
-) -> Result<Option<f64>, SolveError> {
-    let mut solver = Solver::new(system, 0.0, y0, s.spec.t_end, s.spec.solver)?;
-    let over_the_top: [EventFn<N>; 2] = [&|y| (y[0] / 2.0).cos(), &|y| (y[1] / 2.0).cos()];
-    Ok(first_crossing(&mut solver, &over_the_top, FLIP_TIME_TOLERANCE)?.map(|c| c.t))
 }

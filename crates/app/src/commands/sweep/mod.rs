@@ -62,8 +62,8 @@ fn rows(base: &Scenario, grid: &Grid, metric: Metric, indices: &[u64], bar: &Pro
         Ok(line)
     };
     if batch == 1 {
-        // Point by point, without a batch's vectors: a twentieth of a sweep's instructions
-        // over runs of 1 µs went to moving scenarios between them.
+        // Point by point, without a batch's vectors: moving scenarios between them was a
+        // noticeable part of a sweep of short runs.
         return indices
             .par_iter()
             .map(|&index| {

@@ -9,10 +9,10 @@ use pulp::Simd;
 /// operation is issued for all of them before the next, so that their independent chains of
 /// dependent operations overlap in the CPU: a right-hand side is one long such chain, and one
 /// register's operations alone leave the arithmetic units idle much of the time. Two registers
-/// against one, same lanes' work (`cargo bench --bench ensemble`'s problem, medians of ten
-/// alternating runs): 1.10× with AVX-512, 1.22× with AVX2, 1.14× in plain scalar code. Three
-/// ran as fast as two with AVX-512, four slower, with AVX2 at about half the speed (sixteen
-/// 256-bit registers do not hold the kernel's values four registers each).
+/// are faster than one for the same lanes' work with AVX-512, with AVX2 and in plain scalar code;
+/// three gain nothing over two, and four are slower, much slower with AVX2, whose sixteen 256-bit
+/// registers do not hold the kernel's values four registers each (`cargo bench --bench
+/// ensemble`'s problem; see docs/performance.md, Measurement notes).
 pub const REGISTERS: usize = 2;
 
 /// The most lanes any instruction set gives (AVX-512: eight doubles in a register, in
@@ -22,8 +22,9 @@ pub const MAX_LANES: usize = 8 * REGISTERS;
 /// `R` registers of `S::F64_LANES` independent `f64` values each ([`REGISTERS`] by default:
 /// sixteen lanes with AVX-512, eight with AVX2, two with `pulp::Scalar`), operated on lane by
 /// lane with the instruction set `S`: every operation is the IEEE operation of each lane, in the
-/// same order as the scalar code (no fused multiply–add, no sums across lanes), so lane `j` of
-/// a result is bit for bit the scalar computation on lane `j`'s inputs. It carries the
+/// same order as the scalar code, its multiply–adds in the scalar solver's rounding
+/// ([`Lanes::mul_add`]) and no sums across lanes, so lane `j` of a result is bit for bit the
+/// scalar computation on lane `j`'s inputs. It carries the
 /// instruction set's (zero-sized) token, which proves that the CPU has it.
 ///
 /// Each operation is a loop over the `R` registers, which the compiler unrolls; there is no
@@ -103,18 +104,28 @@ impl<S: Simd, const R: usize> Lanes<S, R> {
         per_register!(self, |r| self.simd.min_f64s(self.v[r], other.v[r]))
     }
 
-    /// Lane by lane `self · a + b`, rounded once in every instruction set (pulp's
-    /// `mul_add_f64s`, not its `_e` forms, which may round twice): each lane `f64::mul_add`'s
-    /// bits, as the scalar solver's (`ode::fused`).
+    /// Lane by lane `self · a + b` in the rounding of the scalar solver that runs beside these
+    /// lanes (`crate::arith`): rounded once in the instruction sets with FMA (pulp's
+    /// `mul_add_f64s`, not its `_e` forms, which may round twice), rounded twice in pulp's
+    /// baseline `Scalar` on x86-64, which the ensemble runs on exactly where the solver adds
+    /// unfused. Each lane then has the scalar solver's bits.
     #[inline(always)]
     pub fn mul_add(self, a: Self, b: Self) -> Self {
-        per_register!(self, |r| self.simd.mul_add_f64s(self.v[r], a.v[r], b.v[r]))
+        if unfused::<S>() {
+            per_register!(self, |r| self.simd.add_f64s(self.simd.mul_f64s(self.v[r], a.v[r]), b.v[r]))
+        } else {
+            per_register!(self, |r| self.simd.mul_add_f64s(self.v[r], a.v[r], b.v[r]))
+        }
     }
 
-    /// Lane by lane `b − self · a`, rounded once as [`Lanes::mul_add`].
+    /// Lane by lane `b − self · a`, rounded as [`Lanes::mul_add`].
     #[inline(always)]
     pub fn neg_mul_add(self, a: Self, b: Self) -> Self {
-        per_register!(self, |r| self.simd.negate_mul_add_f64s(self.v[r], a.v[r], b.v[r]))
+        if unfused::<S>() {
+            per_register!(self, |r| self.simd.sub_f64s(b.v[r], self.simd.mul_f64s(self.v[r], a.v[r])))
+        } else {
+            per_register!(self, |r| self.simd.negate_mul_add_f64s(self.v[r], a.v[r], b.v[r]))
+        }
     }
 
     /// Lane by lane `√x` (correctly rounded, as `f64::sqrt`).
@@ -207,4 +218,11 @@ impl<S: Simd, const R: usize> Neg for Lanes<S, R> {
         let sign = self.simd.splat_f64s(-0.0);
         per_register!(self, |r| self.simd.xor_f64s(self.v[r], sign))
     }
+}
+
+/// Whether lanes in the instruction set `S` add products unfused: pulp's baseline `Scalar` on
+/// x86-64, where the process runs unfused (`crate::arith`; elsewhere the baseline has FMA).
+#[inline(always)]
+pub(crate) const fn unfused<S: Simd>() -> bool {
+    S::IS_SCALAR && cfg!(target_arch = "x86_64")
 }

@@ -2,16 +2,17 @@
 //!
 //! A sweep integrates thousands of trajectories of the same system from different starts.
 //! [`solve_ensemble`] runs several of them side by side, one per lane of a [`Lanes`] pair of
-//! registers (16 with AVX-512, 8 with AVX2; the instruction set is chosen at run time for the
-//! CPU, see [`lane_width`]):
+//! registers (16 with AVX-512, 8 with AVX2, 2 on a CPU without FMA; the instruction set is
+//! chosen at run time for the CPU, see [`lane_width`]):
 //! the stages and the right-hand side are computed for all lanes at once, while each lane keeps
 //! its own step size, error, accept/reject, end time and step budget. A lane that finishes takes
 //! the next trajectory of the list.
 //!
 //! Every lane computes exactly the scalar [`Solver`]'s arithmetic for its trajectory (the same
-//! operations in the same order, lane by lane, its fused multiply–adds fused too, rounded once
-//! as the solver's: [`crate::ode::fused`]; no sums across lanes), so each result is bit for bit
-//! `Solver::new(..).advance_to(t_end)`'s, whatever the packing, the lane width or the CPU. A trajectory the lanes cannot finish as the solver would (a step-size
+//! operations in the same order, lane by lane, its multiply–adds in the solver's rounding:
+//! [`crate::arith`]; no sums across lanes), so each result is bit for bit
+//! `Solver::new(..).advance_to(t_end)`'s on the same CPU, whatever the packing or the lane
+//! width. A trajectory the lanes cannot finish as the solver would (a step-size
 //! underflow, a non-finite state, the step budget) is rerun by the scalar solver, which then
 //! gives its result or its error. One method runs on lanes: Vern9 (what `Method::Auto` runs at a
 //! sweep's tolerances of 1e-6 and below); any other method, and a system without lanes
@@ -59,8 +60,8 @@ pub struct Trajectory<const N: usize> {
 }
 
 /// The lane width [`solve_ensemble`] uses on this CPU: 16 where AVX-512 is available (two
-/// registers of eight), 8 with AVX2, else twice what the CPU's widest register holds (2
-/// without SIMD).
+/// registers of eight), 8 with AVX2 and FMA, else 2 (pulp's baseline, in which the process adds
+/// products unfused: `crate::arith`).
 pub fn lane_width() -> usize {
     struct Width;
     impl pulp::WithSimd for Width {
@@ -70,24 +71,36 @@ pub fn lane_width() -> usize {
             Lanes::<Sd>::COUNT
         }
     }
-    pulp::Arch::new().dispatch(Width)
+    on_this_cpu(Width)
 }
 
-/// The lane widths [`solve_ensemble_with`] can run on this CPU: 2 always; 4 and 8 with AVX2;
-/// 16 with AVX-512.
+/// Runs `op` in the widest instruction set of this CPU that adds products in this process's
+/// rounding (`crate::arith`): pulp's choice where the process adds fused, its baseline `Scalar`
+/// where it adds unfused (a CPU without FMA, or `ROTPEND_NO_FMA`).
+#[inline(always)]
+fn on_this_cpu<Op: pulp::WithSimd>(op: Op) -> Op::Output {
+    if crate::arith::fuses() { pulp::Arch::new().dispatch(op) } else { op.with_simd(pulp::Scalar::new()) }
+}
+
+/// The lane widths [`solve_ensemble_with`] can run on this CPU in this process's rounding
+/// (`crate::arith`): on x86-64 adding fused, 4 and 8 with AVX2 and 16 with AVX-512; adding
+/// unfused, 2 (pulp's baseline); elsewhere 2.
 pub fn lane_widths() -> Vec<usize> {
-    #[allow(unused_mut)]
-    let mut widths = vec![REGISTERS];
     #[cfg(target_arch = "x86_64")]
     {
-        if pulp::x86::V3::try_new().is_some() {
-            widths.extend([2 * REGISTERS, 4 * REGISTERS]);
+        if crate::arith::fma().is_none() {
+            return vec![REGISTERS];
         }
+        let mut widths = vec![2 * REGISTERS, 4 * REGISTERS];
         if pulp::x86::V4::try_new().is_some() {
             widths.push(8 * REGISTERS);
         }
+        widths
     }
-    widths
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        vec![REGISTERS]
+    }
 }
 
 /// The end states of `trajectories`, each bit for bit
@@ -98,7 +111,7 @@ pub fn solve_ensemble<S: LaneSystem<N>, const N: usize>(
     trajectories: &[Trajectory<N>],
     options: SolverOptions,
 ) -> Vec<Result<[f64; N], SolveError>> {
-    pulp::Arch::new().dispatch(OnLanes { system, trajectories, options })
+    on_this_cpu(OnLanes { system, trajectories, options })
 }
 
 /// [`solve_ensemble`] with `lanes` lanes (one of [`lane_widths`]; the results do not depend on
@@ -112,17 +125,17 @@ pub fn solve_ensemble_with<S: LaneSystem<N>, const N: usize>(
 ) -> Option<Vec<Result<[f64; N], SolveError>>> {
     use pulp::Simd;
     let op = OnLanes { system, trajectories, options };
+    if !lane_widths().contains(&lanes) {
+        return None;
+    }
     match lanes {
-        n if n == REGISTERS => Some(Simd::vectorize(pulp::Scalar::new(), op)),
         #[cfg(target_arch = "x86_64")]
-        n if n == 2 * REGISTERS => {
-            pulp::x86::V3::try_new().map(|v3| Simd::vectorize(v3, In(pulp::x86::V3_128b(v3), op)))
-        }
+        n if n == 2 * REGISTERS => crate::arith::fma().map(|v3| Simd::vectorize(v3, In(pulp::x86::V3_128b(v3), op))),
         #[cfg(target_arch = "x86_64")]
-        n if n == 4 * REGISTERS => pulp::x86::V3::try_new().map(|v3| Simd::vectorize(v3, op)),
+        n if n == 4 * REGISTERS => crate::arith::fma().map(|v3| Simd::vectorize(v3, op)),
         #[cfg(target_arch = "x86_64")]
         n if n == 8 * REGISTERS => pulp::x86::V4::try_new().map(|v4| Simd::vectorize(v4, op)),
-        _ => None,
+        _ => Some(Simd::vectorize(pulp::Scalar::new(), op)),
     }
 }
 

@@ -54,87 +54,135 @@ pub(super) fn solve<Sd: Simd, S: LaneSystem<N>, const N: usize>(
     jobs: &[Trajectory<N>],
     options: &SolverOptions,
 ) -> Vec<Result<[f64; N], SolveError>> {
-    let lanes_count = Lanes::<Sd>::COUNT;
-    let mut results: Vec<Result<[f64; N], SolveError>> = vec![Err(SolveError::Stopped { t: f64::NAN }); jobs.len()];
-    let mut lanes = [IDLE; MAX_LANES];
+    let mut pool = Pool {
+        sys,
+        jobs,
+        options,
+        count: Lanes::<Sd>::COUNT,
+        lanes: [IDLE; MAX_LANES],
+        results: vec![Err(SolveError::Stopped { t: f64::NAN }); jobs.len()],
+        next: 0,
+        on_lanes: None,
+    };
     let mut y = [Lanes::splat(simd, 0.0); N];
     let mut f = y;
     // The stages of a trial step, kept from one step to the next (each is written before it
     // is read).
     let mut k: LaneStages<Sd, N> = [[Lanes::splat(simd, 0.0); N]; STAGES];
-    let mut next = 0;
-    let (rtol, atol) = (options.rtol, options.atol);
-    // The controller of every lane (the same options give the same one) on lanes, once the
-    // first lane has started: `Some(None)` where it has no lane version.
-    let mut on_lanes: Option<Option<LaneController>> = None;
     loop {
-        // Each lane's step: a trajectory loaded where a lane is idle, the solver's checks and
-        // the clip to the end time; a lane that fails a check goes to the scalar solver.
+        let (h, ends) = pool.fill(&mut y, &mut f);
+        if pool.lanes[..pool.count].iter().all(|l| l.job.is_none()) {
+            return pool.results;
+        }
+        let (y_new, err, f_new) = trial(sys, &y, &f, Lanes::load(simd, &h), options.rtol, options.atol, &mut k);
+        let accept = pool.settle(Trial { h, ends, err, y_new: &y_new, f_new: &f_new });
+        for n in 0..N {
+            y[n] = Lanes::select(&accept, y_new[n], y[n]);
+            f[n] = Lanes::select(&accept, f_new[n], f[n]);
+        }
+    }
+}
+
+/// What the lanes keep of the trajectories outside the registers: each lane's scalar state,
+/// the results so far, the next trajectory to load, and the controller on lanes.
+struct Pool<'a, S, const N: usize> {
+    sys: &'a S,
+    jobs: &'a [Trajectory<N>],
+    options: &'a SolverOptions,
+    /// Lanes in use (`Lanes::COUNT`).
+    count: usize,
+    lanes: [Lane; MAX_LANES],
+    results: Vec<Result<[f64; N], SolveError>>,
+    next: usize,
+    /// The controller of every lane (the same options give the same one) on lanes, once the
+    /// first lane has started: `Some(None)` where it has no lane version.
+    on_lanes: Option<Option<LaneController>>,
+}
+
+/// One trial step of every lane, as [`Pool::settle`] takes it.
+struct Trial<'a, Sd: Simd, const N: usize> {
+    /// Each lane's step size and whether it ends on the lane's bound.
+    h: [f64; MAX_LANES],
+    ends: [bool; MAX_LANES],
+    /// The scaled error norms, the propagated solutions and their closing evaluations.
+    err: Lanes<Sd>,
+    y_new: &'a [Lanes<Sd>; N],
+    f_new: &'a [Lanes<Sd>; N],
+}
+
+impl<S: LaneSystem<N>, const N: usize> Pool<'_, S, N> {
+    /// Each lane's next step: a trajectory loaded (into `y`, `f`) where a lane is idle, the
+    /// solver's checks and the clip to the end time; a lane that fails a check goes to the
+    /// scalar solver. Returns each lane's step size and whether it ends on its bound.
+    #[inline(always)]
+    fn fill<Sd: Simd>(
+        &mut self,
+        y: &mut [Lanes<Sd>; N],
+        f: &mut [Lanes<Sd>; N],
+    ) -> ([f64; MAX_LANES], [bool; MAX_LANES]) {
         let mut h = [0.0; MAX_LANES];
         let mut ends = [false; MAX_LANES];
-        for j in 0..lanes_count {
+        for j in 0..self.count {
             loop {
-                if lanes[j].job.is_none() {
-                    if next == jobs.len() {
+                if self.lanes[j].job.is_none() {
+                    if self.next == self.jobs.len() {
                         break;
                     }
-                    next += 1;
-                    let i = next - 1;
-                    match start(sys, &jobs[i], options) {
-                        Ok(Some((lane, f0))) => {
-                            match on_lanes {
-                                None => on_lanes = Some(LaneController::new(lane.controller)),
-                                Some(Some(c)) if c.controller() != lane.controller => on_lanes = Some(None),
-                                _ => {}
-                            }
-                            lanes[j] = Lane { job: Some(i), ..lane };
-                            set(&mut y, j, &jobs[i].y0);
-                            set(&mut f, j, &f0);
-                        }
-                        Ok(None) => results[i] = scalar(sys, &jobs[i], options),
-                        Err(e) => results[i] = Err(e),
-                    }
+                    self.next += 1;
+                    self.load(j, self.next - 1, y, f);
                     continue;
                 }
-                match propose(&lanes[j], options) {
+                match propose(&self.lanes[j], self.options) {
                     Some((h_try, on_bound)) => {
                         (h[j], ends[j]) = (h_try, on_bound);
                         break;
                     }
-                    None => fall_back(sys, jobs, options, &mut lanes[j], &mut results),
+                    None => fall_back(self.sys, self.jobs, self.options, &mut self.lanes[j], &mut self.results),
                 }
             }
         }
-        if lanes[..lanes_count].iter().all(|l| l.job.is_none()) {
-            return results;
+        (h, ends)
+    }
+
+    /// Starts trajectory `i` on lane `j`, or runs it on the scalar solver where it cannot start
+    /// on lanes.
+    #[inline(always)]
+    fn load<Sd: Simd>(&mut self, j: usize, i: usize, y: &mut [Lanes<Sd>; N], f: &mut [Lanes<Sd>; N]) {
+        match start(self.sys, &self.jobs[i], self.options) {
+            Ok(Some((lane, f0))) => {
+                match self.on_lanes {
+                    None => self.on_lanes = Some(LaneController::new(lane.controller)),
+                    Some(Some(c)) if c.controller() != lane.controller => self.on_lanes = Some(None),
+                    _ => {}
+                }
+                self.lanes[j] = Lane { job: Some(i), ..lane };
+                set(y, j, &self.jobs[i].y0);
+                set(f, j, &f0);
+            }
+            Ok(None) => self.results[i] = scalar(self.sys, &self.jobs[i], self.options),
+            Err(e) => self.results[i] = Err(e),
         }
-        let (y_new, err_lanes, f_new) = trial(sys, &y, &f, Lanes::load(simd, &h), rtol, atol, &mut k);
+    }
+
+    /// Every lane's accept or reject of its trial step, with its next step size, as the
+    /// solver's `step_adaptive`; a lane that ends is written to the results and freed. Returns
+    /// 1.0 for each lane that takes its step (its state and closing evaluation become the new
+    /// ones).
+    #[inline(always)]
+    fn settle<Sd: Simd>(&mut self, trial: Trial<'_, Sd, N>) -> [f64; MAX_LANES] {
+        let Trial { h, ends, err: err_lanes, y_new, f_new } = trial;
         let err = err_lanes.to_array();
-        // Every lane's step-size ratios at once, where the controller runs on lanes.
-        // (A `match` rather than `Option::map`: a closure is compiled without the instruction
-        // set's features, and where it is not inlined, neither are the instructions it calls.)
-        let ratios = match on_lanes.flatten() {
-            Some(c) => {
-                let mut log2_err_prev = [0.0; MAX_LANES];
-                for j in 0..lanes_count {
-                    log2_err_prev[j] = lanes[j].prev.log2;
-                }
-                let r = c.ratios(err_lanes, Lanes::load(simd, &log2_err_prev));
-                Some((r.accepted.to_array(), r.rejected.to_array(), r.log2_err.to_array()))
-            }
-            None => None,
-        };
-        let (y_new_finite, f_new_finite) = (Lanes::finite_in_all(&y_new), Lanes::finite_in_all(&f_new));
-        // 1.0 where a lane takes its step: its state and closing evaluation become the new ones.
+        let ratios = self.ratios(err_lanes);
+        let (y_new_finite, f_new_finite) = (Lanes::finite_in_all(y_new), Lanes::finite_in_all(f_new));
         let mut accept = [0.0; MAX_LANES];
-        for j in 0..lanes_count {
-            let Some(i) = lanes[j].job else { continue };
+        for j in 0..self.count {
+            let Some(i) = self.lanes[j].job else { continue };
             let finite = err[j].is_finite() && y_new_finite[j];
-            let lane = &mut lanes[j];
+            let lane = &mut self.lanes[j];
             lane.tries += 1;
             if finite && err[j] <= 1.0 {
                 if !f_new_finite[j] {
-                    fall_back(sys, jobs, options, lane, &mut results);
+                    fall_back(self.sys, self.jobs, self.options, lane, &mut self.results);
                     continue;
                 }
                 let (h, err) = (h[j], err[j]);
@@ -152,7 +200,7 @@ pub(super) fn solve<Sd: Simd, S: LaneSystem<N>, const N: usize>(
                 lane.h = h_new;
                 accept[j] = 1.0;
                 if ends[j] {
-                    results[i] = Ok(get(&y_new, j));
+                    self.results[i] = Ok(get(y_new, j));
                     *lane = IDLE;
                 }
             } else {
@@ -164,13 +212,30 @@ pub(super) fn solve<Sd: Simd, S: LaneSystem<N>, const N: usize>(
                 lane.h = h[j] * ratio;
                 lane.last_rejected = true;
                 if !finite && lane.h <= lane.t.abs() * f64::EPSILON * 10.0 {
-                    fall_back(sys, jobs, options, lane, &mut results);
+                    fall_back(self.sys, self.jobs, self.options, lane, &mut self.results);
                 }
             }
         }
-        for n in 0..N {
-            y[n] = Lanes::select(&accept, y_new[n], y[n]);
-            f[n] = Lanes::select(&accept, f_new[n], f[n]);
+        accept
+    }
+
+    /// Every lane's step-size ratios at once (accepted, rejected, and the error's logarithm),
+    /// where the controller runs on lanes. (A `match` rather than `Option::map`: a closure is
+    /// compiled without the instruction set's features, and where it is not inlined, neither
+    /// are the instructions it calls.)
+    #[inline(always)]
+    #[allow(clippy::type_complexity)]
+    fn ratios<Sd: Simd>(&self, err: Lanes<Sd>) -> Option<([f64; MAX_LANES], [f64; MAX_LANES], [f64; MAX_LANES])> {
+        match self.on_lanes.flatten() {
+            Some(c) => {
+                let mut log2_err_prev = [0.0; MAX_LANES];
+                for j in 0..self.count {
+                    log2_err_prev[j] = self.lanes[j].prev.log2;
+                }
+                let r = c.ratios(err, Lanes::load(err.simd(), &log2_err_prev));
+                Some((r.accepted.to_array(), r.rejected.to_array(), r.log2_err.to_array()))
+            }
+            None => None,
         }
     }
 }

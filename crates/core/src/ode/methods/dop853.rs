@@ -2,6 +2,7 @@
 #![allow(clippy::excessive_precision)]
 
 use super::Scheme;
+use crate::arith::Rounding;
 use crate::ode::OdeSystem;
 use crate::ode::controller::StepController;
 use crate::ode::dense::DenseSegment;
@@ -375,7 +376,7 @@ impl Scheme for Dop853 {
     const CONTROLLER: Option<StepController> = Some(StepController::DOP853);
 
     #[inline(always)]
-    fn stages<Sys: OdeSystem<N>, const N: usize>(
+    fn stages<R: Rounding, Sys: OdeSystem<N>, const N: usize>(
         sys: &Sys,
         t: f64,
         y: &[f64; N],
@@ -384,15 +385,22 @@ impl Scheme for Dop853 {
         closing: bool,
     ) -> [f64; N] {
         const _: () = assert!(TABLEAU.c.len() == 13, "the stages listed are 1 … 11");
-        unrolled_stages!(TABLEAU, sys, t, y, h, k, closing; 1 2 3 4 5 6 7 8 9 10 11)
+        unrolled_stages!(R, TABLEAU, sys, t, y, h, k, closing; 1 2 3 4 5 6 7 8 9 10 11)
     }
 
     /// `|h| err5² / sqrt(N (err5² + 0.01 err3²))` (Hairer's `dop853.f`).
     #[inline(always)]
-    fn error<const N: usize>(h: f64, y0: &[f64; N], y1: &[f64; N], k: &Stages<N>, rtol: f64, atol: f64) -> f64 {
+    fn error<R: Rounding, const N: usize>(
+        h: f64,
+        y0: &[f64; N],
+        y1: &[f64; N],
+        k: &Stages<N>,
+        rtol: f64,
+        atol: f64,
+    ) -> f64 {
         let zero = [0.0; N];
-        let e5 = combine(&zero, 1.0, &ERROR5, k);
-        let mut e3 = combine(&zero, 1.0, TABLEAU.b(), k);
+        let e5 = combine::<R, N, _>(&zero, 1.0, &ERROR5, k);
+        let mut e3 = combine::<R, N, _>(&zero, 1.0, TABLEAU.b(), k);
         for (j, w) in BHH {
             for n in 0..N {
                 e3[n] -= w * k[j][n];
@@ -413,7 +421,7 @@ impl Scheme for Dop853 {
 
     /// Hairer's `contd8`: seventh order, three extra evaluations, stored in `k[13..16]`.
     #[inline(always)]
-    fn dense<Sys: OdeSystem<N>, const N: usize>(
+    fn dense<R: Rounding, Sys: OdeSystem<N>, const N: usize>(
         sys: &Sys,
         t0: f64,
         h: f64,
@@ -421,11 +429,11 @@ impl Scheme for Dop853 {
         y1: &[f64; N],
         k: &mut Stages<N>,
     ) -> (DenseSegment<N>, u64) {
-        let evals = extra_stages(sys, (t0, h, y0), k, 13, (&EXTRA_A, &EXTRA_C));
+        let evals = extra_stages::<R, _, N, _, _>(sys, (t0, h, y0), k, 13, (&EXTRA_A, &EXTRA_C));
         let mut seg = DenseSegment::hermite(t0, h, y0, y1, &k[0], &k[12]);
         let zero = [0.0; N];
         for (i, d) in DENSE.iter().enumerate() {
-            seg.r[4 + i] = combine(&zero, h, d, k);
+            seg.r[4 + i] = combine::<R, N, _>(&zero, h, d, k);
         }
         seg.terms = 8;
         (seg, evals)

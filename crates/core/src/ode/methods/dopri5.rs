@@ -1,6 +1,7 @@
 //! Dormand–Prince 5(4) with Shampine's fourth-order dense output, as Hairer's `dopri5.f`.
 
 use super::Scheme;
+use crate::arith::Rounding;
 use crate::ode::OdeSystem;
 use crate::ode::controller::StepController;
 use crate::ode::dense::DenseSegment;
@@ -51,7 +52,7 @@ impl Scheme for Dopri5 {
     const CONTROLLER: Option<StepController> = Some(StepController::DOPRI5);
 
     #[inline(always)]
-    fn stages<Sys: OdeSystem<N>, const N: usize>(
+    fn stages<R: Rounding, Sys: OdeSystem<N>, const N: usize>(
         sys: &Sys,
         t: f64,
         y: &[f64; N],
@@ -59,17 +60,24 @@ impl Scheme for Dopri5 {
         k: &mut Stages<N>,
         closing: bool,
     ) -> [f64; N] {
-        run_stages(sys, &TABLEAU, t, y, h, k, closing)
+        run_stages::<R, _, N, _>(sys, &TABLEAU, t, y, h, k, closing)
     }
 
     #[inline(always)]
-    fn error<const N: usize>(h: f64, y0: &[f64; N], y1: &[f64; N], k: &Stages<N>, rtol: f64, atol: f64) -> f64 {
-        rms_error(h, y0, y1, k, rtol, atol, &ERROR)
+    fn error<R: Rounding, const N: usize>(
+        h: f64,
+        y0: &[f64; N],
+        y1: &[f64; N],
+        k: &Stages<N>,
+        rtol: f64,
+        atol: f64,
+    ) -> f64 {
+        rms_error::<R, N, _>(h, y0, y1, k, rtol, atol, &ERROR)
     }
 
     /// Hairer's `contd5`: fourth order, no extra evaluations.
     #[inline(always)]
-    fn dense<Sys: OdeSystem<N>, const N: usize>(
+    fn dense<R: Rounding, Sys: OdeSystem<N>, const N: usize>(
         _: &Sys,
         t0: f64,
         h: f64,
@@ -78,7 +86,7 @@ impl Scheme for Dopri5 {
         k: &mut Stages<N>,
     ) -> (DenseSegment<N>, u64) {
         let mut seg = DenseSegment::hermite(t0, h, y0, y1, &k[0], &k[6]);
-        seg.r[4] = combine(&[0.0; N], h, &DENSE, k);
+        seg.r[4] = combine::<R, N, _>(&[0.0; N], h, &DENSE, k);
         seg.terms = 5;
         (seg, 0)
     }

@@ -9,6 +9,7 @@ use super::OdeSystem;
 use super::controller::StepController;
 use super::dense::DenseSegment;
 use super::stages::Stages;
+use crate::arith::Rounding;
 
 pub mod dop853;
 pub mod dopri5;
@@ -33,7 +34,7 @@ pub(crate) trait Scheme {
 
     /// Evaluates stages `1 … STAGES − 2` of a step of size `h` from `(t, y)` with `k[0] = f(t, y)`
     /// given, and the closing stage if `closing`; returns the propagated solution.
-    fn stages<Sys: OdeSystem<N>, const N: usize>(
+    fn stages<R: Rounding, Sys: OdeSystem<N>, const N: usize>(
         sys: &Sys,
         t: f64,
         y: &[f64; N],
@@ -43,11 +44,18 @@ pub(crate) trait Scheme {
     ) -> [f64; N];
 
     /// Scaled error norm of a step from `y0` to `y1` (accept when ≤ 1); 0 for a fixed-step method.
-    fn error<const N: usize>(h: f64, y0: &[f64; N], y1: &[f64; N], k: &Stages<N>, rtol: f64, atol: f64) -> f64;
+    fn error<R: Rounding, const N: usize>(
+        h: f64,
+        y0: &[f64; N],
+        y1: &[f64; N],
+        k: &Stages<N>,
+        rtol: f64,
+        atol: f64,
+    ) -> f64;
 
     /// The dense output of an accepted step (closing stage in place), and how many extra
     /// evaluations of the right-hand side it took (stored in `k` after the step's stages).
-    fn dense<Sys: OdeSystem<N>, const N: usize>(
+    fn dense<R: Rounding, Sys: OdeSystem<N>, const N: usize>(
         sys: &Sys,
         t0: f64,
         h: f64,

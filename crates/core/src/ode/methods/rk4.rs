@@ -1,6 +1,7 @@
 //! The classical fourth-order Runge–Kutta method with a fixed step and cubic Hermite dense output.
 
 use super::Scheme;
+use crate::arith::Rounding;
 use crate::ode::OdeSystem;
 use crate::ode::controller::StepController;
 use crate::ode::dense::DenseSegment;
@@ -33,7 +34,7 @@ impl Scheme for Rk4 {
     const CONTROLLER: Option<StepController> = None;
 
     #[inline(always)]
-    fn stages<Sys: OdeSystem<N>, const N: usize>(
+    fn stages<R: Rounding, Sys: OdeSystem<N>, const N: usize>(
         sys: &Sys,
         t: f64,
         y: &[f64; N],
@@ -41,16 +42,16 @@ impl Scheme for Rk4 {
         k: &mut Stages<N>,
         closing: bool,
     ) -> [f64; N] {
-        run_stages(sys, &TABLEAU, t, y, h, k, closing)
+        run_stages::<R, _, N, _>(sys, &TABLEAU, t, y, h, k, closing)
     }
 
-    fn error<const N: usize>(_: f64, _: &[f64; N], _: &[f64; N], _: &Stages<N>, _: f64, _: f64) -> f64 {
+    fn error<R: Rounding, const N: usize>(_: f64, _: &[f64; N], _: &[f64; N], _: &Stages<N>, _: f64, _: f64) -> f64 {
         0.0
     }
 
     /// Cubic Hermite from the end values and slopes: fourth order, no extra evaluations.
     #[inline(always)]
-    fn dense<Sys: OdeSystem<N>, const N: usize>(
+    fn dense<R: Rounding, Sys: OdeSystem<N>, const N: usize>(
         _: &Sys,
         t0: f64,
         h: f64,

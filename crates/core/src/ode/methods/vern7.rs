@@ -7,6 +7,7 @@
 #![allow(clippy::excessive_precision)]
 
 use super::Scheme;
+use crate::arith::Rounding;
 use crate::ode::OdeSystem;
 use crate::ode::controller::StepController;
 use crate::ode::dense::DenseSegment;
@@ -390,7 +391,7 @@ impl Scheme for Vern7 {
     const CONTROLLER: Option<StepController> = Some(StepController::VERN7);
 
     #[inline(always)]
-    fn stages<Sys: OdeSystem<N>, const N: usize>(
+    fn stages<R: Rounding, Sys: OdeSystem<N>, const N: usize>(
         sys: &Sys,
         t: f64,
         y: &[f64; N],
@@ -399,16 +400,23 @@ impl Scheme for Vern7 {
         closing: bool,
     ) -> [f64; N] {
         const _: () = assert!(TABLEAU.c.len() == 11, "the stages listed are 1 … 9");
-        unrolled_stages!(TABLEAU, sys, t, y, h, k, closing; 1 2 3 4 5 6 7 8 9)
+        unrolled_stages!(R, TABLEAU, sys, t, y, h, k, closing; 1 2 3 4 5 6 7 8 9)
     }
 
     #[inline(always)]
-    fn error<const N: usize>(h: f64, y0: &[f64; N], y1: &[f64; N], k: &Stages<N>, rtol: f64, atol: f64) -> f64 {
-        rms_error(h, y0, y1, k, rtol, atol, &ERROR)
+    fn error<R: Rounding, const N: usize>(
+        h: f64,
+        y0: &[f64; N],
+        y1: &[f64; N],
+        k: &Stages<N>,
+        rtol: f64,
+        atol: f64,
+    ) -> f64 {
+        rms_error::<R, N, _>(h, y0, y1, k, rtol, atol, &ERROR)
     }
 
     #[inline(always)]
-    fn dense<Sys: OdeSystem<N>, const N: usize>(
+    fn dense<R: Rounding, Sys: OdeSystem<N>, const N: usize>(
         sys: &Sys,
         t0: f64,
         h: f64,
@@ -416,7 +424,7 @@ impl Scheme for Vern7 {
         _y1: &[f64; N],
         k: &mut Stages<N>,
     ) -> (DenseSegment<N>, u64) {
-        let evals = extra_stages(sys, (t0, h, y0), k, 11, (&EXTRA_A, &EXTRA_C));
-        (power_segment((t0, h, y0), k, &INTERP), evals)
+        let evals = extra_stages::<R, _, N, _, _>(sys, (t0, h, y0), k, 11, (&EXTRA_A, &EXTRA_C));
+        (power_segment::<R, N, _, _>((t0, h, y0), k, &INTERP), evals)
     }
 }
