@@ -16,7 +16,6 @@
 //! assert_eq!(faster.number("model.pole_rate").unwrap(), std::f64::consts::TAU);
 //! ```
 
-mod cursor;
 mod error;
 pub mod examples;
 pub mod expr;

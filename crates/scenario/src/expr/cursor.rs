@@ -1,34 +1,41 @@
-//! The reading position both expression parsers share (`expr.rs` for numbers with units,
-//! `rate_expr.rs` for the pole's rate in t): spaces, single characters, runs of letters, number
-//! literals and the nesting limit.
+//! The expression's tokens, read on demand from a position in its text: spaces, single
+//! characters (operators, parentheses, commas), words (names and units) and number literals.
 
-use crate::expr::{MAX_DEPTH, quote};
+use super::quote::quote;
 
 /// Characters of an expression and how far they have been read.
-pub(crate) struct Cursor {
+pub(super) struct Cursor {
     chars: Vec<char>,
     pos: usize,
-    /// Current nesting of parentheses and signs.
-    depth: usize,
+}
+
+/// Whether `c` may start a word: a letter (`π` is one), `_` or the degree sign.
+fn starts_word(c: char) -> bool {
+    c.is_alphabetic() || c == '_' || c == '°'
+}
+
+/// Whether `c` may go on a word: what starts one, or a digit.
+fn continues_word(c: char) -> bool {
+    starts_word(c) || c.is_alphanumeric()
 }
 
 impl Cursor {
-    pub(crate) fn new(text: &str) -> Self {
-        Self { chars: text.chars().collect(), pos: 0, depth: 0 }
+    pub(super) fn new(text: &str) -> Self {
+        Self { chars: text.chars().collect(), pos: 0 }
     }
 
-    pub(crate) fn peek(&self) -> Option<char> {
+    fn peek(&self) -> Option<char> {
         self.chars.get(self.pos).copied()
     }
 
-    pub(crate) fn skip_space(&mut self) {
+    fn skip_space(&mut self) {
         while self.peek().is_some_and(char::is_whitespace) {
             self.pos += 1;
         }
     }
 
     /// Skips spaces, then `c` if it comes next.
-    pub(crate) fn eat(&mut self, c: char) -> bool {
+    pub(super) fn eat(&mut self, c: char) -> bool {
         self.skip_space();
         if self.peek() == Some(c) {
             self.pos += 1;
@@ -39,38 +46,38 @@ impl Cursor {
     }
 
     /// What is left after spaces, if anything.
-    pub(crate) fn rest(&mut self) -> Option<String> {
+    pub(super) fn rest(&mut self) -> Option<String> {
         self.skip_space();
         (self.pos < self.chars.len()).then(|| self.chars[self.pos..].iter().collect())
     }
 
-    /// After spaces, the longest run of characters that `first` accepts as the first and `more`
-    /// as the next ones; `None` (with only the spaces read) if there is none.
-    pub(crate) fn run(&mut self, first: impl Fn(char) -> bool, more: impl Fn(char) -> bool) -> Option<String> {
+    /// After spaces, a word (a name or a unit: `t`, `sin`, `pi`, `π`, `deg`, `°`), as written;
+    /// `None`, with only the spaces read, if none starts here.
+    pub(super) fn word(&mut self) -> Option<String> {
         self.skip_space();
         let start = self.pos;
-        if self.peek().is_some_and(first) {
+        if self.peek().is_some_and(starts_word) {
             self.pos += 1;
-            while self.peek().is_some_and(&more) {
+            while self.peek().is_some_and(continues_word) {
                 self.pos += 1;
             }
         }
         (self.pos > start).then(|| self.chars[start..self.pos].iter().collect())
     }
 
-    /// Runs `read`; where it finds nothing, goes back to where it started.
-    pub(crate) fn attempt<T>(&mut self, read: impl FnOnce(&mut Self) -> Option<T>) -> Option<T> {
-        let save = self.pos;
-        let v = read(self);
-        if v.is_none() {
-            self.pos = save;
-        }
-        v
+    /// Where the cursor is, for [`Cursor::back_to`].
+    pub(super) fn mark(&self) -> usize {
+        self.pos
+    }
+
+    /// Goes back to a [`Cursor::mark`], unreading what came after it.
+    pub(super) fn back_to(&mut self, mark: usize) {
+        self.pos = mark;
     }
 
     /// A number literal after spaces (digits, `.`, `_` separators, an exponent such as `1e-3` or
     /// `2.5E+4`), if one starts here.
-    pub(crate) fn number(&mut self) -> Result<Option<f64>, String> {
+    pub(super) fn number(&mut self) -> Result<Option<f64>, String> {
         self.skip_space();
         let start = self.pos;
         while self.peek().is_some_and(|c| c.is_ascii_digit() || c == '.' || c == '_') {
@@ -95,18 +102,5 @@ impl Cursor {
         }
         let s: String = self.chars[start..self.pos].iter().filter(|&&c| c != '_').collect();
         s.parse::<f64>().map(Some).map_err(|_| format!("`{}` is not a number", quote(&s)))
-    }
-
-    /// One level deeper, refused past [`MAX_DEPTH`]; pair with [`Cursor::leave`].
-    pub(crate) fn enter(&mut self) -> Result<(), String> {
-        if self.depth >= MAX_DEPTH {
-            return Err(format!("expression nested deeper than {MAX_DEPTH} levels"));
-        }
-        self.depth += 1;
-        Ok(())
-    }
-
-    pub(crate) fn leave(&mut self) {
-        self.depth -= 1;
     }
 }
