@@ -42,6 +42,12 @@ impl RateExpression {
     }
 }
 
+/// The text of the same Ω(t) with its time origin moved to `t0`: every `t` replaced by
+/// `(t + t0)` (as `*(t + t0)` after a number: `2t`), so that its rate at t is `text`'s at t + t0.
+pub fn shift_time(text: &str, t0: f64) -> String {
+    expr::replace_time(text, &format!("(t + {t0:?})"))
+}
+
 impl RateCurve for RateExpression {
     fn rate(&self, t: f64) -> (f64, f64) {
         RateExpression::rate(self, t)
@@ -123,6 +129,28 @@ mod tests {
         // (π/3)·t with π/3 correctly rounded, as the number "pi/3" is.
         assert_eq!(rate("pi/3*t", 1.0), (std::f64::consts::FRAC_PI_3, std::f64::consts::FRAC_PI_3));
         assert_eq!(rate("Sin(T)", 0.0), (0.0, 1.0), "names in any case, as in numbers");
+    }
+
+    #[test]
+    fn a_shifted_text_is_the_same_rate_from_a_later_origin() {
+        /// Both sides round differently (t + t0 is formed first on one side only).
+        const SHIFT_AGREEMENT: f64 = 1e-12;
+        for text in ["2t + sqrt(t)*1e-3 + tan(t/4)", "pi*min(2t/5, 1)", "3 T^2", "1e-3t", "sin(2t) deg", "tau", "t2t"] {
+            for t0 in [1.5, -0.25, 7.0] {
+                let shifted = shift_time(text, t0);
+                let (Ok(a), Ok(b)) = (RateExpression::parse(text), RateExpression::parse(&shifted)) else {
+                    assert!(RateExpression::parse(text).is_err() && RateExpression::parse(&shifted).is_err());
+                    continue;
+                };
+                for t in [0.5, 1.1, 2.0] {
+                    let ((v, d), (sv, sd)) = (a.rate(t + t0), b.rate(t));
+                    assert!((v - sv).abs() <= SHIFT_AGREEMENT * v.abs().max(1.0), "{text} → {shifted} at {t}");
+                    assert!((d - sd).abs() <= SHIFT_AGREEMENT * d.abs().max(1.0), "{text} → {shifted} at {t}");
+                }
+            }
+        }
+        assert_eq!(shift_time("2t + tan(t)", 1.5), "(2*(t + 1.5)) + tan((t + 1.5))");
+        assert_eq!(shift_time("exp( T ) - 1e-3", 2.0), "exp( (t + 2.0) ) - 1e-3", "spaces and the rest as written");
     }
 
     #[test]

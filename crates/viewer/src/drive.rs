@@ -7,6 +7,7 @@ use std::f64::consts::TAU;
 use rotpend_core::model::{ModelParams, RampShape};
 use rotpend_core::simulate::Start;
 use rotpend_scenario::file::{Num, PoleKind, PoleSection, ScenarioFile, TorqueKind, TorqueSection};
+use rotpend_scenario::rate_expr::shift_time;
 use rotpend_scenario::{KeyError, Scenario, resolve};
 
 /// Length of the ramp a switch to `ramp` sets up, s.
@@ -139,53 +140,6 @@ pub fn set_number(base: &Scenario, params: &ModelParams, path: &str, value: f64)
     Ok(s.params)
 }
 
-/// `text` with every `t` (a name, as the expression reader reads names) replaced by
-/// `(t + t0)`: the same Ω(t) with its time origin moved to `t0`.
-fn shift_expression(text: &str, t0: f64) -> String {
-    let chars: Vec<char> = text.chars().collect();
-    let mut out = String::with_capacity(text.len() + 16);
-    let mut i = 0;
-    while i < chars.len() {
-        let c = chars[i];
-        if c.is_ascii_digit() || c == '.' {
-            // A number, with its exponent: its `e` is not a name.
-            let start = i;
-            while i < chars.len() && (chars[i].is_ascii_digit() || chars[i] == '.' || chars[i] == '_') {
-                i += 1;
-            }
-            if i < chars.len() && matches!(chars[i], 'e' | 'E') {
-                let mut j = i + 1;
-                if j < chars.len() && matches!(chars[j], '+' | '-') {
-                    j += 1;
-                }
-                let digits = j;
-                while j < chars.len() && chars[j].is_ascii_digit() {
-                    j += 1;
-                }
-                if j > digits {
-                    i = j;
-                }
-            }
-            out.extend(&chars[start..i]);
-        } else if c.is_alphanumeric() || c == '_' || c == 'π' {
-            let start = i;
-            while i < chars.len() && (chars[i].is_alphanumeric() || chars[i] == '_' || chars[i] == 'π') {
-                i += 1;
-            }
-            let name: String = chars[start..i].iter().collect();
-            if name == "t" {
-                out.push_str(&format!("(t + {t0:?})"));
-            } else {
-                out.push_str(&name);
-            }
-        } else {
-            out.push(c);
-            i += 1;
-        }
-    }
-    out
-}
-
 /// `s` (the setup at a segment's start) with its drive moved in time so that, run from t = 0,
 /// it reproduces the segment begun at `segment.t`: a ramp's start and end and a harmonic
 /// drive's phase shifted, an expression's `t` replaced by `t + t0`, a free pole started at the
@@ -213,7 +167,7 @@ pub fn from_segment_start(s: &Scenario, segment: Start) -> Result<Scenario, KeyE
             }
             PoleKind::Expression => {
                 if t0 != 0.0 {
-                    p.rate_expression = p.rate_expression.as_deref().map(|text| shift_expression(text, t0));
+                    p.rate_expression = p.rate_expression.as_deref().map(|text| shift_time(text, t0));
                 }
             }
             PoleKind::Free => p.rate = Some(Num(segment.pole_rate)),
@@ -294,10 +248,21 @@ mod tests {
     }
 
     #[test]
-    fn only_the_name_t_is_shifted() {
-        assert_eq!(
-            shift_expression("2t + sqrt(t)*1e-3 + tan(t)", 1.5),
-            "2(t + 1.5) + sqrt((t + 1.5))*1e-3 + tan((t + 1.5))"
-        );
+    fn a_segment_of_an_expression_with_an_implicit_product_in_t_saves() {
+        // The viewer's own copy of the tokenizer shifted `2t` to `2(t + 1.5)`, which the
+        // expression reader refuses; names are now read in any case, so `T` is shifted too.
+        let base = preset(3);
+        let mut file = base.to_file();
+        file.model.pole_rate = None;
+        file.model.pole = Some(PoleSection {
+            kind: Some(PoleKind::Expression),
+            rate_expression: Some("2t + sin(T)".into()),
+            ..Default::default()
+        });
+        let s = resolve(file, &base.name).unwrap();
+        let segment = Segment { t0: 1.5, start: State::default(), pole_angle: 0.0, pole_rate: 0.0 };
+        let PoleDrive::Profile(shifted) = from_segment_start(&s, segment).unwrap().params.drive else { panic!() };
+        let PoleDrive::Profile(original) = &s.params.drive else { panic!() };
+        assert_eq!(shifted.rate(0.5), original.rate(2.0));
     }
 }

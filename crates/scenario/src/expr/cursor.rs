@@ -75,6 +75,18 @@ impl Cursor {
         self.pos = mark;
     }
 
+    /// The text read since a [`Cursor::mark`], as written.
+    pub(super) fn since(&self, mark: usize) -> String {
+        self.chars[mark..self.pos].iter().collect()
+    }
+
+    /// The next character, whatever it is (a space too), if any.
+    pub(super) fn bump(&mut self) -> Option<char> {
+        let c = self.peek()?;
+        self.pos += 1;
+        Some(c)
+    }
+
     /// A number literal after spaces (digits, `.`, `_` separators, an exponent such as `1e-3` or
     /// `2.5E+4`), if one starts here.
     pub(super) fn number(&mut self) -> Result<Option<f64>, String> {

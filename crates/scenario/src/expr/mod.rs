@@ -32,7 +32,8 @@
 //! The pieces: `cursor.rs` reads the tokens, `parse.rs` builds the tree of `ast.rs`,
 //! `constant.rs` evaluates it as a number (in `double_double.rs`'s arithmetic), `dual.rs` compiles
 //! it as a function of `t` and evaluates that with its derivative; `function.rs` holds the
-//! functions, `quote.rs` the quoting of text in messages.
+//! functions, `quote.rs` the quoting of text in messages, `rewrite.rs` the replacing of `t` in a
+//! text.
 
 mod ast;
 mod constant;
@@ -42,6 +43,7 @@ mod dual;
 mod function;
 mod parse;
 mod quote;
+mod rewrite;
 
 pub(crate) use dual::Compiled;
 pub use parse::MAX_DEPTH;
@@ -55,6 +57,12 @@ pub fn evaluate(text: &str) -> Result<f64, String> {
 /// Compiles an expression that may use `t`; the error says what was expected where.
 pub(crate) fn compile(text: &str) -> Result<Compiled, String> {
     Compiled::new(&parse::parse(text)?, text)
+}
+
+/// `text` with every `t` replaced by the parenthesised expression `by`, tokens read as the parser
+/// reads them.
+pub(crate) fn replace_time(text: &str, by: &str) -> String {
+    rewrite::replace_time(text, by)
 }
 
 #[cfg(test)]
