@@ -1,7 +1,6 @@
 //! The left panel: playback, presets, the view, the pole, parameters, the start, equilibria,
 //! saving and recording. It reads the simulation and the session and returns what to change.
 
-use std::ops::RangeInclusive;
 use std::path::PathBuf;
 
 use eframe::egui;
@@ -13,6 +12,7 @@ use rotpend_scenario::{EXAMPLES, PRESETS, Scenario};
 use crate::action::{Action, Session};
 use crate::pole_panel::PolePanel;
 use crate::simulation::{GHOST_OFFSET, LiveSim};
+use crate::widgets::number;
 
 /// Perturbation of a start placed on an equilibrium, rad.
 const EQUILIBRIUM_KICK: f64 = 1e-3;
@@ -184,22 +184,6 @@ fn playback_ui(ui: &mut egui::Ui, sim: &LiveSim, session: &Session, actions: &mu
     if ui.add(egui::Slider::new(&mut speed, 0.05..=8.0).logarithmic(true).text("speed ×")).changed() {
         actions.push(Action::SetSpeed(speed));
     }
-}
-
-/// A labelled number field; true when it changed.
-pub(crate) fn number(
-    ui: &mut egui::Ui,
-    label: &str,
-    value: &mut f64,
-    speed: f64,
-    range: RangeInclusive<f64>,
-    unit: &str,
-) -> bool {
-    ui.horizontal(|ui| {
-        ui.label(label);
-        ui.add(egui::DragValue::new(value).speed(speed).range(range).suffix(unit).max_decimals(6)).changed()
-    })
-    .inner
 }
 
 /// Largest dry friction torque a field offers, N·m.

@@ -141,11 +141,10 @@ pub fn set_number(base: &Scenario, params: &ModelParams, path: &str, value: f64)
 }
 
 /// `s` (the setup at a segment's start) with its drive moved in time so that, run from t = 0,
-/// it reproduces the segment begun at `segment.t`: a ramp's start and end and a harmonic
-/// drive's phase shifted, an expression's `t` replaced by `t + t0`, a free pole started at the
-/// segment's Ω.
-pub fn from_segment_start(s: &Scenario, segment: Start) -> Result<Scenario, KeyError> {
-    let t0 = segment.t;
+/// it reproduces the segment begun at `t0`, s: a ramp's start and end and a harmonic drive's
+/// phase shifted, an expression's `t` replaced by `t + t0`, a free pole started at the segment's
+/// Ω, `pole_rate` (rad/s).
+pub fn from_segment_start(s: &Scenario, t0: f64, pole_rate: f64) -> Result<Scenario, KeyError> {
     let mut file = s.to_file();
     if let Some(p) = file.model.pole.as_mut() {
         let shift = |n: &mut Option<Num>| {
@@ -170,7 +169,7 @@ pub fn from_segment_start(s: &Scenario, segment: Start) -> Result<Scenario, KeyE
                     p.rate_expression = p.rate_expression.as_deref().map(|text| shift_time(text, t0));
                 }
             }
-            PoleKind::Free => p.rate = Some(Num(segment.pole_rate)),
+            PoleKind::Free => p.rate = Some(Num(pole_rate)),
         }
     }
     resolve(file, &s.name)
@@ -230,21 +229,14 @@ mod tests {
             let p = apply(&base, &base.params, &now(1.0, 2.0), &PoleChange::Kind(kind)).unwrap();
             let mut s = base.clone();
             s.params = p;
-            let segment = Start { t: t0, state: State::default(), pole_angle: 0.0, pole_rate: 0.0 };
-            let shifted = from_segment_start(&s, segment).unwrap();
+            let shifted = from_segment_start(&s, t0, 0.0).unwrap();
             let (a, b) = (s.params.validate().unwrap(), shifted.params.validate().unwrap());
             for tau in [0.0, 0.4, 1.9, 4.0, 7.5] {
                 let (wa, wb) = (a.prescribed_rate(tau + t0), b.prescribed_rate(tau));
                 assert!((wa.0 - wb.0).abs() < SAME_RATE && (wa.1 - wb.1).abs() < SAME_RATE, "{kind:?} at {tau}");
             }
         }
-        assert!(matches!(
-            from_segment_start(&base, Start { t: t0, state: State::default(), pole_angle: 0.0, pole_rate: 0.0 })
-                .unwrap()
-                .params
-                .drive,
-            PoleDrive::Constant
-        ));
+        assert!(matches!(from_segment_start(&base, t0, 0.0).unwrap().params.drive, PoleDrive::Constant));
     }
 
     #[test]
@@ -260,8 +252,7 @@ mod tests {
             ..Default::default()
         });
         let s = resolve(file, &base.name).unwrap();
-        let segment = Segment { t0: 1.5, start: State::default(), pole_angle: 0.0, pole_rate: 0.0 };
-        let PoleDrive::Profile(shifted) = from_segment_start(&s, segment).unwrap().params.drive else { panic!() };
+        let PoleDrive::Profile(shifted) = from_segment_start(&s, 1.5, 0.0).unwrap().params.drive else { panic!() };
         let PoleDrive::Profile(original) = &s.params.drive else { panic!() };
         assert_eq!(shifted.rate(0.5), original.rate(2.0));
     }

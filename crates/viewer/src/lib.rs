@@ -33,6 +33,7 @@ mod pole_panel;
 mod shots;
 pub mod simulation;
 mod view3d;
+mod widgets;
 
 use rotpend_scenario::Scenario;
 

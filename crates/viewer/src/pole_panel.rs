@@ -9,9 +9,9 @@ use rotpend_core::model::{PoleDrive, RampShape, RateProfile, TorqueLaw};
 use rotpend_scenario::file::{PoleKind, TorqueKind};
 
 use crate::action::Action;
-use crate::controls::number;
 use crate::drive::PoleChange;
 use crate::simulation::LiveSim;
+use crate::widgets::number;
 
 /// rad/s per rpm.
 const RPM: f64 = std::f64::consts::PI / 30.0;

@@ -424,7 +424,7 @@ impl LiveSim {
         let run = self.pose.t - self.segment.t;
         s.spec.t_end = if run > 0.0 { run } else { base.spec.t_end };
         s.spec.dt_out = s.spec.dt_out.min(s.spec.t_end);
-        crate::drive::from_segment_start(&s, self.segment)
+        crate::drive::from_segment_start(&s, self.segment.t, self.segment.pole_rate)
     }
 }
 
