@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
 
-pub use crate::commands::sweep::metric::Metric;
+use crate::metric::Metric;
 use rotpend_scenario::expr::quote;
 use rotpend_scenario::file::IntegratorKind;
 

@@ -5,6 +5,7 @@
 
 pub mod cli;
 pub mod commands;
+pub mod metric;
 pub mod output;
 pub mod report;
 pub mod terminal;

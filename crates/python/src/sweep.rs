@@ -6,7 +6,7 @@ use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use rayon::prelude::*;
-use rotpend_app::commands::sweep::metric::Metric;
+use rotpend_app::metric::Metric;
 use rotpend_scenario::keys::{self, Key};
 
 use crate::errors::{ScenarioError, bad_input, failed};

@@ -6,7 +6,6 @@
 
 pub mod grid;
 mod merge;
-pub mod metric;
 pub mod output;
 
 use std::fmt::Write as _;
@@ -18,10 +17,10 @@ use rotpend_scenario::Scenario;
 
 use super::common::{load, out_dir, parse_set, positive};
 use crate::cli::SweepArgs;
+use crate::metric::Metric;
 use crate::output::staging::check_replaceable;
 use grid::{Axis, Grid, parse_shard};
 pub use merge::merge;
-use metric::Metric;
 use output::{SweepMeta, write_sweep};
 
 /// Grid point `index`: the start of its CSV row (index and axis values) and its scenario.

@@ -9,7 +9,7 @@ use rotpend_scenario::file::ScenarioFile;
 use serde::{Deserialize, Serialize};
 
 use super::grid::Axis;
-use super::metric::Metric;
+use crate::metric::Metric;
 use crate::output::heatmap::{self, Cell};
 use crate::output::staging::StagedDir;
 

@@ -1,4 +1,5 @@
-//! What a sweep records for each grid point, and how each metric is computed.
+//! What a sweep records for each grid point, and how each metric is computed: `rotpend sweep
+//! --metric` (`cli.rs` names it, `commands/sweep/` runs it) and the Python package's sweep.
 
 use std::ops::ControlFlow;
 
