@@ -67,25 +67,46 @@ fn resolve_damping(section: Option<&DampingSection>) -> Result<Damping, KeyError
 
 /// `(pole_rate, drive)` from `model.pole_rate` or `[model.pole]` (not both).
 fn resolve_pole(m: &ModelSection) -> Result<(f64, PoleDrive), KeyError> {
-    let Some(p) = &m.pole else { return Ok((value(m.pole_rate, 0.0), PoleDrive::Constant)) };
+    let Some(section) = &m.pole else { return Ok((value(m.pole_rate, 0.0), PoleDrive::Constant)) };
     if m.pole_rate.is_some() {
         return Err(KeyError::new(
             "model.pole_rate",
             "give either model.pole_rate or [model.pole], not both (pole_rate is shorthand for kind = \"constant\")",
         ));
     }
-    let kind = p.kind.unwrap_or_default();
-    let key = |field: &str| format!("model.pole.{field}");
-    let unused = |field: &str, present: bool| -> Result<(), KeyError> {
-        if present {
-            return Err(KeyError::new(key(field), format!("not used by kind = \"{}\"", kind.name())));
+    let pole = PoleKeys { section, kind: section.kind.unwrap_or_default() };
+    match pole.kind {
+        PoleKind::Constant => {
+            pole.uses(&["rate"])?;
+            Ok((pole.numeric_rate()?.unwrap_or(0.0), PoleDrive::Constant))
         }
-        Ok(())
-    };
-    let required = |field: &str, n: Option<Num>| {
-        n.map(|n| n.0).ok_or_else(|| KeyError::new(key(field), format!("required when kind = \"{}\"", kind.name())))
-    };
-    let uses = |fields: &[&str]| -> Result<(), KeyError> {
+        PoleKind::Ramp => ramp_pole(&pole),
+        PoleKind::Harmonic => harmonic_pole(&pole),
+        PoleKind::Expression => expression_pole(&pole),
+        PoleKind::Free => free_pole(&pole),
+    }
+}
+
+/// `[model.pole]` read for its kind: which keys it uses, which it requires.
+struct PoleKeys<'a> {
+    section: &'a PoleSection,
+    kind: PoleKind,
+}
+
+impl PoleKeys<'_> {
+    fn key(field: &str) -> String {
+        format!("model.pole.{field}")
+    }
+
+    /// The number `field`, which this kind requires.
+    fn required(&self, field: &str, n: Option<Num>) -> Result<f64, KeyError> {
+        n.map(|n| n.0)
+            .ok_or_else(|| KeyError::new(Self::key(field), format!("required when kind = \"{}\"", self.kind.name())))
+    }
+
+    /// Refuses every key of the table other than `fields` (and `kind`).
+    fn uses(&self, fields: &[&str]) -> Result<(), KeyError> {
+        let p = self.section;
         let all: [(&str, bool); 12] = [
             ("rate", p.rate.is_some() || p.rate_expression.is_some()),
             ("from", p.from.is_some()),
@@ -100,24 +121,27 @@ fn resolve_pole(m: &ModelSection) -> Result<(f64, PoleDrive), KeyError> {
             ("inertia", p.inertia.is_some()),
             ("torque", p.torque.is_some()),
         ];
+        let kind = self.kind.name();
         for (field, present) in all {
-            if !fields.contains(&field) {
-                if field == "torque" && present {
-                    return Err(KeyError::new(
+            if present && !fields.contains(&field) {
+                return Err(if field == "torque" {
+                    KeyError::new(
                         "model.pole.torque",
                         format!(
-                            "a torque law drives a free pole (kind = \"free\"); a {} pole's torque is whatever it takes",
-                            kind.name()
+                            "a torque law drives a free pole (kind = \"free\"); a {kind} pole's torque is whatever it takes"
                         ),
-                    ));
-                }
-                unused(field, present)?;
+                    )
+                } else {
+                    KeyError::new(Self::key(field), format!("not used by kind = \"{kind}\""))
+                });
             }
         }
         Ok(())
-    };
-    let numeric_rate = |p: &PoleSection| -> Result<Option<f64>, KeyError> {
-        match (&p.rate, &p.rate_expression) {
+    }
+
+    /// `rate` as a number, if given; a text that is no number (an expression in t) is refused.
+    fn numeric_rate(&self) -> Result<Option<f64>, KeyError> {
+        match (&self.section.rate, &self.section.rate_expression) {
             (Some(n), _) => Ok(Some(n.0)),
             (None, Some(text)) => Err(KeyError::new(
                 "model.pole.rate",
@@ -131,56 +155,58 @@ fn resolve_pole(m: &ModelSection) -> Result<(f64, PoleDrive), KeyError> {
             )),
             (None, None) => Ok(None),
         }
+    }
+}
+
+/// A prescribed drive and its Ω(0), the initial pole rate.
+fn prescribed(profile: RateProfile) -> (f64, PoleDrive) {
+    (profile.rate(0.0).0, PoleDrive::Profile(profile))
+}
+
+fn ramp_pole(pole: &PoleKeys) -> Result<(f64, PoleDrive), KeyError> {
+    pole.uses(&["from", "to", "start", "end", "shape"])?;
+    let p = pole.section;
+    Ok(prescribed(RateProfile::Ramp {
+        from: value(p.from, 0.0),
+        to: pole.required("to", p.to)?,
+        start: value(p.start, 0.0),
+        end: pole.required("end", p.end)?,
+        shape: p.shape.unwrap_or(RampShape::Linear),
+    }))
+}
+
+fn harmonic_pole(pole: &PoleKeys) -> Result<(f64, PoleDrive), KeyError> {
+    pole.uses(&["mean", "amplitude", "frequency", "phase"])?;
+    let p = pole.section;
+    Ok(prescribed(RateProfile::Harmonic {
+        mean: value(p.mean, 0.0),
+        amplitude: value(p.amplitude, 0.0),
+        frequency: pole.required("frequency", p.frequency)?,
+        phase: value(p.phase, 0.0),
+    }))
+}
+
+fn expression_pole(pole: &PoleKeys) -> Result<(f64, PoleDrive), KeyError> {
+    pole.uses(&["rate"])?;
+    let text = match (&pole.section.rate, &pole.section.rate_expression) {
+        (Some(n), _) => format!("{:?}", n.0),
+        (None, Some(text)) => text.clone(),
+        (None, None) => {
+            return Err(KeyError::new(
+                "model.pole.rate",
+                "required when kind = \"expression\" (an expression in t, e.g. \"pi*min(t/5, 1)\")",
+            ));
+        }
     };
-    Ok(match kind {
-        PoleKind::Constant => {
-            uses(&["rate"])?;
-            (numeric_rate(p)?.unwrap_or(0.0), PoleDrive::Constant)
-        }
-        PoleKind::Ramp => {
-            uses(&["from", "to", "start", "end", "shape"])?;
-            let profile = RateProfile::Ramp {
-                from: value(p.from, 0.0),
-                to: required("to", p.to)?,
-                start: value(p.start, 0.0),
-                end: required("end", p.end)?,
-                shape: p.shape.unwrap_or(RampShape::Linear),
-            };
-            (profile.rate(0.0).0, PoleDrive::Profile(profile))
-        }
-        PoleKind::Harmonic => {
-            uses(&["mean", "amplitude", "frequency", "phase"])?;
-            let profile = RateProfile::Harmonic {
-                mean: value(p.mean, 0.0),
-                amplitude: value(p.amplitude, 0.0),
-                frequency: required("frequency", p.frequency)?,
-                phase: value(p.phase, 0.0),
-            };
-            (profile.rate(0.0).0, PoleDrive::Profile(profile))
-        }
-        PoleKind::Expression => {
-            uses(&["rate"])?;
-            let text = match (&p.rate, &p.rate_expression) {
-                (Some(n), _) => format!("{:?}", n.0),
-                (None, Some(text)) => text.clone(),
-                (None, None) => {
-                    return Err(KeyError::new(
-                        "model.pole.rate",
-                        "required when kind = \"expression\" (an expression in t, e.g. \"pi*min(t/5, 1)\")",
-                    ));
-                }
-            };
-            let compiled = RateExpression::parse(&text).map_err(|why| KeyError::new("model.pole.rate", why))?;
-            let profile = RateProfile::Function(compiled.into_function());
-            (profile.rate(0.0).0, PoleDrive::Profile(profile))
-        }
-        PoleKind::Free => {
-            uses(&["rate", "inertia", "torque"])?;
-            let inertia = required("inertia", p.inertia)?;
-            let torque = resolve_torque(p.torque.as_ref())?;
-            (numeric_rate(p)?.unwrap_or(0.0), PoleDrive::Free { inertia, torque })
-        }
-    })
+    let compiled = RateExpression::parse(&text).map_err(|why| KeyError::new("model.pole.rate", why))?;
+    Ok(prescribed(RateProfile::Function(compiled.into_function())))
+}
+
+fn free_pole(pole: &PoleKeys) -> Result<(f64, PoleDrive), KeyError> {
+    pole.uses(&["rate", "inertia", "torque"])?;
+    let inertia = pole.required("inertia", pole.section.inertia)?;
+    let torque = resolve_torque(pole.section.torque.as_ref())?;
+    Ok((pole.numeric_rate()?.unwrap_or(0.0), PoleDrive::Free { inertia, torque }))
 }
 
 fn resolve_torque(section: Option<&TorqueSection>) -> Result<TorqueLaw, KeyError> {
