@@ -1,6 +1,6 @@
 //! Speed of the physics core: `cargo bench`.
 //!
-//! Before divan's timings, one run prints, on one machine, every figure of the README's
+//! Before divan's timings, one run prints, on one machine, every figure of docs/performance.md's
 //! integrator table as a `NAME: VALUE UNIT` line: preset 3 (Ω = π, no friction, start
 //! (π/3, π/2) at rest) over 20 s, final state only, for each method and tolerance 1e-6 … 1e-12,
 //! the time and the final error against a tight reference; the `ode_solvers` crate's DOP853 on

@@ -221,7 +221,8 @@ pub struct ReportArgs {
 
 #[derive(Debug, Args)]
 pub struct RunArgs {
-    /// Scenario file (TOML); see the README for its keys. Output goes to out/NAME by default.
+    /// Scenario file (TOML); `rotpend keys` and docs/scenarios.md list its keys. Output goes to
+    /// out/NAME by default.
     #[arg(value_name = "FILE", conflicts_with_all = ["preset", "all"])]
     pub file: Option<PathBuf>,
 

@@ -338,7 +338,7 @@ pub fn unknown_key(path: &str) -> KeyError {
             let sections: Vec<&str> = tables();
             KeyError::new(
                 path,
-                format!("unknown key (keys live in: name, {}; the README lists them all)", sections.join(", ")),
+                format!("unknown key (keys live in: name, {}; `rotpend keys` lists them all)", sections.join(", ")),
             )
         }
     }

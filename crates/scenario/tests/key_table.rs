@@ -30,9 +30,13 @@ fn every_numeric_default_is_what_the_resolver_fills_in() {
     for key in KEYS.iter().filter(|k| k.is_number()) {
         let Some(Ok(default)) = default_text(key.path).map(str::parse::<f64>) else { continue };
         let mut values: Vec<f64> = scenarios.iter().filter_map(|s| s.number(key.path).ok()).collect();
-        if key.path == "model.hub_offset" {
-            // A scenario writes no hub offset when it has none.
-            values.extend(scenarios.iter().map(|s| s.params.hub_offset));
+        // A scenario writes no hub offset and no dry friction when it has none: read those from
+        // the parameters.
+        match key.path {
+            "model.hub_offset" => values.extend(scenarios.iter().map(|s| s.params.hub_offset)),
+            "model.dry_friction.hinge1" => values.extend(scenarios.iter().map(|s| s.params.dry_friction.hinge1)),
+            "model.dry_friction.hinge2" => values.extend(scenarios.iter().map(|s| s.params.dry_friction.hinge2)),
+            _ => {}
         }
         assert!(!values.is_empty(), "{}: no minimal file uses it", key.path);
         for v in values {

@@ -7,7 +7,7 @@ use std::path::Path;
 use anyhow::{Context, Result};
 use rotpend_core::simulate::Sample;
 
-/// The header, in SI units: see the README's column table.
+/// The header, in SI units: docs/outputs.md explains each column.
 pub const HEADER: &str = "t,theta1,theta2,theta1_dot,theta2_dot,theta1_ddot,theta2_ddot,kinetic,potential,energy,jacobi,motor_torque,motor_power,motor_work,dissipated_work,pole_angle,pole_rate,angular_momentum,hinge1_stuck,hinge2_stuck";
 
 /// The columns, in order: the header's names.
