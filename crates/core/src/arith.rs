@@ -9,7 +9,7 @@
 //! without FMA does fast (a fused operation there is a call into the runtime's software `fma`,
 //! ~8× slower in the solver).
 //!
-//! [`run`] runs a computation once, in the rounding this process uses: fused, compiled with
+//! `run` runs a computation once, in the rounding this process uses: fused, compiled with
 //! AVX2 and FMA, where the CPU has them; otherwise (or with the environment variable
 //! `ROTPEND_NO_FMA` set to anything but `0`, read once) unfused, compiled for the baseline
 //! instruction set. The ensemble's lanes follow the same choice ([`crate::ode::ensemble`]), so
@@ -266,7 +266,7 @@ fn fma_turned_off() -> bool {
     std::env::var_os(NO_FMA_VARIABLE).is_some_and(|v| !v.is_empty() && v != "0")
 }
 
-/// Whether this process adds products fused ([`run`]'s choice): what the solver, the formulas
+/// Whether this process adds products fused (`run`'s choice): what the solver, the formulas
 /// and the ensemble's lanes all do.
 pub fn fuses() -> bool {
     #[cfg(target_arch = "x86_64")]
