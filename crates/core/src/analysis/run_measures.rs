@@ -1,10 +1,10 @@
-//! What a sweep measures of one run, integrated on the links (the system the ensemble's lanes
-//! run), or with the pole's angle and rate for a free pole: where it ends, when it first flips,
-//! how far its Jacobi integral drifts.
+//! What a sweep measures of one run: where it ends, when it first flips, how far its Jacobi
+//! integral drifts.
 
-use crate::model::{Model, PoleDrive, State, StickSlip, WithPole};
+use crate::model::{Model, State, WithPoleAndWork};
 use crate::ode::events::{EventFn, first_crossing};
 use crate::ode::{OdeSystem, SolveError, Solver, SolverOptions};
+use crate::simulate::{Integration, Start};
 
 /// Where a run of the links ends.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -17,38 +17,18 @@ pub struct RunEnd {
     pub all_stuck: bool,
 }
 
-/// The end at `t_end` of a run from `start`, integrated on the links alone (the four-state
-/// model, whose prescribed Ω(t) is exact) or with the pole's angle and rate for a free pole,
-/// stick–slip with dry friction: the system the ensemble's lanes run
-/// ([`crate::ode::ensemble`]), so that a sweep's points give the same bits on lanes and off.
+/// The end at `t_end` of a run from `start`. A constant rate without dry friction, which the
+/// ensemble's lanes can run, integrates the links alone (the four-state model, the system the
+/// lanes run: [`crate::ode::ensemble`]), so that a sweep's points give the same bits on lanes
+/// and off; every other run is `rotpend run`'s own integration ([`Integration`]).
 pub fn end_of_run(model: &Model, start: State, t_end: f64, options: SolverOptions) -> Result<RunEnd, SolveError> {
-    let corners = match model.drive() {
-        PoleDrive::Profile(p) => p.corners(),
-        _ => Vec::new(),
-    };
-    let rate_at_end = model.prescribed_rate(t_end).0;
-    Ok(match (model.has_free_pole(), model.has_dry_friction()) {
-        (true, dry) => {
-            let system = WithPole(model.clone());
-            let y0 = system.initial(&start);
-            let (y, all_stuck) = if dry {
-                let mut run = StickSlip::new(system, 0.0, y0, t_end, options, &[])?;
-                (run.advance_to(t_end)?, run.contact().all_stuck())
-            } else {
-                (Solver::new(system, 0.0, y0, t_end, options)?.advance_to(t_end)?, false)
-            };
-            RunEnd { state: WithPole::state(&y), pole_rate: y[5], all_stuck }
-        }
-        (false, true) => {
-            let mut run = StickSlip::new(model.clone(), 0.0, start.to_array(), t_end, options, &corners)?;
-            let y = run.advance_to(t_end)?;
-            RunEnd { state: State::from_array(&y), pole_rate: rate_at_end, all_stuck: run.contact().all_stuck() }
-        }
-        (false, false) => {
-            let y = Solver::new(model, 0.0, start.to_array(), t_end, options)?.advance_to(t_end)?;
-            RunEnd { state: State::from_array(&y), pole_rate: rate_at_end, all_stuck: false }
-        }
-    })
+    if model.has_constant_rate() && !model.has_dry_friction() {
+        let y = Solver::new(model, 0.0, start.to_array(), t_end, options)?.advance_to(t_end)?;
+        return Ok(RunEnd { state: State::from_array(&y), pole_rate: model.pole_rate(), all_stuck: false });
+    }
+    let mut run = Integration::new(model, &Start::at_zero(model, start), t_end, options)?;
+    let end = run.sample_at(t_end)?;
+    Ok(RunEnd { state: end.state, pole_rate: end.pole_rate, all_stuck: end.stuck == [true, true] })
 }
 
 /// How exactly a flip's time is located, s.
@@ -59,9 +39,10 @@ pub const FLIP_TIME_TOLERANCE: f64 = 1e-10;
 /// neither does before `t_end`.
 pub fn first_flip(model: &Model, start: State, t_end: f64, options: SolverOptions) -> Result<Option<f64>, SolveError> {
     if model.has_free_pole() {
-        let system = WithPole(model.clone());
-        let y0 = system.initial(&start);
-        flip_of(system, y0, t_end, options)
+        // The free pole's own system (with its work integrals, as `rotpend run` integrates it).
+        let [a, b, c, d] = start.to_array();
+        let y0 = [a, b, c, d, 0.0, model.prescribed_rate(0.0).0, 0.0, 0.0];
+        flip_of(WithPoleAndWork(model.clone()), y0, t_end, options)
     } else {
         flip_of(model, start.to_array(), t_end, options)
     }
