@@ -137,6 +137,12 @@ pub trait Rounding: Copy + 'static + sealed::Sealed {
     fn mul_add(x: f64, a: f64, b: f64) -> f64 {
         if Self::FUSED { x.mul_add(a, b) } else { x * a + b }
     }
+
+    /// Runs `op` in this rounding as a part of a larger computation (a right-hand side in a
+    /// stage loop): inlined where products are fused, so that it is compiled with the caller's
+    /// FMA; a call where they are not, which keeps the unfused solver (for CPUs without FMA) a
+    /// fraction of the size to compile, at the cost of a call per evaluation.
+    fn apply<Op: InRounding>(op: Op) -> Op::Output;
 }
 
 /// A number type as the value it holds: `T` itself, or [`Plain`]`<T>`.
@@ -177,6 +183,11 @@ impl Rounding for Fused {
     const FUSED: bool = true;
     type F64 = f64;
     type Pair = wide::f64x2;
+
+    #[inline(always)]
+    fn apply<Op: InRounding>(op: Op) -> Op::Output {
+        op.run::<Fused>()
+    }
 }
 
 /// Products rounded, then added (a CPU without FMA).
@@ -187,12 +198,17 @@ impl Rounding for Unfused {
     const FUSED: bool = false;
     type F64 = Plain<f64>;
     type Pair = Plain<wide::f64x2>;
+
+    #[inline(never)]
+    fn apply<Op: InRounding>(op: Op) -> Op::Output {
+        op.run::<Unfused>()
+    }
 }
 
 /// A computation run in a [`Rounding`] chosen at run time by [`run`]: `run::<R>` and everything
 /// it reaches is `#[inline(always)]`, so that it is compiled with the instruction set chosen for
 /// `R` (closures are not always inlined: ARCHITECTURE.md, "Code on SIMD lanes").
-pub(crate) trait InRounding {
+pub trait InRounding {
     /// What the computation gives.
     type Output;
     /// The computation, with its products added in the rounding `R`.

@@ -35,8 +35,15 @@ impl<S> DispatchedRhs<S> {
     }
 }
 
-/// One evaluation as a computation of [`arith::run`].
-struct Rhs<'a, S, const N: usize>(&'a S, f64, &'a [f64; N]);
+/// One evaluation as a computation of [`arith::run`] or of a rounding's `apply`.
+pub(crate) struct Rhs<'a, S, const N: usize>(pub &'a S, pub f64, pub &'a [f64; N]);
+
+/// `system.rhs_in::<R>(t, y)` as a stage of the solver evaluates it: through `R::apply`, inlined
+/// where products are fused, a call where they are not.
+#[inline(always)]
+pub(crate) fn stage_rhs<R: Rounding, S: OdeSystem<N>, const N: usize>(system: &S, t: f64, y: &[f64; N]) -> [f64; N] {
+    R::apply(Rhs(system, t, y))
+}
 
 impl<S: OdeSystem<N>, const N: usize> InRounding for Rhs<'_, S, N> {
     type Output = [f64; N];

@@ -345,7 +345,7 @@ impl<S: OdeSystem<N>, const N: usize> Solver<S, N> {
             let finite = err.is_finite() && closing_finite && y_new.iter().all(|v| v.is_finite());
             if finite && err <= 1.0 {
                 if !closing_in_error {
-                    self.k[last] = self.system.rhs_in::<R>(self.t + h, &y_new);
+                    self.k[last] = dispatch::stage_rhs::<R, S, N>(&self.system, self.t + h, &y_new);
                     self.stats.rhs_evals += 1;
                     if !self.k[last].iter().all(|v| v.is_finite()) {
                         return Err(SolveError::NonFinite { t: self.t + h, h });

@@ -3,6 +3,7 @@
 
 use super::OdeSystem;
 use super::dense::{DenseForm, DenseSegment, MAX_DENSE_TERMS};
+use super::dispatch::stage_rhs;
 use super::tableau::ButcherTableau;
 use crate::arith::Rounding;
 
@@ -33,7 +34,7 @@ pub(crate) fn run_stages<R: Rounding, Sys: OdeSystem<N>, const N: usize, const S
     let last = if closing { S } else { S - 1 };
     for i in 1..last {
         let y_stage = combine::<R, N, S>(y, h, &tab.a[i], k);
-        k[i] = sys.rhs_in::<R>(t + tab.c[i] * h, &y_stage);
+        k[i] = stage_rhs::<R, Sys, N>(sys, t + tab.c[i] * h, &y_stage);
     }
     // Row S − 1 has no weight on stage S − 1, so this is the closing stage's argument exactly.
     combine::<R, N, S>(y, h, &tab.a[S - 1], k)
@@ -49,11 +50,11 @@ macro_rules! unrolled_stages {
         const S: usize = $tab.c.len();
         $(
             let y_stage = $crate::ode::stages::combine::<$r, _, S>(y, h, &$tab.a[$i], k);
-            k[$i] = sys.rhs_in::<$r>(t + $tab.c[$i] * h, &y_stage);
+            k[$i] = $crate::ode::dispatch::stage_rhs::<$r, _, _>(sys, t + $tab.c[$i] * h, &y_stage);
         )*
         let y_new = $crate::ode::stages::combine::<$r, _, S>(y, h, &$tab.a[S - 1], k);
         if $closing {
-            k[S - 1] = sys.rhs_in::<$r>(t + $tab.c[S - 1] * h, &y_new);
+            k[S - 1] = $crate::ode::dispatch::stage_rhs::<$r, _, _>(sys, t + $tab.c[S - 1] * h, &y_new);
         }
         y_new
     }};
@@ -105,7 +106,7 @@ pub(crate) fn extra_stages<R: Rounding, Sys: OdeSystem<N>, const N: usize, const
 ) -> u64 {
     for (i, (a, c)) in a.iter().zip(c).enumerate() {
         let y_stage = combine::<R, N, W>(y0, h, a, k);
-        k[first + i] = sys.rhs_in::<R>(t0 + c * h, &y_stage);
+        k[first + i] = stage_rhs::<R, Sys, N>(sys, t0 + c * h, &y_stage);
     }
     E as u64
 }
