@@ -44,7 +44,8 @@ fn every_numeric_default_is_what_the_resolver_fills_in() {
         }
         checked += 1;
     }
-    assert!(checked >= 30, "only {checked} numeric defaults checked");
+    // 28 of the keys have a plain number as their default; the scan must reach them all.
+    assert!(checked >= 28, "only {checked} numeric defaults checked");
 }
 
 #[test]
