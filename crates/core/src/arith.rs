@@ -205,7 +205,7 @@ impl Rounding for Unfused {
     }
 }
 
-/// A computation run in a [`Rounding`] chosen at run time by [`run`]: `run::<R>` and everything
+/// A computation run in a [`Rounding`] chosen at run time by `run`: `run::<R>` and everything
 /// it reaches is `#[inline(always)]`, so that it is compiled with the instruction set chosen for
 /// `R` (closures are not always inlined: ARCHITECTURE.md, "Code on SIMD lanes").
 pub trait InRounding {
