@@ -7,71 +7,11 @@
 //! A torque τ across hinge k is the generalized force `Aₖᵀ τ` with `A₁ = [1, 0]`,
 //! `A₂ = [−1, 1]`; sticking adds the constraint `Aₖ θ̈ = 0`.
 
+use super::contact::{Contact, Hinge};
 use super::dynamics::Trig;
-use super::error::{ParamError, finite};
+
 use super::{Model, State};
 use crate::arith::{Rounding, Wrap, in_rounding};
-
-/// Coulomb friction torque magnitudes in the hinges, N·m (static = kinetic).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct DryFriction {
-    /// Pole–link 1 hinge: opposes θ̇1, N·m (≥ 0).
-    pub hinge1: f64,
-    /// Link 1–link 2 hinge: opposes θ̇2 − θ̇1, N·m (≥ 0).
-    pub hinge2: f64,
-}
-
-impl DryFriction {
-    /// The magnitudes `[μ1, μ2]`, N·m.
-    pub fn magnitudes(&self) -> [f64; 2] {
-        [self.hinge1, self.hinge2]
-    }
-
-    pub(crate) fn validate(&self) -> Result<(), ParamError> {
-        for (field, v) in [("dry_friction.hinge1", self.hinge1), ("dry_friction.hinge2", self.hinge2)] {
-            finite(field, v)?;
-            if v < 0.0 {
-                return Err(ParamError::value(field, v, "a friction torque magnitude must be ≥ 0 N·m"));
-            }
-        }
-        Ok(())
-    }
-}
-
-/// What one hinge does.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Hinge {
-    /// Slipping with its relative rate of sign `+1` or `−1`: friction `−μ·sign` acts across it.
-    Slipping(i8),
-    /// Stuck: its relative rate is exactly 0 and friction supplies the holding torque.
-    Stuck,
-}
-
-/// The contact mode of both hinges.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Contact {
-    /// Hinge 1, then hinge 2.
-    pub hinges: [Hinge; 2],
-}
-
-impl Default for Contact {
-    /// Both slipping forwards (the mode is chosen from the state when an integration starts).
-    fn default() -> Self {
-        Self { hinges: [Hinge::Slipping(1), Hinge::Slipping(1)] }
-    }
-}
-
-impl Contact {
-    /// Whether hinge `k` (0 or 1) sticks.
-    pub fn is_stuck(&self, k: usize) -> bool {
-        self.hinges[k] == Hinge::Stuck
-    }
-
-    /// Whether both hinges stick: the pendulum turns rigidly with the pole.
-    pub fn all_stuck(&self) -> bool {
-        self.is_stuck(0) && self.is_stuck(1)
-    }
-}
 
 /// The accelerations of one contact mode and the torques that hold its stuck hinges.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -175,7 +115,7 @@ impl Model {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::ModelParams;
+    use crate::model::{DryFriction, ModelParams};
 
     fn model(mu: [f64; 2]) -> Model {
         ModelParams {

@@ -1,5 +1,7 @@
 //! Mass matrix and equations of motion (docs/physics.md §2, §4).
 
+use super::contact::Contact;
+use super::error::ParamError;
 use super::{ExtendedState, ModelParams, PoleDrive, State};
 use crate::arith::{self, Arithmetic, ByValue, Constants, InRounding, Rounding, Scalar, Wrap};
 use crate::ode::OdeSystem;
@@ -103,7 +105,15 @@ pub struct Model {
     pub(crate) has_viscous: bool,
     /// Which hinges stick and which way the others slip: the mode the equations are in. Only a
     /// [`super::StickSlip`] integration changes it, at the events where it switches.
-    pub(crate) contact: super::Contact,
+    pub(crate) contact: Contact,
+}
+
+impl ModelParams {
+    /// Checks every field (naming the first one at fault) and precomputes the model constants.
+    pub fn validate(&self) -> Result<Model, ParamError> {
+        self.check()?;
+        Ok(Model::from_valid(self.clone()))
+    }
 }
 
 impl Model {
@@ -120,7 +130,7 @@ impl Model {
             rr: (l1.m + l2.m) * r * r,
             has_offset: r != 0.0,
             has_dry_friction: params.dry_friction.hinge1 > 0.0 || params.dry_friction.hinge2 > 0.0,
-            contact: super::Contact::default(),
+            contact: Contact::default(),
             i1,
             i2,
             i1_minus_a1: i1 - l1.axial,

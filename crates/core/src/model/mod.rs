@@ -3,6 +3,8 @@
 //! Formulas follow the project's physics documentation, `docs/physics.md`, cited by section as
 //! "docs/physics.md §4". SI units and radians throughout.
 
+mod contact;
+mod coulomb;
 mod damping;
 mod drive;
 mod dry_friction;
@@ -19,9 +21,11 @@ mod state;
 mod stick_slip;
 mod with_pole;
 
+pub use contact::{Contact, Hinge};
+pub use coulomb::DryFriction;
 pub use damping::Damping;
 pub use drive::{PoleDrive, RampShape, RateCurve, RateFunction, RateProfile, TorqueLaw};
-pub use dry_friction::{Contact, ContactSolution, DryFriction, Hinge};
+pub use dry_friction::ContactSolution;
 pub use dynamics::{Model, WithWork};
 pub use energy::Energies;
 pub use error::ParamError;

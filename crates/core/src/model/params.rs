@@ -1,13 +1,12 @@
 //! The full parameter set of the pendulum, before validation.
 
-use super::dynamics::Model;
 use super::error::{ParamError, finite};
 use super::{Damping, DryFriction, Link, PoleDrive};
 
 /// Standard gravity used by the presets, m/s².
 pub const STANDARD_GRAVITY: f64 = 9.81;
 
-/// Everything that defines the system (docs/physics.md §1, §5). Validate it into a [`Model`] to simulate.
+/// Everything that defines the system (docs/physics.md §1, §5). Validate it into a [`Model`](super::Model) to simulate.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ModelParams {
     /// The link hanging from the pole.
@@ -48,8 +47,9 @@ impl Default for ModelParams {
 }
 
 impl ModelParams {
-    /// Checks every field (naming the first one at fault) and precomputes the model constants.
-    pub fn validate(&self) -> Result<Model, ParamError> {
+    /// Checks every field, naming the first one at fault ([`ModelParams::validate`] then
+    /// precomputes the model's constants).
+    pub(crate) fn check(&self) -> Result<(), ParamError> {
         self.link1.validate("link1")?;
         self.link2.validate("link2")?;
         finite("g", self.g)?;
@@ -78,6 +78,6 @@ impl ModelParams {
                 "link 1 has no inertia about its hinge (a = 0 and j = 0) and link 2 none about its centre (j = 0): the mass matrix is singular at θ1 = θ2",
             ));
         }
-        Ok(Model::from_valid(self.clone()))
+        Ok(())
     }
 }

@@ -2,7 +2,6 @@
 
 use super::SolveError;
 use super::controller::StepController;
-use super::methods::{Scheme, with_scheme};
 
 /// The integration method. Choices are data: an enum, not a trait object; each variant's
 /// tableau, error estimate, dense output and step-size controller live in its own file in
@@ -29,23 +28,6 @@ pub enum Method {
 }
 
 impl Method {
-    /// The lowercase name used on the command line and in files.
-    pub fn name(&self) -> &'static str {
-        match self {
-            Method::Auto => "auto",
-            m => with_scheme!(m, M => M::NAME),
-        }
-    }
-
-    /// Classical order of the propagating solution; 0 for `Auto`, whose method (and order)
-    /// depends on the tolerance ([`Method::resolve`]).
-    pub fn order(&self) -> u32 {
-        match self {
-            Method::Auto => 0,
-            m => with_scheme!(m, M => M::ORDER),
-        }
-    }
-
     /// The method run for relative tolerance `rtol`: `Auto` becomes Vern9 for
     /// `rtol ≤` [`AUTO_VERN9_MAX_RTOL`], Vern7 up to [`AUTO_VERN7_MAX_RTOL`] and DOP853 above;
     /// every other method is itself.

@@ -4,8 +4,8 @@
 //! integration. The batch runs, the animations, the viewer and the sweeps all integrate through
 //! [`Integration`], so that they show the same trajectory.
 
-use super::Sample;
 use super::pole_angle::AngleIntegral;
+use super::sample::Sample;
 use crate::model::{
     Contact, ExtendedState, Model, PoleDrive, RateProfile, State, StickSlip, Switch, WithPoleAndWork, WithWork,
 };

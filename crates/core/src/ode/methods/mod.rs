@@ -96,6 +96,27 @@ macro_rules! with_scheme {
 }
 pub(crate) use with_scheme;
 
+/// What a method's file says of it (here, so that `options.rs`, which names the methods, does
+/// not also import their files).
+impl super::Method {
+    /// The lowercase name used on the command line and in files.
+    pub fn name(&self) -> &'static str {
+        match self {
+            super::Method::Auto => "auto",
+            m => with_scheme!(m, M => M::NAME),
+        }
+    }
+
+    /// Classical order of the propagating solution; 0 for `Auto`, whose method (and order)
+    /// depends on the tolerance ([`super::Method::resolve`]).
+    pub fn order(&self) -> u32 {
+        match self {
+            super::Method::Auto => 0,
+            m => with_scheme!(m, M => M::ORDER),
+        }
+    }
+}
+
 #[cfg(test)]
 pub(crate) mod tests {
     use crate::ode::tableau::ButcherTableau;
