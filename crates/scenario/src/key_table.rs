@@ -107,14 +107,13 @@ pub fn markdown() -> String {
     out
 }
 
-/// Every key as plain text, one line each: path, unit, default and meaning.
+/// Every key as plain text, one line each: path, meaning (with its unit) and default.
 pub fn plain() -> String {
     let width = KEYS.iter().map(|k| k.path.len()).max().unwrap_or(0);
     let mut out = String::new();
     for key in KEYS {
-        let unit = keys::unit(key.path).map_or(String::new(), |u| format!(" [{u}]"));
         let default = default_text(key.path).unwrap_or("—");
-        out.push_str(&format!("{:<width$}  {}{unit} (default: {default})\n", key.path, key.doc));
+        out.push_str(&format!("{:<width$}  {} (default: {default})\n", key.path, key.doc));
     }
     out
 }
