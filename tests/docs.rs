@@ -26,6 +26,9 @@ fn repository_files() -> Vec<PathBuf> {
     String::from_utf8_lossy(&out.stdout).lines().map(PathBuf::from).filter(|p| root().join(p).is_file()).collect()
 }
 
+/// The spec's name as it was cited, spelled in two halves so that this file does not cite it.
+const OUTSIDE_CITATIONS: [&str; 2] = [concat!("PHYS", "ICS.md"), concat!("PHYS", "ICS §")];
+
 fn text_of(path: &Path) -> Option<String> {
     let ext = path.extension()?.to_str()?;
     ["rs", "md", "py", "pyi", "toml", "sh", "ipynb", "yml"]
@@ -72,7 +75,7 @@ fn physics_citations_name_sections_of_the_projects_own_page() {
         for (i, line) in text.lines().enumerate() {
             let at = |what: &str| format!("{}:{}: {what}: {}", path.display(), i + 1, line.trim());
             assert!(
-                !line.contains("PHYSICS.md") && !line.contains("PHYSICS §"),
+                !OUTSIDE_CITATIONS.iter().any(|c| line.contains(c)),
                 "{}",
                 at("cites a file outside the repository")
             );

@@ -132,10 +132,10 @@ pub trait Rounding: Copy + 'static + sealed::Sealed {
     /// Two doubles in one SSE2 register, for the sine kernel's pair.
     type Pair: Arithmetic + Wrap<wide::f64x2>;
 
-    /// `x · a + b` in this rounding.
+    /// `x · a + b` in this rounding: [`Rounding::F64`]'s multiply–add.
     #[inline(always)]
     fn mul_add(x: f64, a: f64, b: f64) -> f64 {
-        if Self::FUSED { x.mul_add(a, b) } else { x * a + b }
+        Self::F64::wrap(x).mul_add(Self::F64::wrap(a), Self::F64::wrap(b)).unwrap()
     }
 
     /// Runs `op` in this rounding as a part of a larger computation (a right-hand side in a

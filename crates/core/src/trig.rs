@@ -217,14 +217,8 @@ impl Arithmetic for wide::f64x2 {
 }
 
 /// Constants of the scalar pair in the rounding `R`: both lanes `x`.
+#[derive(Clone, Copy)]
 struct Pair<R>(std::marker::PhantomData<R>);
-
-impl<R> Clone for Pair<R> {
-    fn clone(&self) -> Self {
-        *self
-    }
-}
-impl<R> Copy for Pair<R> {}
 
 impl<R: Rounding> Constants<R::Pair> for Pair<R> {
     #[inline(always)]

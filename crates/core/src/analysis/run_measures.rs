@@ -40,8 +40,7 @@ pub const FLIP_TIME_TOLERANCE: f64 = 1e-10;
 pub fn first_flip(model: &Model, start: State, t_end: f64, options: SolverOptions) -> Result<Option<f64>, SolveError> {
     if model.has_free_pole() {
         // The free pole's own system (with its work integrals, as `rotpend run` integrates it).
-        let [a, b, c, d] = start.to_array();
-        let y0 = [a, b, c, d, 0.0, model.prescribed_rate(0.0).0, 0.0, 0.0];
+        let y0 = Start::at_zero(model, start).with_pole_and_work();
         flip_of(WithPoleAndWork(model.clone()), y0, t_end, options)
     } else {
         flip_of(model, start.to_array(), t_end, options)

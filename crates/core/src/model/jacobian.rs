@@ -15,19 +15,12 @@ use crate::ode::Jacobian;
 /// `v + Σ d[k] ε_k` with `ε_j ε_k = 0`: a value and its derivatives along `K` state directions
 /// (θ1, θ2, θ̇1, θ̇2, and Ω for a free pole); the value's multiply–adds in the rounding `R`, so
 /// that it stays the right-hand side's bits.
-#[derive(Debug)]
+#[derive(Debug, Clone, Copy)]
 struct Dual<R, const K: usize> {
     v: f64,
     d: [f64; K],
     rounding: PhantomData<R>,
 }
-
-impl<R, const K: usize> Clone for Dual<R, K> {
-    fn clone(&self) -> Self {
-        *self
-    }
-}
-impl<R, const K: usize> Copy for Dual<R, K> {}
 
 impl<R, const K: usize> Dual<R, K> {
     #[inline(always)]

@@ -30,6 +30,13 @@ impl Start {
         Self { t: 0.0, state, pole_angle: 0.0, pole_rate: model.prescribed_rate(0.0).0 }
     }
 
+    /// `[θ1, θ2, θ̇1, θ̇2, φ, Ω, W_motor, W_diss]` at the start ([`WithPoleAndWork`]'s state, the
+    /// works from 0).
+    pub(crate) fn with_pole_and_work(&self) -> [f64; 8] {
+        let [a, b, c, d] = self.state.to_array();
+        [a, b, c, d, self.pole_angle, self.pole_rate, 0.0, 0.0]
+    }
+
     /// The start of a sample: where a run that changes its parameters goes on from.
     pub fn of(sample: &Sample) -> Self {
         Self { t: sample.t, state: sample.state, pole_angle: sample.pole_angle, pole_rate: sample.pole_rate }
@@ -80,7 +87,7 @@ impl Integration {
         let dry = model.has_dry_friction();
         let [a, b, c, d] = start.state.to_array();
         let run = if model.has_free_pole() {
-            let y = [a, b, c, d, start.pole_angle, start.pole_rate, 0.0, 0.0];
+            let y = start.with_pole_and_work();
             let system = WithPoleAndWork(model.clone());
             if dry {
                 Run::FreeStickSlip(Box::new(StickSlip::new(system, t0, y, t_bound, options, &[])?))
@@ -104,9 +111,7 @@ impl Integration {
             _ => None,
         };
         let angle = AngleIntegral::new(model.pole_rate(), profile, t0, start.pole_angle);
-        let mut model = model.clone();
-        model.set_contact(Contact::default());
-        let mut integration = Self { model, run, angle, start: *start };
+        let mut integration = Self { model: model.clone(), run, angle, start: *start };
         integration.model.set_contact(integration.contact());
         Ok(integration)
     }
